@@ -1,0 +1,77 @@
+cmake_minimum_required(VERSION 3.20)
+project(mrfluid VERSION 0.1.0 DESCRIPTION "Header-only LBM-DEM library for magnetorheological fluids" LANGUAGES CXX)
+
+# Options default to ON only when mrfluid is the top-level project (nlohmann/json, fmt style).
+set(MRFLUID_IS_TOP_LEVEL OFF)
+if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
+  set(MRFLUID_IS_TOP_LEVEL ON)
+endif()
+
+option(MRFLUID_BUILD_TESTS "Build the unit and validation tests" ${MRFLUID_IS_TOP_LEVEL})
+option(MRFLUID_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${MRFLUID_IS_TOP_LEVEL})
+option(MRFLUID_BUILD_EXAMPLES "Build the examples" ${MRFLUID_IS_TOP_LEVEL})
+option(MRFLUID_INSTALL "Generate the install target" ${MRFLUID_IS_TOP_LEVEL})
+option(MRFLUID_NATIVE "Compile benchmarks and examples with -march=native" OFF)
+option(MRFLUID_SANITIZE "Build tests with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MRFLUID_WERROR "Treat warnings as errors in the project's own targets" OFF)
+
+if(MRFLUID_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG" CACHE STRING "Release flags" FORCE)
+
+include(GNUInstallDirs)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# ---- the library: header-only INTERFACE target --------------------------------------------
+add_library(mrfluid INTERFACE)
+add_library(mrfluid::mrfluid ALIAS mrfluid)
+target_include_directories(mrfluid INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(mrfluid INTERFACE cxx_std_20)
+target_link_libraries(mrfluid INTERFACE Eigen3::Eigen)
+
+# ---- settings for the project's own programs (not exported) ---------------------------------
+add_library(mrfluid_dev INTERFACE)
+target_link_libraries(mrfluid_dev INTERFACE mrfluid::mrfluid)
+target_compile_options(mrfluid_dev INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  $<$<BOOL:${MRFLUID_WERROR}>:-Werror>)
+if(MRFLUID_SANITIZE)
+  target_compile_options(mrfluid_dev INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(mrfluid_dev INTERFACE -fsanitize=address,undefined)
+endif()
+add_library(mrfluid_native INTERFACE)
+target_link_libraries(mrfluid_native INTERFACE mrfluid_dev)
+if(MRFLUID_NATIVE)
+  target_compile_options(mrfluid_native INTERFACE -march=native)
+endif()
+
+if(MRFLUID_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MRFLUID_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+if(MRFLUID_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
+# ---- install and package config ------------------------------------------------------------
+if(MRFLUID_INSTALL)
+  include(CMakePackageConfigHelpers)
+  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(TARGETS mrfluid EXPORT mrfluidTargets)
+  set(MRFLUID_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/cmake/mrfluid)
+  install(EXPORT mrfluidTargets NAMESPACE mrfluid:: DESTINATION ${MRFLUID_CMAKE_DIR})
+  export(EXPORT mrfluidTargets NAMESPACE mrfluid:: FILE ${CMAKE_CURRENT_BINARY_DIR}/mrfluidTargets.cmake)
+  configure_package_config_file(cmake/mrfluidConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/mrfluidConfig.cmake
+    INSTALL_DESTINATION ${MRFLUID_CMAKE_DIR})
+  # Header-only: the version file must not depend on the consumer's pointer size.
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mrfluidConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mrfluidConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/mrfluidConfigVersion.cmake
+    DESTINATION ${MRFLUID_CMAKE_DIR})
+  install(FILES LICENSE README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+endif()

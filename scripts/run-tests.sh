@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# Builds everything (Release) and runs the default test suite through ctest.
+# Long validations carry the ctest label "long" and are left out here: run them with
+#   ctest --test-dir build -L long
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup-debian.sh
+jobs=$(nproc 2>/dev/null || echo 2)
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMRFLUID_WERROR=ON
+cmake --build build -j "$jobs"
+ctest --test-dir build --output-on-failure -j "$jobs" -LE long

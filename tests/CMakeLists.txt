@@ -1,0 +1,43 @@
+find_package(doctest REQUIRED)
+
+# One shared doctest main, compiled once for all test programs.
+add_library(mrfluid_doctest_main STATIC doctest_main.cpp)
+target_link_libraries(mrfluid_doctest_main PUBLIC doctest::doctest mrfluid_dev)
+
+# mrfluid_add_test(NAME <name> SOURCES <files...> [LABELS <labels...>] [TIMEOUT <s>])
+# Builds one doctest program and registers it with ctest. Labels: unit, validation, static, packaging.
+function(mrfluid_add_test)
+  cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LABELS" ${ARGN})
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE mrfluid_doctest_main)
+  add_test(NAME ${T_NAME} COMMAND ${T_NAME})
+  if(NOT T_LABELS)
+    set(T_LABELS unit)
+  endif()
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT})
+endfunction()
+
+# mrfluid_add_failtest(NAME <name> SOURCE <file> REGEX <expected diagnostic>)
+# A program that must NOT compile; the test passes when the compiler rejects it with the message.
+function(mrfluid_add_failtest)
+  cmake_parse_arguments(T "" "NAME;SOURCE;REGEX" "" ${ARGN})
+  add_executable(${T_NAME} EXCLUDE_FROM_ALL ${T_SOURCE})
+  target_link_libraries(${T_NAME} PRIVATE mrfluid::mrfluid)
+  add_test(NAME ${T_NAME}
+    COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target ${T_NAME} --config $<CONFIG>)
+  set_tests_properties(${T_NAME} PROPERTIES WILL_FAIL OFF PASS_REGULAR_EXPRESSION "${T_REGEX}" LABELS "static")
+endfunction()
+
+# Every module keeps its own CMakeLists.txt in a folder below; they are picked up here.
+file(GLOB mrfluid_test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/unit/* ${CMAKE_CURRENT_SOURCE_DIR}/validation/*
+  ${CMAKE_CURRENT_SOURCE_DIR}/static ${CMAKE_CURRENT_SOURCE_DIR}/failtest)
+list(SORT mrfluid_test_dirs)
+foreach(dir ${mrfluid_test_dirs})
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+add_subdirectory(packaging)
