@@ -62,7 +62,9 @@ class periodic_box {
   }
 
  private:
-  static constexpr const char* axis_name(int a) { return a == 0 ? "box.length.x" : a == 1 ? "box.length.y" : "box.length.z"; }
+  static constexpr const char* axis_name(int a) {
+    return a == 0 ? "box.length.x" : a == 1 ? "box.length.y" : "box.length.z";
+  }
   vector lower_, upper_, length_;
   std::array<bool, Dim> periodic_;
 };
