@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Static checks: clang-format (no diff), cppcheck and clang-tidy over the library headers.
+# The headers are checked through one translation unit that includes the umbrella header.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+status=0
+
+mapfile -t files < <(git ls-files 'include/*.hpp' 'tests/*.cpp' 'tests/*.hpp' 'bench/*.cpp' 'bench/*.hpp' 'examples/*.cpp')
+echo "lint: clang-format on ${#files[@]} files"
+clang-format --dry-run --Werror "${files[@]}" || status=1
+
+tu=$(mktemp --suffix=.cpp)
+trap 'rm -f "$tu"' EXIT
+echo '#include <mrfluid/mrfluid.hpp>' > "$tu"
+echo 'int main() { return 0; }' >> "$tu"
+
+echo "lint: cppcheck"
+cppcheck --quiet --error-exitcode=1 --std=c++20 --language=c++ --enable=warning,performance,portability \
+  --inline-suppr --suppress=missingIncludeSystem -I include "$tu" || status=1
+
+echo "lint: clang-tidy"
+clang-tidy --quiet "$tu" -- -std=c++20 -Iinclude -isystem /usr/include/eigen3 || status=1
+
+exit $status
