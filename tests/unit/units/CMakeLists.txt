@@ -1,0 +1,1 @@
+mrfluid_add_test(NAME unit_units SOURCES test_units.cpp)
