@@ -5,3 +5,6 @@
 #include "mrfluid/version.hpp"
 #include "mrfluid/core/errors.hpp"
 #include "mrfluid/core/box.hpp"
+#include "mrfluid/dem/particles.hpp"
+#include "mrfluid/dem/cell_list.hpp"
+#include "mrfluid/dem/pair_loop.hpp"

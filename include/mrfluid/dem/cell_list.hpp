@@ -1,0 +1,242 @@
+// Linked-cell neighbour search: every pair of points closer than a given range, in O(N).
+//
+// The box is divided into cells no smaller than the range along each axis; a point's partners
+// lie in its own cell or one of the adjacent ones (3^Dim cells, with the images across periodic
+// edges and corners: 8 neighbours in 2D, 26 in 3D). Points are binned by a counting sort
+// (cell-sorted order, no linked pointers), then each unordered pair of adjacent cells is visited
+// once. Distances use periodic_box::minimum_image, so the result equals the O(N^2) search
+// `brute_force_pairs` exactly (tests/unit/dem/test_cell_list.cpp).
+//
+// Contract
+//  - range > 0 and, along every periodic axis, range <= L/2 (checked; beyond it the minimum
+//    image is not the only image within range and pairs would be lost).
+//  - Along non-periodic axes points may lie outside the box (a particle pressed into a wall):
+//    they are binned into the first or last cell, which keeps the search exact.
+//  - Output: std::vector<index_pair>, every pair with |minimum_image(x_i, x_j)| < range exactly
+//    once, i < j, in cell order (deterministic for a given input). No allocation once the
+//    internal arrays and the output have reached their capacity.
+//
+// The range is a parameter: contact detection uses 2 R_max (plus a Verlet skin), the magnetic
+// cutoff r_c = 4R another.
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "mrfluid/config.hpp"
+#include "mrfluid/core/box.hpp"
+#include "mrfluid/core/errors.hpp"
+#include "mrfluid/core/index_pair.hpp"
+
+namespace mrfluid {
+
+template <int Dim, class Real = double>
+class cell_list {
+ public:
+  using box_type = periodic_box<Dim, Real>;
+  using vector = typename box_type::vector;
+  static constexpr int dimension = Dim;
+
+  /// Throws invalid_parameter when the range is not positive and finite or exceeds half the
+  /// box length along a periodic axis.
+  cell_list(const box_type& box, Real range) : box_(box) { set_range(range); }
+
+  void set_range(Real range) {
+    require(range > Real(0) && std::isfinite(range), "cell_list.range", range, "must be positive and finite");
+    for (int a = 0; a < Dim; ++a) {
+      if (box_.periodic(a)) {
+        require(range <= Real(0.5) * box_.length()[a], "cell_list.range", range,
+                "must be at most half the periodic box length along axis " + std::to_string(a) +
+                    " (L/2 = " + detail::to_text(Real(0.5) * box_.length()[a]) + ")");
+      }
+    }
+    range_ = range;
+  }
+
+  [[nodiscard]] Real range() const noexcept { return range_; }
+  [[nodiscard]] const box_type& box() const noexcept { return box_; }
+  /// Cells per axis used by the last search.
+  [[nodiscard]] const std::array<int, Dim>& cells() const noexcept { return n_; }
+
+  /// Calls f(i, j, d, r2) for every pair with r2 = |d|^2 < range^2, i < j, d = minimum image
+  /// x_j - x_i. The building block of find_pairs; usable directly to avoid storing a list.
+  template <class F>
+  void for_each_pair(std::span<const vector> x, F&& f) {
+    bin(x);
+    const Real r2max = range_ * range_;
+    std::array<int, Dim> c{};
+    const int ncell = total_cells();
+    for (int lin = 0; lin < ncell; ++lin) {
+      // coordinates of cell `lin` (axis 0 fastest)
+      int rest = lin;
+      for (int a = 0; a < Dim; ++a) c[a] = rest % n_[a], rest /= n_[a];
+      const std::uint32_t b0 = start_[lin], e0 = start_[lin + 1];
+      if (b0 == e0) continue;
+      visit_neighbours(c, [&](int other) {
+        if (other < lin) return;  // each unordered pair of cells once
+        const std::uint32_t b1 = start_[other], e1 = start_[other + 1];
+        for (std::uint32_t s = b0; s < e0; ++s) {
+          const std::uint32_t p = order_[s];
+          for (std::uint32_t t = (other == lin ? s + 1 : b1); t < e1; ++t) {
+            const std::uint32_t q = order_[t];
+            const std::uint32_t i = p < q ? p : q, j = p < q ? q : p;
+            const vector d = box_.minimum_image(x[i], x[j]);
+            const Real r2 = d.squaredNorm();
+            if (r2 < r2max) f(i, j, d, r2);
+          }
+        }
+      });
+    }
+  }
+
+  /// Writes every pair within range into `pairs` (cleared first).
+  void find_pairs(std::span<const vector> x, std::vector<index_pair>& pairs) {
+    pairs.clear();
+    for_each_pair(x, [&pairs](std::uint32_t i, std::uint32_t j, const vector&, Real) {
+      pairs.push_back({i, j});
+    });
+  }
+
+  [[nodiscard]] std::vector<index_pair> find_pairs(std::span<const vector> x) {
+    std::vector<index_pair> pairs;
+    find_pairs(x, pairs);
+    return pairs;
+  }
+
+ private:
+  [[nodiscard]] int total_cells() const noexcept {
+    int t = 1;
+    for (int a = 0; a < Dim; ++a) t *= n_[a];
+    return t;
+  }
+
+  // Chooses the grid: cells no smaller than the range, at most ~2 cells per point (so a tiny
+  // range in a huge box costs no memory), then bins the points by a counting sort.
+  void bin(std::span<const vector> x) {
+    require(x.size() < std::numeric_limits<std::uint32_t>::max(), "cell_list.size", x.size(),
+            "must fit a 32-bit index");
+    const std::size_t np = x.size();
+    const double cap = std::max(64.0, 2.0 * static_cast<double>(np));
+    std::array<double, Dim> want{};
+    double total = 1;
+    for (int a = 0; a < Dim; ++a) {
+      want[a] = std::max(1.0, std::floor(static_cast<double>(box_.length()[a] / range_)));
+      total *= want[a];
+    }
+    const double shrink = total > cap ? std::pow(total / cap, 1.0 / Dim) : 1.0;
+    for (int a = 0; a < Dim; ++a) {
+      n_[a] = static_cast<int>(std::max(1.0, std::floor(want[a] / shrink)));
+      inv_w_[a] = static_cast<Real>(n_[a]) / box_.length()[a];
+      build_axis_neighbours(a);
+    }
+    const int ncell = total_cells();
+    start_.assign(static_cast<std::size_t>(ncell) + 1, 0);
+    cell_of_.resize(np);
+    order_.resize(np);
+    for (std::size_t k = 0; k < np; ++k) {
+      const int lin = cell_index(x[k]);
+      cell_of_[k] = lin;
+      ++start_[static_cast<std::size_t>(lin) + 1];
+    }
+    for (int lin = 0; lin < ncell; ++lin) start_[lin + 1] += start_[lin];
+    fill_.assign(start_.begin(), start_.end() - 1);
+    for (std::size_t k = 0; k < np; ++k) order_[fill_[cell_of_[k]]++] = static_cast<std::uint32_t>(k);
+  }
+
+  [[nodiscard]] int cell_index(const vector& xin) const {
+    const vector xw = box_.wrap(xin);
+    int lin = 0, stride = 1;
+    for (int a = 0; a < Dim; ++a) {
+      const Real s = (xw[a] - box_.lower()[a]) * inv_w_[a];
+      // clamp: round-off at the upper edge, and points outside a walled axis
+      int ca = 0;  // also for NaN (the integrator reports those)
+      if (s >= static_cast<Real>(n_[a])) {
+        ca = n_[a] - 1;
+      } else if (s > Real(0)) {
+        ca = std::min(static_cast<int>(s), n_[a] - 1);
+      }
+      lin += ca * stride;
+      stride *= n_[a];
+    }
+    return lin;
+  }
+
+  // For each cell coordinate along axis a: the distinct neighbouring coordinates (itself, the
+  // left and right neighbours, wrapped along periodic axes, dropped at walls, deduplicated when
+  // the axis has fewer than three cells).
+  void build_axis_neighbours(int a) {
+    auto& table = axis_nbr_[a];
+    table.resize(static_cast<std::size_t>(n_[a]));
+    for (int k = 0; k < n_[a]; ++k) {
+      auto& e = table[static_cast<std::size_t>(k)];
+      e.count = 0;
+      for (int off = -1; off <= 1; ++off) {
+        int m = k + off;
+        if (box_.periodic(a)) {
+          m = (m % n_[a] + n_[a]) % n_[a];
+        } else if (m < 0 || m >= n_[a]) {
+          continue;
+        }
+        bool seen = false;
+        for (int u = 0; u < e.count; ++u) seen = seen || e.idx[u] == m;
+        if (!seen) e.idx[e.count++] = m;
+      }
+    }
+  }
+
+  template <class G>
+  void visit_neighbours(const std::array<int, Dim>& c, G&& g) const {
+    const auto& e0 = axis_nbr_[0][static_cast<std::size_t>(c[0])];
+    const auto& e1 = axis_nbr_[1][static_cast<std::size_t>(c[1])];
+    if constexpr (Dim == 2) {
+      for (int v = 0; v < e1.count; ++v)
+        for (int u = 0; u < e0.count; ++u) g(e0.idx[u] + n_[0] * e1.idx[v]);
+    } else {
+      const auto& e2 = axis_nbr_[2][static_cast<std::size_t>(c[2])];
+      for (int w = 0; w < e2.count; ++w)
+        for (int v = 0; v < e1.count; ++v)
+          for (int u = 0; u < e0.count; ++u) g(e0.idx[u] + n_[0] * (e1.idx[v] + n_[1] * e2.idx[w]));
+    }
+  }
+
+  struct axis_neighbours {
+    std::array<int, 3> idx{};
+    int count = 0;
+  };
+
+  box_type box_;
+  Real range_{};
+  std::array<int, Dim> n_{};
+  std::array<Real, Dim> inv_w_{};
+  std::array<std::vector<axis_neighbours>, Dim> axis_nbr_;
+  std::vector<std::uint32_t> start_, fill_, order_;
+  std::vector<int> cell_of_;
+};
+
+/// The O(N^2) reference: every pair with |minimum_image(x_i, x_j)| < range, i < j, sorted.
+template <int Dim, class Real>
+[[nodiscard]] std::vector<index_pair> brute_force_pairs(
+    const periodic_box<Dim, Real>& box, std::type_identity_t<std::span<const Eigen::Matrix<Real, Dim, 1>>> x,
+    std::type_identity_t<Real> range) {
+  std::vector<index_pair> pairs;
+  const Real r2max = range * range;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    for (std::size_t j = i + 1; j < x.size(); ++j) {
+      if (box.minimum_image(x[i], x[j]).squaredNorm() < r2max) {
+        pairs.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j)});
+      }
+    }
+  }
+  return pairs;
+}
+
+}  // namespace mrfluid

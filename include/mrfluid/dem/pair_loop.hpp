@@ -1,0 +1,97 @@
+// The one neighbour-loop driver: walks a pair list, computes each pair's minimum-image
+// displacement and distance, and hands them to a small inlinable pair evaluator (contact,
+// magnetic dipole, ...). Written once; the physics lives in the evaluators (HOOMD's
+// templated pair driver with tiny evaluator types is the model).
+//
+// Evaluator contract: a callable
+//     eval(std::uint32_t i, std::uint32_t j, const vector& d, Real r)
+// with d = minimum_image(x_i, x_j) = x_j - x_i (pointing from i to j) and r = |d| > 0, called
+// only for pairs with r < cutoff (default: every pair in the list). Its return type selects what
+// the driver accumulates:
+//   - void                   the evaluator does its own bookkeeping (energies, statistics);
+//   - vector                 F, the force on i exerted by j: force[i] += F, force[j] -= F;
+//   - pair_force<Dim, Real>  F as above plus the torques on i and on j.
+// Newton's third law therefore holds by construction (to the last bit) for forces. The evaluator
+// reads whatever else it needs (radii, velocities, moments) through its own captures.
+// Coincident points (r == 0) are skipped: no direction is defined, and the bad-input checks
+// reject them at start.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <type_traits>
+
+#include "mrfluid/config.hpp"
+#include "mrfluid/core/box.hpp"
+#include "mrfluid/core/index_pair.hpp"
+#include "mrfluid/dem/particles.hpp"
+
+namespace mrfluid {
+
+/// What a pair evaluator may return when it also exerts torques.
+template <int Dim, class Real>
+struct pair_force {
+  using vector = Eigen::Matrix<Real, Dim, 1>;
+  using angular_vector = typename particle_set<Dim, Real>::angular_vector;
+  vector force;             ///< on i, exerted by j (j receives -force)
+  angular_vector torque_i;  ///< on i
+  angular_vector torque_j;  ///< on j
+};
+
+namespace detail {
+template <class T>
+struct is_pair_force : std::false_type {};
+template <int Dim, class Real>
+struct is_pair_force<pair_force<Dim, Real>> : std::true_type {};
+}  // namespace detail
+
+/// Runs `eval` over every pair of `pairs` closer than `cutoff` and accumulates what it returns
+/// into particles.force / particles.torque (see the contract above). `Particles` may be const
+/// when the evaluator returns void.
+template <class Particles, class Evaluator>
+void pair_loop(std::span<const index_pair> pairs, Particles& particles,
+               const periodic_box<std::remove_const_t<Particles>::dimension, typename Particles::real>& box,
+               Evaluator&& eval,
+               typename Particles::real cutoff = std::numeric_limits<typename Particles::real>::infinity()) {
+  using P = std::remove_const_t<Particles>;
+  using Real = typename P::real;
+  constexpr int Dim = P::dimension;
+  using vector = Eigen::Matrix<Real, Dim, 1>;
+  static_assert(std::is_same_v<P, particle_set<Dim, Real>>, "pair_loop: particles must be a particle_set");
+  using result = std::invoke_result_t<Evaluator&, std::uint32_t, std::uint32_t, const vector&, Real>;
+  constexpr bool returns_void = std::is_void_v<result>;
+  constexpr bool returns_force =
+      std::is_convertible_v<result, vector> && !detail::is_pair_force<result>::value;
+  constexpr bool returns_pair_force = detail::is_pair_force<std::remove_cvref_t<result>>::value;
+  static_assert(returns_void || returns_force || returns_pair_force,
+                "pair_loop: the evaluator must return void, a force vector or pair_force<Dim, Real>");
+  static_assert(returns_void || !std::is_const_v<Particles>,
+                "pair_loop: an evaluator that returns forces needs a non-const particle_set");
+
+  const Real cut2 = cutoff * cutoff;  // inf * inf = inf: every pair
+  const auto& x = particles.position;
+  for (const index_pair& pr : pairs) {
+    const vector d = box.minimum_image(x[pr.i], x[pr.j]);
+    const Real r2 = d.squaredNorm();
+    if (!(r2 < cut2) || r2 == Real(0)) continue;
+    const Real r = std::sqrt(r2);
+    if constexpr (returns_void) {
+      eval(pr.i, pr.j, d, r);
+    } else if constexpr (returns_force) {
+      const vector f = eval(pr.i, pr.j, d, r);
+      particles.force[pr.i] += f;
+      particles.force[pr.j] -= f;
+    } else {
+      const auto pf = eval(pr.i, pr.j, d, r);
+      particles.force[pr.i] += pf.force;
+      particles.force[pr.j] -= pf.force;
+      particles.torque[pr.i] += pf.torque_i;
+      particles.torque[pr.j] += pf.torque_j;
+    }
+  }
+}
+
+}  // namespace mrfluid

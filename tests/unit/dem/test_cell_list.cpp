@@ -1,0 +1,157 @@
+// The cell list must return exactly the pair set of the O(N^2) search: random configurations
+// (several seeds, area/volume fractions up to 40 %), points placed on the edges and corners of
+// the box, every subset of periodic axes, contact and magnetic (4R) ranges, polydisperse radii.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include <mrfluid/dem/cell_list.hpp>
+
+namespace {
+
+template <int Dim>
+using vec = Eigen::Matrix<double, Dim, 1>;
+
+// n points uniformly in the box (overlaps allowed: the search is geometric), a radius r, plus
+// points exactly on the lower faces, just below the upper faces and at every corner.
+template <int Dim>
+std::vector<vec<Dim>> random_points(const mrfluid::periodic_box<Dim>& box, std::size_t n, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<vec<Dim>> x;
+  for (std::size_t k = 0; k < n; ++k) {
+    vec<Dim> p;
+    for (int a = 0; a < Dim; ++a) p[a] = box.lower()[a] + u(rng) * box.length()[a];
+    x.push_back(p);
+  }
+  // corners: every combination of lower / just-below-upper along each axis
+  for (int mask = 0; mask < (1 << Dim); ++mask) {
+    vec<Dim> p;
+    for (int a = 0; a < Dim; ++a) {
+      p[a] = (mask >> a) & 1 ? std::nextafter(box.upper()[a], box.lower()[a]) : box.lower()[a];
+    }
+    x.push_back(p);
+    // a companion slightly inside, so corner-to-corner images have partners at small range
+    vec<Dim> q = p;
+    for (int a = 0; a < Dim; ++a) q[a] += ((mask >> a) & 1 ? -1.0 : 1.0) * 0.1 * u(rng);
+    x.push_back(q);
+  }
+  // edge midpoints / faces
+  for (int a = 0; a < Dim; ++a) {
+    vec<Dim> p = box.lower() + 0.5 * box.length();
+    p[a] = box.lower()[a];
+    x.push_back(p);
+    p[a] = box.upper()[a] - 1e-12;
+    x.push_back(p);
+  }
+  return x;
+}
+
+template <int Dim>
+std::size_t check_equal(const mrfluid::periodic_box<Dim>& box, const std::vector<vec<Dim>>& x, double range) {
+  mrfluid::cell_list<Dim> cells(box, range);
+  auto found = cells.find_pairs(x);
+  for (const auto& p : found) REQUIRE(p.i < p.j);
+  std::sort(found.begin(), found.end());
+  CHECK(std::adjacent_find(found.begin(), found.end()) == found.end());  // each pair once
+  const auto reference = mrfluid::brute_force_pairs<Dim, double>(box, x, range);
+  REQUIRE(found.size() == reference.size());
+  CHECK(found == reference);
+  return reference.size();
+}
+
+}  // namespace
+
+TEST_CASE("cell_list: equals brute force in 2D, every periodic subset, fractions up to 40 %") {
+  const double R = 1.0;
+  for (unsigned seed : {1u, 2u, 3u, 4u}) {
+    for (double phi : {0.05, 0.2, 0.4}) {
+      for (int mask = 0; mask < 4; ++mask) {
+        std::mt19937 rng(seed);
+        const double Lx = 41.0, Ly = 29.5;  // not a multiple of the range: uneven cells
+        const auto n = static_cast<std::size_t>(phi * Lx * Ly / (std::numbers::pi * R * R));
+        const mrfluid::periodic_box<2> box(vec<2>(-3.0, 1.0), vec<2>(-3.0 + Lx, 1.0 + Ly),
+                                           {(mask & 1) != 0, (mask & 2) != 0});
+        const auto x = random_points(box, n, rng);
+        CAPTURE(seed);
+        CAPTURE(phi);
+        CAPTURE(mask);
+        CHECK(check_equal(box, x, 2.0 * R) > 0);  // contact range
+        check_equal(box, x, 2.0 * R + 0.3);       // with a Verlet skin
+        check_equal(box, x, 4.0 * R);             // the magnetic cutoff r_c = 4R
+      }
+    }
+  }
+}
+
+TEST_CASE("cell_list: equals brute force in 3D, every periodic subset, fractions up to 40 %") {
+  const double R = 1.0;
+  for (unsigned seed : {7u, 8u, 9u}) {
+    for (double phi : {0.1, 0.4}) {
+      for (int mask = 0; mask < 8; ++mask) {
+        std::mt19937 rng(seed);
+        const double L[3] = {13.0, 11.3, 9.0};
+        const auto n =
+            static_cast<std::size_t>(phi * L[0] * L[1] * L[2] / (4.0 / 3.0 * std::numbers::pi * R * R * R));
+        const mrfluid::periodic_box<3> box(vec<3>(0, 0, 0), vec<3>(L[0], L[1], L[2]),
+                                           {(mask & 1) != 0, (mask & 2) != 0, (mask & 4) != 0});
+        const auto x = random_points(box, n, rng);
+        CAPTURE(seed);
+        CAPTURE(phi);
+        CAPTURE(mask);
+        CHECK(check_equal(box, x, 2.0 * R) > 0);
+        check_equal(box, x, 4.0 * R);
+      }
+    }
+  }
+}
+
+TEST_CASE("cell_list: few cells per axis (range = L/2, 2 or 1 cells) still finds each pair once") {
+  std::mt19937 rng(11);
+  const mrfluid::periodic_box<2> box(vec<2>(0, 0), vec<2>(4.0, 6.0), {true, false});
+  const auto x = random_points(box, 40, rng);
+  check_equal(box, x, 2.0);  // exactly L_x/2: 2 cells along the periodic axis
+  check_equal(box, x, 1.3);
+  const mrfluid::periodic_box<3> box3(vec<3>(0, 0, 0), vec<3>(4.0, 4.0, 4.0), {true, true, true});
+  std::mt19937 rng3(12);
+  const auto x3 = random_points(box3, 60, rng3);
+  check_equal(box3, x3, 2.0);
+  check_equal(box3, x3, 1.5);
+}
+
+TEST_CASE("cell_list: points outside a walled axis are binned at the edge, still exact") {
+  std::mt19937 rng(5);
+  const mrfluid::periodic_box<2> box(vec<2>(0, 0), vec<2>(20.0, 10.0), {true, false});
+  auto x = random_points(box, 60, rng);
+  x.push_back(vec<2>(3.0, -0.4));  // pressed into the bottom wall
+  x.push_back(vec<2>(3.5, 0.5));
+  x.push_back(vec<2>(19.9, 10.3));  // above the top wall, at the periodic edge
+  x.push_back(vec<2>(0.2, 9.8));
+  check_equal(box, x, 2.0);
+}
+
+TEST_CASE("cell_list: a tiny range in a large box does not allocate a cell per unit volume") {
+  const mrfluid::periodic_box<3> box(vec<3>(0, 0, 0), vec<3>(1e4, 1e4, 1e4), {true, true, true});
+  std::mt19937 rng(3);
+  const auto x = random_points(box, 50, rng);
+  mrfluid::cell_list<3> cells(box, 1e-3);
+  const auto found = cells.find_pairs(x);
+  const auto c = cells.cells();
+  CHECK(static_cast<double>(c[0]) * c[1] * c[2] <= 200.0);
+  auto sorted = found;
+  std::sort(sorted.begin(), sorted.end());
+  CHECK(sorted == mrfluid::brute_force_pairs<3, double>(box, x, 1e-3));
+}
+
+TEST_CASE("cell_list: a range above half a periodic length is rejected, naming the value") {
+  const mrfluid::periodic_box<2> box(vec<2>(0, 0), vec<2>(10.0, 3.0), {true, true});
+  CHECK_THROWS_WITH_AS(mrfluid::cell_list<2>(box, 1.6), doctest::Contains("cell_list.range = 1.6"),
+                       mrfluid::invalid_parameter);
+  CHECK_THROWS_AS(mrfluid::cell_list<2>(box, 0.0), mrfluid::invalid_parameter);
+  CHECK_THROWS_AS(mrfluid::cell_list<2>(box, std::nan("")), mrfluid::invalid_parameter);
+  const mrfluid::periodic_box<2> walled(vec<2>(0, 0), vec<2>(10.0, 3.0), {true, false});
+  CHECK_NOTHROW(mrfluid::cell_list<2>(walled, 2.5));  // a walled axis has no images: any range
+}
