@@ -5,6 +5,8 @@
 #include "mrfluid/version.hpp"
 #include "mrfluid/core/errors.hpp"
 #include "mrfluid/core/box.hpp"
+#include "mrfluid/core/units.hpp"
+#include "mrfluid/io/vtk.hpp"
 #include "mrfluid/dem/particles.hpp"
 #include "mrfluid/dem/cell_list.hpp"
 #include "mrfluid/dem/pair_loop.hpp"

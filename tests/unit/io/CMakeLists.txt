@@ -1,0 +1,1 @@
+mrfluid_add_test(NAME unit_io_vtk SOURCES test_vtk.cpp)
