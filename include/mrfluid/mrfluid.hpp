@@ -10,3 +10,6 @@
 #include "mrfluid/dem/particles.hpp"
 #include "mrfluid/dem/cell_list.hpp"
 #include "mrfluid/dem/pair_loop.hpp"
+#include "mrfluid/coupling/solid_fraction.hpp"
+#include "mrfluid/coupling/subcycling.hpp"
+#include "mrfluid/coupling/coupling_units.hpp"

@@ -1,0 +1,369 @@
+// Solid fraction of lattice cells covered by particles, for the partially saturated method (PSM).
+//
+// Conventions (lattice units): the lattice spacing is 1, node i sits at the centre i + 1/2 of its
+// cell [i, i + 1), so a position X (in lattice units, measured from the lattice origin) lies in
+// cell floor(X). Particles are discs in 2D (the seed's monolayer of spheres, cut by the lattice
+// plane through their centres) and spheres in 3D.
+//
+// - disc_rectangle_area: the exact area of a disc inside an axis-aligned rectangle, in closed form
+//   (inclusion-exclusion over four signed "corner" integrals of the circle's chord, each an
+//   elementary function). Relative round-off ~1e-15.
+// - sphere_box_volume: the volume of a ball inside an axis-aligned box, integrated over x of the
+//   exact disc-rectangle area of the cross-section. The integrand is piecewise smooth; it is
+//   split at every x where the cross-section circle meets an edge line or a corner of the
+//   rectangle, and each piece is integrated by Gauss-Legendre after the substitution
+//   x = a + (b - a)(3s^2 - 2s^3), which removes the (x - a)^{1/2} and (x - a)^{3/2} endpoint
+//   singularities. Measured worst error per boundary cell (20000 random cells, r in [0.7, 8],
+//   against a 64-point rule), in units of the cell volume: 4 points 7e-4, 6 points 1e-5,
+//   8 points (the default) 1e-6, 12 points 4e-8, 16 points 4e-9; about 3 us per boundary cell
+//   with 8 points (tests/unit/coupling/test_solid_fraction.cpp keeps the 8-point bound).
+// - for_each_covered_cell: visits the cells a particle overlaps, found from its bounding box
+//   (never by scanning the lattice), wrapping periodic axes and clipping walled ones.
+// - solid_coverage: the per-step map node -> particles covering it, with the multi-particle rule
+//   (see the class comment).
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <numbers>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "mrfluid/config.hpp"
+#include "mrfluid/core/errors.hpp"
+
+namespace mrfluid {
+
+namespace detail {
+
+/// Signed area of the disc of radius r centred at the origin inside [0, x] x [0, y] (odd in x and
+/// in y). For x, y >= 0 and x^2 + y^2 > r^2 the area is y*xs + S(x) - S(xs), xs = sqrt(r^2 - y^2),
+/// with S(t) = integral_0^t sqrt(r^2 - s^2) ds = (t sqrt(r^2 - t^2) + r^2 atan2(t, sqrt(r^2 - t^2)))/2.
+/// The atan2 form stays well conditioned where a cell edge is nearly tangent to the circle.
+template <class Real>
+MRFLUID_ALWAYS_INLINE Real disc_corner_area(Real x, Real y, Real r) noexcept {
+  const Real sx = x < Real(0) ? Real(-1) : Real(1);
+  const Real sy = y < Real(0) ? Real(-1) : Real(1);
+  x = std::min(std::abs(x), r);
+  y = std::min(std::abs(y), r);
+  Real a;
+  if (x * x + y * y <= r * r) {
+    a = x * y;
+  } else {
+    const Real qx = std::sqrt((r - x) * (r + x));  // height of the circle above x
+    const Real xs = std::sqrt((r - y) * (r + y));  // where the circle's height equals y
+    // S(x) - S(xs) = (x qx - xs y)/2 + r^2 (atan2(x, qx) - atan2(xs, y))/2
+    a = y * xs + Real(0.5) * (x * qx - xs * y) + Real(0.5) * r * r * (std::atan2(x, qx) - std::atan2(xs, y));
+  }
+  return sx * sy * a;
+}
+
+/// Gauss-Legendre rule on [0, 1] with N points (nodes by Newton's method on P_N, computed once).
+template <class Real, int N>
+struct gauss_legendre_01 {
+  std::array<Real, N> x{}, w{};
+  gauss_legendre_01() noexcept {
+    for (int i = 0; i < N; ++i) {
+      long double z = std::cos(std::numbers::pi_v<long double> * (i + 0.75L) / (N + 0.5L));
+      long double dp = 1;
+      for (int it = 0; it < 100; ++it) {
+        long double p0 = 1, p1 = z;
+        for (int k = 2; k <= N; ++k) {
+          const long double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
+          p0 = p1, p1 = p2;
+        }
+        dp = N * (z * p1 - p0) / (z * z - 1);
+        const long double dz = p1 / dp;
+        z -= dz;
+        if (std::abs(dz) < 1e-19L) break;
+      }
+      x[static_cast<std::size_t>(i)] = static_cast<Real>((1 - z) / 2);
+      w[static_cast<std::size_t>(i)] = static_cast<Real>(1 / ((1 - z * z) * dp * dp));
+    }
+  }
+  static const gauss_legendre_01& get() noexcept {
+    static const gauss_legendre_01 rule;
+    return rule;
+  }
+};
+
+}  // namespace detail
+
+/// Exact area of the disc (centre (cx, cy), radius r) inside [x0, x1] x [y0, y1].
+template <class Real>
+[[nodiscard]] Real disc_rectangle_area(Real cx, Real cy, Real r, Real x0, Real x1, Real y0,
+                                       Real y1) noexcept {
+  static_assert(std::is_floating_point_v<Real>, "disc_rectangle_area: Real must be a floating-point type");
+  if (!(r > Real(0)) || !(x1 > x0) || !(y1 > y0)) return Real(0);
+  const Real ax = x0 - cx, bx = x1 - cx, ay = y0 - cy, by = y1 - cy;
+  // Nearest and farthest points of the rectangle from the centre: empty and full cells are exact.
+  const Real nx = std::max({ax, Real(0), -bx}), ny = std::max({ay, Real(0), -by});
+  if (nx * nx + ny * ny >= r * r) return Real(0);
+  const Real fx = std::max(-ax, bx), fy = std::max(-ay, by);
+  if (fx * fx + fy * fy <= r * r) return (x1 - x0) * (y1 - y0);
+  using detail::disc_corner_area;
+  const Real a = disc_corner_area(bx, by, r) - disc_corner_area(ax, by, r) - disc_corner_area(bx, ay, r) +
+                 disc_corner_area(ax, ay, r);
+  return std::clamp(a, Real(0), (x1 - x0) * (y1 - y0));
+}
+
+/// Volume of the ball (centre c, radius r) inside the box [lo, hi], by Gauss-Legendre quadrature
+/// (Points per smooth piece) of the exact cross-section area; see the file comment for its error.
+template <int Points = 8, class Real>
+[[nodiscard]] Real sphere_box_volume(const Eigen::Matrix<Real, 3, 1>& c, Real r,
+                                     const Eigen::Matrix<Real, 3, 1>& lo,
+                                     const Eigen::Matrix<Real, 3, 1>& hi) noexcept {
+  static_assert(Points >= 1 && Points <= 64, "sphere_box_volume: Points must be in [1, 64]");
+  if (!(r > Real(0))) return Real(0);
+  Real near2 = 0, far2 = 0;
+  for (int k = 0; k < 3; ++k) {
+    const Real a = lo[k] - c[k], b = hi[k] - c[k];
+    if (!(b > a)) return Real(0);
+    const Real n = std::max({a, Real(0), -b}), f = std::max(-a, b);
+    near2 += n * n, far2 += f * f;
+  }
+  const Real box = (hi - lo).prod();
+  if (near2 >= r * r) return Real(0);
+  if (far2 <= r * r) return box;
+
+  const Real r2 = r * r;
+  const Real xa = std::max(lo[0], c[0] - r), xb = std::min(hi[0], c[0] + r);
+  // Breakpoints: rho(x)^2 = r^2 - (x - cx)^2 equals the squared distance from (cy, cz) to an edge
+  // line or a corner of the cross-section rectangle.
+  std::array<Real, 10> d2{};
+  const Real ey0 = lo[1] - c[1], ey1 = hi[1] - c[1], ez0 = lo[2] - c[2], ez1 = hi[2] - c[2];
+  d2[0] = ey0 * ey0, d2[1] = ey1 * ey1, d2[2] = ez0 * ez0, d2[3] = ez1 * ez1;
+  d2[4] = d2[0] + d2[2], d2[5] = d2[0] + d2[3], d2[6] = d2[1] + d2[2], d2[7] = d2[1] + d2[3];
+  std::array<Real, 2 + 2 * 8> cuts{};
+  std::size_t nc = 0;
+  cuts[nc++] = xa;
+  cuts[nc++] = xb;
+  for (std::size_t k = 0; k < 8; ++k) {
+    if (d2[k] < r2) {
+      const Real s = std::sqrt(r2 - d2[k]);
+      for (const Real x : {c[0] - s, c[0] + s}) {
+        if (x > xa && x < xb) cuts[nc++] = x;
+      }
+    }
+  }
+  std::sort(cuts.begin(), cuts.begin() + static_cast<std::ptrdiff_t>(nc));
+  const auto& gl = detail::gauss_legendre_01<Real, Points>::get();
+  Real v = 0;
+  for (std::size_t p = 0; p + 1 < nc; ++p) {
+    const Real a = cuts[p], len = cuts[p + 1] - a;
+    if (!(len > Real(0))) continue;
+    Real piece = 0;
+    for (std::size_t q = 0; q < static_cast<std::size_t>(Points); ++q) {
+      const Real s = gl.x[q];
+      const Real x = a + len * s * s * (Real(3) - Real(2) * s);
+      const Real dx = len * Real(6) * s * (Real(1) - s);
+      const Real u = x - c[0];
+      const Real rho = std::sqrt(std::max(r2 - u * u, Real(0)));
+      piece += gl.w[q] * dx * disc_rectangle_area(c[1], c[2], rho, lo[1], hi[1], lo[2], hi[2]);
+    }
+    v += piece;
+  }
+  return std::clamp(v, Real(0), box);
+}
+
+/// Solid fraction of the unit cell with lower corner `cell` covered by the particle (centre x,
+/// radius r, lattice units): exact in 2D, quadrature (see sphere_box_volume) in 3D.
+template <int Dim, class Real>
+[[nodiscard]] Real cell_solid_fraction(const Eigen::Matrix<Real, Dim, 1>& x, Real r,
+                                       const Eigen::Matrix<Real, Dim, 1>& cell) noexcept {
+  static_assert(Dim == 2 || Dim == 3, "cell_solid_fraction: dimension must be 2 or 3");
+  if constexpr (Dim == 2) {
+    return disc_rectangle_area(x[0], x[1], r, cell[0], cell[0] + Real(1), cell[1], cell[1] + Real(1));
+  } else {
+    return sphere_box_volume(x, r, cell, (cell.array() + Real(1)).matrix().eval());
+  }
+}
+
+/// The lattice the particles are mapped onto: node counts and which axes are periodic.
+template <int Dim>
+struct lattice_extent {
+  static_assert(Dim == 2 || Dim == 3, "lattice_extent: dimension must be 2 or 3");
+  std::array<int, Dim> n{};
+  std::array<bool, Dim> periodic{};
+
+  [[nodiscard]] std::size_t nodes() const noexcept {
+    std::size_t s = 1;
+    for (int k = 0; k < Dim; ++k) s *= static_cast<std::size_t>(n[static_cast<std::size_t>(k)]);
+    return s;
+  }
+  /// Linear node index, x fastest: i + nx (j + ny k).
+  [[nodiscard]] std::size_t linear(const std::array<int, Dim>& i) const noexcept {
+    std::size_t s = 0;
+    for (int k = Dim - 1; k >= 0; --k) {
+      const auto kk = static_cast<std::size_t>(k);
+      s = s * static_cast<std::size_t>(n[kk]) + static_cast<std::size_t>(i[kk]);
+    }
+    return s;
+  }
+};
+
+/// Calls f(node, offset, gamma) for every cell the particle (centre x, radius r, lattice units)
+/// overlaps with gamma > 0: `node` is the cell's index folded into the lattice (std::array<int,
+/// Dim>), `offset` the vector from the particle centre to the node (cell centre) in the image
+/// the overlap was found in, so that offset is right across periodic edges. Cells are found from
+/// the bounding box [x - r, x + r]; cells beyond a walled axis are skipped. Along a periodic axis
+/// the particle must fit in the lattice (2r + 2 <= n) so that no cell is reached from two images.
+template <int Dim, class Real, class F>
+void for_each_covered_cell(const lattice_extent<Dim>& lat, const Eigen::Matrix<Real, Dim, 1>& x, Real r,
+                           F&& f) {
+  using vec = Eigen::Matrix<Real, Dim, 1>;
+  std::array<int, Dim> lo{}, hi{};
+  for (int k = 0; k < Dim; ++k) {
+    const auto kk = static_cast<std::size_t>(k);
+    if (lat.periodic[kk]) {
+      require(Real(2) * r + Real(2) <= Real(lat.n[kk]), "particle radius", r,
+              "a particle must fit in the periodic lattice (2 r + 2 <= n along each periodic axis)");
+    }
+    lo[kk] = static_cast<int>(std::floor(x[k] - r));
+    hi[kk] = static_cast<int>(std::floor(x[k] + r));
+    if (!lat.periodic[kk]) lo[kk] = std::max(lo[kk], 0), hi[kk] = std::min(hi[kk], lat.n[kk] - 1);
+    if (lo[kk] > hi[kk]) return;
+  }
+  std::array<int, Dim> i = lo;
+  while (true) {
+    vec corner, offset;
+    std::array<int, Dim> node{};
+    for (int k = 0; k < Dim; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      corner[k] = Real(i[kk]);
+      offset[k] = Real(i[kk]) + Real(0.5) - x[k];
+      int w = i[kk] % lat.n[kk];
+      node[kk] = w < 0 ? w + lat.n[kk] : w;
+    }
+    const Real g = cell_solid_fraction<Dim, Real>(x, r, corner);
+    if (g > Real(0)) f(node, static_cast<const vec&>(offset), g);
+    int k = 0;
+    for (; k < Dim; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      if (++i[kk] <= hi[kk]) break;
+      i[kk] = lo[kk];
+    }
+    if (k == Dim) break;
+  }
+}
+
+/// The map node -> particles covering it, rebuilt each fluid step, with the multi-particle rule:
+///
+///   gamma_p  = the fraction of the cell covered by particle p (exact area / quadrature volume);
+///   if sum_p gamma_p > 1 (particles in contact or overlapping share a cell), every gamma_p is
+///   scaled by 1 / sum_p gamma_p, so that the cell's total solid fraction gamma = min(1, sum gamma_p)
+///   and each particle keeps its share gamma_p / gamma of the cell's solid collision term (and so
+///   of the force it produces; see lbm/psm.hpp).
+///
+/// Storage: one entry per (node, particle) overlap, holding the node, the particle, gamma_p, the
+/// vector from the particle centre to the node and the solid velocity there (v_b = V + omega x r),
+/// linked per node through `head` (one int per lattice node, -1 for pure fluid). Rebuilding costs
+/// O(covered cells): only the heads of the previous entries are cleared.
+template <int Dim, class Real = double>
+class solid_coverage {
+ public:
+  static_assert(Dim == 2 || Dim == 3, "solid_coverage: dimension must be 2 or 3");
+  using vector = Eigen::Matrix<Real, Dim, 1>;
+  using index = std::int32_t;
+  static constexpr index none = -1;
+
+  struct entry {
+    std::size_t node;  ///< linear node index
+    index particle;    ///< particle index
+    index next;        ///< next entry of the same node, or none
+    Real gamma;        ///< this particle's (capped) solid fraction of the node's cell
+    vector offset;     ///< node position minus particle centre (lattice units, nearest image)
+    vector velocity;   ///< the particle's velocity at the node, V + omega x offset (lattice units)
+  };
+
+  explicit solid_coverage(const lattice_extent<Dim>& lat) : lat_(lat), head_(lat.nodes(), none) {
+    for (int k = 0; k < Dim; ++k) {
+      require(lat.n[static_cast<std::size_t>(k)] > 0, "lattice_extent.n", lat.n[static_cast<std::size_t>(k)],
+              "must be positive");
+    }
+  }
+
+  [[nodiscard]] const lattice_extent<Dim>& extent() const noexcept { return lat_; }
+  [[nodiscard]] const std::vector<entry>& entries() const noexcept { return entries_; }
+  [[nodiscard]] std::vector<entry>& entries() noexcept { return entries_; }
+  /// First entry of a node (none for a pure fluid node); follow entry::next.
+  [[nodiscard]] index head(std::size_t node) const noexcept { return head_[node]; }
+  [[nodiscard]] const std::vector<index>& heads() const noexcept { return head_; }
+
+  /// Total solid fraction of a node's cell, min(1, sum of gamma_p).
+  [[nodiscard]] Real gamma(std::size_t node) const noexcept {
+    Real g = 0;
+    for (index e = head_[node]; e != none; e = entries_[static_cast<std::size_t>(e)].next) {
+      g += entries_[static_cast<std::size_t>(e)].gamma;
+    }
+    return std::min(g, Real(1));
+  }
+
+  void clear() noexcept {
+    for (const entry& e : entries_) head_[e.node] = none;
+    entries_.clear();
+  }
+
+  /// Rebuilds the map from particle centres x, radii r, velocities v and angular velocities w, all
+  /// in lattice units (w: a scalar, the z-component, in 2D; a 3-vector in 3D).
+  template <class Angular>
+  void build(const std::vector<vector>& x, const std::vector<Real>& r, const std::vector<vector>& v,
+             const std::vector<Angular>& w) {
+    require(r.size() == x.size() && v.size() == x.size() && w.size() == x.size(), "particle arrays", x.size(),
+            "positions, radii, velocities and angular velocities must have the same length");
+    clear();
+    for (std::size_t p = 0; p < x.size(); ++p) {
+      require(r[p] > Real(0), "radius[" + std::to_string(p) + "]", r[p], "must be positive");
+      for_each_covered_cell<Dim, Real>(
+          lat_, x[p], r[p], [&](const std::array<int, Dim>& cell, const vector& off, Real g) {
+            const std::size_t node = lat_.linear(cell);
+            entry e{node, static_cast<index>(p), head_[node], g, off, v[p] + cross(w[p], off)};
+            head_[node] = static_cast<index>(entries_.size());
+            entries_.push_back(e);
+          });
+    }
+    // The multi-particle rule: scale a cell's fractions down to a total of one.
+    for (entry& e : entries_) {
+      const index first = head_[e.node];
+      if (entries_[static_cast<std::size_t>(first)].next == none) continue;  // a single particle
+      if (&entries_[static_cast<std::size_t>(first)] != &e) continue;        // handle each node once
+      Real sum = 0;
+      for (index k = first; k != none; k = entries_[static_cast<std::size_t>(k)].next) {
+        sum += entries_[static_cast<std::size_t>(k)].gamma;
+      }
+      if (sum > Real(1)) {
+        for (index k = first; k != none; k = entries_[static_cast<std::size_t>(k)].next) {
+          entries_[static_cast<std::size_t>(k)].gamma /= sum;
+        }
+      }
+    }
+  }
+
+  /// Convenience: builds from a particle_set-like object whose quantities are in lattice units.
+  template <class Particles>
+  void build(const Particles& ps) {
+    build(ps.position, ps.radius, ps.velocity, ps.omega);
+  }
+
+  /// omega x r: in 2D omega is the z-component, so omega x (rx, ry) = omega (-ry, rx).
+  template <class Angular>
+  static vector cross(const Angular& w, const vector& off) noexcept {
+    if constexpr (Dim == 2) {
+      return vector(-w * off[1], w * off[0]);
+    } else {
+      return w.cross(off);
+    }
+  }
+
+ private:
+  lattice_extent<Dim> lat_;
+  std::vector<index> head_;
+  std::vector<entry> entries_;
+};
+
+}  // namespace mrfluid
