@@ -243,6 +243,7 @@ TEST_CASE("a failed write throws io_error naming the path and leaves the old fil
   // Rename onto a directory fails: the error names the path, no .tmp is left behind.
   const fs::path dir_target = scratch("a_directory.vti");
   fs::create_directories(dir_target / "child");
-  CHECK_THROWS_WITH_AS(img.write(dir_target), doctest::Contains(dir_target.string().c_str()), mrfluid::io_error);
+  CHECK_THROWS_WITH_AS(img.write(dir_target), doctest::Contains(dir_target.string().c_str()),
+                       mrfluid::io_error);
   CHECK_FALSE(fs::exists(dir_target.string() + ".tmp"));
 }
