@@ -24,6 +24,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -279,6 +280,7 @@ class solid_coverage {
     Real gamma;        ///< this particle's (capped) solid fraction of the node's cell
     vector offset;     ///< node position minus particle centre (lattice units, nearest image)
     vector velocity;   ///< the particle's velocity at the node, V + omega x offset (lattice units)
+    vector force;      ///< out: the force the fluid at this node exerted on the particle (lbm/psm.hpp)
   };
 
   explicit solid_coverage(const lattice_extent<Dim>& lat) : lat_(lat), head_(lat.nodes(), none) {
@@ -319,13 +321,14 @@ class solid_coverage {
     clear();
     for (std::size_t p = 0; p < x.size(); ++p) {
       require(r[p] > Real(0), "radius[" + std::to_string(p) + "]", r[p], "must be positive");
-      for_each_covered_cell<Dim, Real>(
-          lat_, x[p], r[p], [&](const std::array<int, Dim>& cell, const vector& off, Real g) {
-            const std::size_t node = lat_.linear(cell);
-            entry e{node, static_cast<index>(p), head_[node], g, off, v[p] + cross(w[p], off)};
-            head_[node] = static_cast<index>(entries_.size());
-            entries_.push_back(e);
-          });
+      for_each_covered_cell<Dim, Real>(lat_, x[p], r[p],
+                                       [&](const std::array<int, Dim>& cell, const vector& off, Real g) {
+                                         const std::size_t node = lat_.linear(cell);
+                                         entry e{node, static_cast<index>(p),   head_[node],   g,
+                                                 off,  v[p] + cross(w[p], off), vector::Zero()};
+                                         head_[node] = static_cast<index>(entries_.size());
+                                         entries_.push_back(e);
+                                       });
     }
     // The multi-particle rule: scale a cell's fractions down to a total of one.
     for (entry& e : entries_) {
@@ -341,6 +344,17 @@ class solid_coverage {
           entries_[static_cast<std::size_t>(k)].gamma /= sum;
         }
       }
+    }
+  }
+
+  /// Refreshes the solid velocity of every entry, V + omega x offset, keeping the fractions (for a
+  /// particle whose velocity changed but whose position did not, e.g. a fixed axis of rotation).
+  template <class Angular>
+  void set_velocities(const std::vector<vector>& v, const std::vector<Angular>& w) {
+    for (entry& e : entries_) {
+      const auto p = static_cast<std::size_t>(e.particle);
+      require(p < v.size() && p < w.size(), "particle velocities", v.size(), "one per particle of the map");
+      e.velocity = v[p] + cross(w[p], e.offset);
     }
   }
 

@@ -1,1 +1,1 @@
-mrfluid_add_test(NAME unit_coupling SOURCES test_solid_fraction.cpp test_subcycling_units.cpp LABELS unit)
+mrfluid_add_test(NAME unit_coupling SOURCES test_solid_fraction.cpp test_subcycling_units.cpp test_psm_collision.cpp LABELS unit)

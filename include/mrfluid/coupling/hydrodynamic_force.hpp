@@ -1,0 +1,107 @@
+// Hydrodynamic force and torque on each particle from the PSM solid collision term (seed Eq. 3.13).
+//
+// lbm/psm.hpp leaves in every coverage entry (node n, particle p) the force F_np = -sum_i B_p
+// Omega_i^p c_i that the fluid at node n exerted on p during the last collision. Here they are
+// summed per particle,
+//
+//   F_p = sum_n F_np,        T_p = sum_n (x_n - X_p) x F_np,
+//
+// in lattice units (force rho h^4/dt^2 in 3D; per unit depth, rho h^3/dt^2, in 2D). The torque arm
+// is the node position relative to the particle centre in the image the overlap was found in, so it
+// is right across periodic edges. The seed's quasi-3D force on a sphere is F = 2R F' (its Eq. 3.13,
+// factor 2R c h): coupling_units<2>::hydrodynamic_force_to_particle applies it, and
+// add_hydrodynamic_loads below does the whole conversion to SI.
+//
+// Each particle receives exactly its share of a shared cell: the per-entry forces already carry the
+// shares B_p = B gamma_p / sum gamma (coupling/solid_fraction.hpp).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <type_traits>
+#include <vector>
+
+#include "mrfluid/core/errors.hpp"
+#include "mrfluid/coupling/coupling_units.hpp"
+#include "mrfluid/coupling/solid_fraction.hpp"
+
+namespace mrfluid {
+
+/// Per-particle hydrodynamic force and torque in lattice units (2D: per unit depth; torque the
+/// z-component).
+template <int Dim, class Real = double>
+struct hydrodynamic_loads {
+  using vector = Eigen::Matrix<Real, Dim, 1>;
+  using angular = std::conditional_t<Dim == 2, Real, Eigen::Matrix<Real, 3, 1>>;
+  std::vector<vector> force;
+  std::vector<angular> torque;
+
+  void resize(std::size_t n) {
+    force.assign(n, vector::Zero());
+    if constexpr (Dim == 2) {
+      torque.assign(n, Real(0));
+    } else {
+      torque.assign(n, angular::Zero());
+    }
+  }
+  /// Total force on all particles.
+  [[nodiscard]] vector total_force() const {
+    vector s = vector::Zero();
+    for (const auto& f : force) s += f;
+    return s;
+  }
+};
+
+/// Sums the PSM entry forces of the last collision into per-particle force and torque.
+template <int Dim, class Real>
+void sum_hydrodynamic_loads(const solid_coverage<Dim, Real>& coverage, std::size_t particles,
+                            hydrodynamic_loads<Dim, Real>& out) {
+  out.resize(particles);
+  for (const auto& e : coverage.entries()) {
+    const auto p = static_cast<std::size_t>(e.particle);
+    require(p < particles, "particle index", p, "the coverage map refers to more particles than given");
+    out.force[p] += e.force;
+    if constexpr (Dim == 2) {
+      out.torque[p] += e.offset[0] * e.force[1] - e.offset[1] * e.force[0];
+    } else {
+      out.torque[p] += e.offset.cross(e.force);
+    }
+  }
+}
+
+template <int Dim, class Real>
+[[nodiscard]] hydrodynamic_loads<Dim, Real> sum_hydrodynamic_loads(const solid_coverage<Dim, Real>& coverage,
+                                                                   std::size_t particles) {
+  hydrodynamic_loads<Dim, Real> out;
+  sum_hydrodynamic_loads(coverage, particles, out);
+  return out;
+}
+
+/// Adds the hydrodynamic loads, converted to SI (2D: times the depth 2R of each sphere, seed Eq.
+/// 3.13), to a particle_set-like object whose force, torque and radius are in SI units.
+template <int Dim, class Real, class Particles>
+void add_hydrodynamic_loads(const hydrodynamic_loads<Dim, Real>& loads, const coupling_units<Dim>& units,
+                            Particles& particles) {
+  require(loads.force.size() == particles.size(), "hydrodynamic loads", loads.force.size(),
+          "one load per particle is needed");
+  for (std::size_t p = 0; p < particles.size(); ++p) {
+    const double r = static_cast<double>(particles.radius[p]);
+    const double fs = units.hydrodynamic_force_to_physical(1.0, r);
+    const double ts = units.hydrodynamic_torque_to_physical(1.0, r);
+    for (int a = 0; a < Dim; ++a) {
+      particles.force[p][a] +=
+          static_cast<typename Particles::real>(fs * static_cast<double>(loads.force[p][a]));
+    }
+    if constexpr (Dim == 2) {
+      particles.torque[p] += static_cast<typename Particles::real>(ts * static_cast<double>(loads.torque[p]));
+    } else {
+      for (int a = 0; a < 3; ++a) {
+        particles.torque[p][a] +=
+            static_cast<typename Particles::real>(ts * static_cast<double>(loads.torque[p][a]));
+      }
+    }
+  }
+}
+
+}  // namespace mrfluid
