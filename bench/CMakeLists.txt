@@ -1,3 +1,23 @@
+# The Google Benchmark programs: built as part of mrfluid (MRFLUID_BUILD_BENCHMARKS), or on their
+# own against an installed mrfluid:
+#   cmake -S bench -B build-bench-only -DCMAKE_BUILD_TYPE=Release -DMRFLUID_NATIVE=ON \
+#         -DCMAKE_PREFIX_PATH=<mrfluid install prefix>
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+  cmake_minimum_required(VERSION 3.20)
+  project(mrfluid_bench LANGUAGES CXX)
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  endif()
+  set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG" CACHE STRING "Release flags" FORCE)
+  option(MRFLUID_NATIVE "Compile benchmarks with -march=native" OFF)
+  find_package(mrfluid CONFIG REQUIRED)
+  # The settings the in-tree build takes from mrfluid_dev / mrfluid_native.
+  add_library(mrfluid_native INTERFACE)
+  target_link_libraries(mrfluid_native INTERFACE mrfluid::mrfluid)
+  target_compile_options(mrfluid_native INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+    $<$<BOOL:${MRFLUID_NATIVE}>:-march=native>)
+endif()
+
 find_package(benchmark REQUIRED)
 
 # Every bench/<module>.cpp is one Google Benchmark program: mrfluid_bench_<module>.
@@ -6,4 +26,5 @@ foreach(src ${mrfluid_bench_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(mrfluid_bench_${name} ${src})
   target_link_libraries(mrfluid_bench_${name} PRIVATE mrfluid_native benchmark::benchmark)
+  target_include_directories(mrfluid_bench_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()

@@ -21,6 +21,7 @@
 #pragma once
 
 #include <cstddef>
+#include <new>
 #include <vector>
 
 namespace mrfluid::bench::reference {
@@ -30,14 +31,39 @@ inline constexpr int d2q9_cx[9] = {0, 1, 0, -1, 0, 1, -1, -1, 1};
 inline constexpr int d2q9_cy[9] = {0, 0, 1, 0, -1, 1, 1, -1, -1};
 inline constexpr int d2q9_opposite[9] = {0, 3, 4, 1, 2, 7, 8, 5, 6};
 
-/// Structure-of-arrays D2Q9 populations with a padded stride.
+/// A std::allocator that aligns to cache lines (64 bytes).
+template <class T>
+struct cache_aligned_allocator {
+  using value_type = T;
+  cache_aligned_allocator() = default;
+  template <class U>
+  cache_aligned_allocator(const cache_aligned_allocator<U>&) noexcept {}
+  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(64))); }
+  void deallocate(T* p, std::size_t) noexcept { ::operator delete(p, std::align_val_t(64)); }
+  template <class U>
+  bool operator==(const cache_aligned_allocator<U>&) const noexcept {
+    return true;
+  }
+};
+
+/// Structure-of-arrays D2Q9 populations with a padded stride, 64-byte aligned.
 template <class Real>
 struct d2q9_populations {
   std::size_t nx, ny, stride;
-  std::vector<Real> f;
+  std::vector<Real, cache_aligned_allocator<Real>> f;
 
+  /// stride = nx ny + pad_values.
   d2q9_populations(std::size_t nx_, std::size_t ny_, std::size_t pad_values)
       : nx(nx_), ny(ny_), stride(nx_ * ny_ + pad_values), f(9 * stride, Real(0)) {}
+
+  /// The stride mrfluid::population_storage uses: nodes rounded up to whole cache lines, plus
+  /// pad_lines cache lines.
+  static d2q9_populations padded_like_library(std::size_t nx_, std::size_t ny_, std::size_t pad_lines = 3) {
+    constexpr std::size_t per_line = 64 / sizeof(Real);
+    const std::size_t nodes = nx_ * ny_;
+    return d2q9_populations(nx_, ny_,
+                            (nodes + per_line - 1) / per_line * per_line - nodes + pad_lines * per_line);
+  }
 
   Real& operator()(int i, std::size_t x, std::size_t y) {
     return f[static_cast<std::size_t>(i) * stride + x + nx * y];
@@ -116,7 +142,7 @@ void d2q9_bgk_pull(const d2q9_populations<Real>& src, d2q9_populations<Real>& ds
     Real* __restrict__ d6 = df + 6 * s + y0;
     Real* __restrict__ d7 = df + 7 * s + y0;
     Real* __restrict__ d8 = df + 8 * s + y0;
-    const auto node = [&](std::size_t x, std::size_t xm, std::size_t xp) __attribute__((always_inline)) {
+    const auto node = [=](std::size_t x, std::size_t xm, std::size_t xp) __attribute__((always_inline)) {
       Real f0 = s0[x], f1 = s1[xm], f2 = s2[x], f3 = s3[xp], f4 = s4[x];
       Real f5 = s5[xm], f6 = s6[xp], f7 = s7[xp], f8 = s8[xm];
       d2q9_bgk(f0, f1, f2, f3, f4, f5, f6, f7, f8, omega);
@@ -124,6 +150,7 @@ void d2q9_bgk_pull(const d2q9_populations<Real>& src, d2q9_populations<Real>& ds
       d5[x] = f5, d6[x] = f6, d7[x] = f7, d8[x] = f8;
     };
     node(0, nx - 1, 1);
+#pragma GCC ivdep
     for (std::size_t x = 1; x + 1 < nx; ++x) node(x, x - 1, x + 1);
     node(nx - 1, nx - 2, 0);
   }
@@ -142,6 +169,7 @@ void d2q9_bgk_aa_even(d2q9_populations<Real>& lattice, Real omega) {
   Real* __restrict__ p6 = p0 + 6 * s;
   Real* __restrict__ p7 = p0 + 7 * s;
   Real* __restrict__ p8 = p0 + 8 * s;
+#pragma GCC ivdep
   for (std::size_t k = 0; k < n; ++k) {
     Real f0 = p0[k], f1 = p1[k], f2 = p2[k], f3 = p3[k], f4 = p4[k], f5 = p5[k], f6 = p6[k], f7 = p7[k],
          f8 = p8[k];
@@ -169,7 +197,7 @@ void d2q9_bgk_aa_odd(d2q9_populations<Real>& lattice, Real omega) {
     Real* __restrict__ r7 = f + 7 * s + ym;  // SW writes (x-1, y-1); NE reads it
     Real* __restrict__ r6 = f + 6 * s + yp;  // NW writes (x-1, y+1); SE reads it
     Real* __restrict__ r8 = f + 8 * s + ym;  // SE writes (x+1, y-1); NW reads it
-    const auto node = [&](std::size_t x, std::size_t xm, std::size_t xp) __attribute__((always_inline)) {
+    const auto node = [=](std::size_t x, std::size_t xm, std::size_t xp) __attribute__((always_inline)) {
       Real f0 = r0[x], f1 = r3[xm], f2 = r4[x], f3 = r1[xp], f4 = r2[x];
       Real f5 = r7[xm], f6 = r8[xp], f7 = r5[xp], f8 = r6[xm];
       d2q9_bgk(f0, f1, f2, f3, f4, f5, f6, f7, f8, omega);
@@ -177,6 +205,7 @@ void d2q9_bgk_aa_odd(d2q9_populations<Real>& lattice, Real omega) {
       r5[xp] = f5, r6[xm] = f6, r7[xm] = f7, r8[xp] = f8;
     };
     node(0, nx - 1, 1);
+#pragma GCC ivdep
     for (std::size_t x = 1; x + 1 < nx; ++x) node(x, x - 1, x + 1);
     node(nx - 1, nx - 2, 0);
   }

@@ -1,0 +1,120 @@
+// Fluid update throughput: the library's lattice_fluid and hand-written reference kernels,
+// single-threaded, against the memory-bandwidth roofline (bench/roofline.hpp).
+//
+// Counters: MLUPS        million lattice-node updates per second;
+//           roofline_pct MLUPS as a percentage of B / (2 Q sizeof(Real)), B the best of a STREAM
+//                        copy and an in-place update measured in this process at start-up.
+// Grids: 475x201 (the seed's shear lattice), 2048x2048 (D2Q9), 128^3 (D3Q19); periodic, BGK.
+//
+// Reproduce (docs/performance.md):
+//   cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DMRFLUID_NATIVE=ON
+//   cmake --build build-bench --target mrfluid_bench_lbm
+//   ./build-bench/bench/mrfluid_bench_lbm --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <tuple>
+#include <utility>
+
+#include "reference_lbm.hpp"
+#include "roofline.hpp"
+
+namespace {
+
+namespace ref = mrfluid::bench::reference;
+using mrfluid::bench::lbm_bytes_per_node;
+using mrfluid::bench::process_bandwidth;
+
+constexpr double tau = 0.8;
+
+/// Sets MLUPS and roofline_pct from `updates` node updates done over the timed loop.
+void set_counters(benchmark::State& state, double updates, double bytes_per_node) {
+  state.counters["MLUPS"] = benchmark::Counter(updates * 1e-6, benchmark::Counter::kIsRate);
+  state.counters["roofline_pct"] = benchmark::Counter(
+      updates * 100.0 / process_bandwidth().limit(bytes_per_node), benchmark::Counter::kIsRate);
+}
+
+template <class Real>
+ref::d2q9_populations<Real> reference_initial(std::size_t nx, std::size_t ny) {
+  auto p = ref::d2q9_populations<Real>::padded_like_library(nx, ny);
+  p.set_equilibrium([&](std::size_t x, std::size_t y) {
+    const double kx = 6.283185307179586 / double(nx), ky = 6.283185307179586 / double(ny);
+    return std::tuple{1.0, 0.05 * std::sin(ky * double(y)), 0.05 * std::sin(kx * double(x))};
+  });
+  return p;
+}
+
+// ---- the bandwidth itself, as benchmarks: their medians show how much it moves over a run (the
+// counters of the LBM benchmarks use the value measured once at start-up).
+void BM_bandwidth_copy(benchmark::State& state) {
+  const std::size_t bytes = mrfluid::bench::default_stream_bytes();
+  double best = 0.0;
+  for (auto _ : state) best = std::max(best, mrfluid::bench::measure_copy(1, bytes));
+  state.counters["GBps"] = best * 1e-9;
+}
+void BM_bandwidth_update(benchmark::State& state) {
+  const std::size_t bytes = mrfluid::bench::default_stream_bytes();
+  double best = 0.0;
+  for (auto _ : state) best = std::max(best, mrfluid::bench::measure_update(1, bytes));
+  state.counters["GBps"] = best * 1e-9;
+}
+BENCHMARK(BM_bandwidth_copy)->Iterations(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_bandwidth_update)->Iterations(3)->Unit(benchmark::kMillisecond);
+
+// ---- hand-written reference: D2Q9 BGK periodic, two-lattice pull
+template <class Real>
+void BM_reference_D2Q9_pull(benchmark::State& state) {
+  const auto nx = static_cast<std::size_t>(state.range(0)), ny = static_cast<std::size_t>(state.range(1));
+  auto a = reference_initial<Real>(nx, ny);
+  auto b = a;
+  const Real omega = Real(1) / Real(tau);
+  for (auto _ : state) {
+    ref::d2q9_bgk_pull(a, b, omega);
+    std::swap(a, b);
+    benchmark::ClobberMemory();
+  }
+  set_counters(state, double(state.iterations()) * double(nx * ny), lbm_bytes_per_node<Real>(9));
+}
+
+// ---- hand-written reference: D2Q9 BGK periodic, AA pattern (one iteration = an even and an odd step)
+template <class Real>
+void BM_reference_D2Q9_aa(benchmark::State& state) {
+  const auto nx = static_cast<std::size_t>(state.range(0)), ny = static_cast<std::size_t>(state.range(1));
+  auto a = reference_initial<Real>(nx, ny);
+  const Real omega = Real(1) / Real(tau);
+  for (auto _ : state) {
+    ref::d2q9_bgk_aa_even(a, omega);
+    ref::d2q9_bgk_aa_odd(a, omega);
+    benchmark::ClobberMemory();
+  }
+  set_counters(state, 2.0 * double(state.iterations()) * double(nx * ny), lbm_bytes_per_node<Real>(9));
+}
+
+#define MRFLUID_BENCH_2D(fn)                                                                           \
+  BENCHMARK_TEMPLATE(fn, double)->Args({475, 201})->Args({2048, 2048})->Unit(benchmark::kMillisecond); \
+  BENCHMARK_TEMPLATE(fn, float)->Args({475, 201})->Args({2048, 2048})->Unit(benchmark::kMillisecond)
+
+MRFLUID_BENCH_2D(BM_reference_D2Q9_pull);
+MRFLUID_BENCH_2D(BM_reference_D2Q9_aa);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  const auto& b = process_bandwidth();
+  benchmark::AddCustomContext("bandwidth_copy_GBps", std::to_string(b.copy * 1e-9));
+  benchmark::AddCustomContext("bandwidth_update_GBps", std::to_string(b.update * 1e-9));
+  benchmark::AddCustomContext("bandwidth_best_GBps", std::to_string(b.best() * 1e-9));
+  benchmark::AddCustomContext("bandwidth_array_MiB", std::to_string(b.array_bytes >> 20));
+  benchmark::AddCustomContext("roofline_D2Q9_double_MLUPS",
+                              std::to_string(b.limit(lbm_bytes_per_node<double>(9)) * 1e-6));
+  benchmark::AddCustomContext("roofline_D3Q19_double_MLUPS",
+                              std::to_string(b.limit(lbm_bytes_per_node<double>(19)) * 1e-6));
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
