@@ -37,6 +37,11 @@ class particle_set {
   std::vector<Real> radius;
   std::vector<Real> mass;
   std::vector<Real> inertia;  ///< moment of inertia of a solid sphere, 2/5 m R^2
+  /// Translational damping c of the diagonal damping matrix C_d of seed Eq. 2.1 [kg/s]
+  /// (force -c v); 0 by default.
+  std::vector<Real> damping;
+  /// Rotational damping [kg m^2/s] (torque -c_r ω); 0 by default.
+  std::vector<Real> angular_damping;
 
   [[nodiscard]] std::size_t size() const noexcept { return position.size(); }
   [[nodiscard]] bool empty() const noexcept { return position.empty(); }
@@ -56,18 +61,84 @@ class particle_set {
     radius.push_back(r);
     mass.push_back(m);
     inertia.push_back(Real(2) / Real(5) * m * r * r);
+    damping.push_back(Real(0));
+    angular_damping.push_back(Real(0));
     return index;
+  }
+
+  /// Adds a solid sphere of the given radius and mass with velocity v; returns its index.
+  std::size_t add_with_mass(const vector& x, Real r, Real m, const vector& v = vector::Zero()) {
+    const std::size_t index = size();
+    require(r > Real(0) && std::isfinite(r), "radius[" + std::to_string(index) + "]", r,
+            "must be positive and finite");
+    require(m > Real(0) && std::isfinite(m), "mass[" + std::to_string(index) + "]", m,
+            "must be positive and finite");
+    const Real density = m / (Real(4) / Real(3) * std::numbers::pi_v<Real> * r * r * r);
+    add(x, r, density);
+    mass[index] = m;
+    inertia[index] = Real(2) / Real(5) * m * r * r;
+    velocity[index] = v;
+    return index;
+  }
+
+  /// Checks that every array has size() entries and that every particle has a finite position,
+  /// velocity and a positive finite radius, mass and inertia and non-negative damping. Throws
+  /// invalid_parameter naming the first offending quantity with its particle index and value,
+  /// e.g. "mrfluid: invalid radius[3] = -1: must be positive and finite".
+  void validate() const {
+    const std::size_t n = size();
+    const auto check_size = [n](std::size_t m, const char* name) {
+      require(m == n, std::string(name) + ".size()", m, "must equal position.size() = " + std::to_string(n));
+    };
+    check_size(velocity.size(), "velocity"), check_size(omega.size(), "omega"),
+        check_size(force.size(), "force");
+    check_size(torque.size(), "torque"), check_size(moment.size(), "moment"),
+        check_size(radius.size(), "radius");
+    check_size(mass.size(), "mass"), check_size(inertia.size(), "inertia"),
+        check_size(damping.size(), "damping");
+    check_size(angular_damping.size(), "angular_damping");
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto name = [i](const char* q) { return std::string(q) + "[" + std::to_string(i) + "]"; };
+      require(radius[i] > Real(0) && std::isfinite(radius[i]), name("radius"), radius[i],
+              "must be positive and finite");
+      require(mass[i] > Real(0) && std::isfinite(mass[i]), name("mass"), mass[i],
+              "must be positive and finite");
+      require(inertia[i] > Real(0) && std::isfinite(inertia[i]), name("inertia"), inertia[i],
+              "must be positive and finite");
+      require(damping[i] >= Real(0) && std::isfinite(damping[i]), name("damping"), damping[i],
+              "must be non-negative and finite");
+      require(angular_damping[i] >= Real(0) && std::isfinite(angular_damping[i]), name("angular_damping"),
+              angular_damping[i], "must be non-negative and finite");
+      require(position[i].allFinite(), name("position"), position[i].transpose(), "must be finite");
+      require(velocity[i].allFinite(), name("velocity"), velocity[i].transpose(), "must be finite");
+    }
   }
 
   void reserve(std::size_t n) {
     position.reserve(n), velocity.reserve(n), omega.reserve(n), force.reserve(n), torque.reserve(n);
     moment.reserve(n), radius.reserve(n), mass.reserve(n), inertia.reserve(n);
+    damping.reserve(n), angular_damping.reserve(n);
   }
 
   /// Zeroes forces and torques before the force evaluation of a step.
   void clear_forces() noexcept {
     for (auto& f : force) f.setZero();
     for (auto& t : torque) t = zero_angular();
+  }
+
+  /// Translational plus rotational kinetic energy, sum of m v^2 / 2 + I ω^2 / 2 [J].
+  [[nodiscard]] Real kinetic_energy() const noexcept {
+    Real e = 0;
+    for (std::size_t i = 0; i < size(); ++i) {
+      Real w2;
+      if constexpr (Dim == 2) {
+        w2 = omega[i] * omega[i];
+      } else {
+        w2 = omega[i].squaredNorm();
+      }
+      e += mass[i] * velocity[i].squaredNorm() + inertia[i] * w2;
+    }
+    return Real(0.5) * e;
   }
 
   static angular_vector zero_angular() noexcept {

@@ -1,0 +1,284 @@
+// A lean DEM driver: particles + box + flat walls + a contact law + an integrator + a Verlet
+// neighbour list, advanced by step(dt). Policy-templated (no virtual call); no allocation in
+// step() once the neighbour list has reached its capacity.
+//
+// One step (the Integrator contract, concepts/integrator.hpp):
+//     integrator.pre_force(dt); walls move; positions wrapped into the box;
+//     neighbour list updated (rebuilt only past half the skin); forces cleared;
+//     pair contact forces; wall contact forces; extra_forces(particles) (magnetic, fluid, ...);
+//     integrator.post_force(dt); instability checks.
+// The forces at the initial state are evaluated once, before the first step.
+//
+// Safety (docs/dem.md):
+//  - the constructor validates the particles (positive radius, mass, inertia; finite state),
+//    rejects particles outside the box and pairs (or walls) overlapping by more than
+//    params.max_initial_overlap of the smaller radius, naming the indices and the value;
+//  - step(dt) refuses dt above the critical step of Eq. 2.10 (critical_time_step.hpp) unless
+//    params.allow_above_critical_time_step; for Hertz the step is re-estimated with the largest
+//    overlap seen;
+//  - every params.check_interval steps: a non-finite kinetic energy, or a kinetic energy above
+//    params.energy_growth_limit times the reference energy (the larger of the initial
+//    mechanical energy and params.energy_scale), throws instability_error with the step; so does
+//    any overlap beyond params.max_overlap of the smaller radius (checked every step, free).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "mrfluid/concepts/contact_law.hpp"
+#include "mrfluid/concepts/integrator.hpp"
+#include "mrfluid/core/box.hpp"
+#include "mrfluid/core/errors.hpp"
+#include "mrfluid/dem/cell_list.hpp"
+#include "mrfluid/dem/contact_forces.hpp"
+#include "mrfluid/dem/particles.hpp"
+#include "mrfluid/dem/verlet_list.hpp"
+#include "mrfluid/dem/walls.hpp"
+#include "mrfluid/integrate/central_difference.hpp"
+#include "mrfluid/integrate/critical_time_step.hpp"
+
+namespace mrfluid {
+
+/// Default limit on the overlap at start, as a fraction of the smaller radius of the pair.
+inline constexpr double default_max_initial_overlap = 0.05;
+
+/// Rejects bad initial states (see the header comment); throws invalid_parameter naming the
+/// particle index (or the pair) and the value.
+template <int Dim, class Real>
+void check_initial_configuration(const particle_set<Dim, Real>& p, const periodic_box<Dim, Real>& box,
+                                 std::span<const flat_wall<Dim, Real>> walls,
+                                 Real max_initial_overlap = Real(default_max_initial_overlap)) {
+  p.validate();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    require(box.contains(p.position[i]), "position[" + std::to_string(i) + "]", p.position[i].transpose(),
+            "lies outside the box [" + detail::to_text(box.lower().transpose()) + "; " +
+                detail::to_text(box.upper().transpose()) + "]");
+  }
+  if (p.empty()) return;
+  const Real r_max = *std::max_element(p.radius.begin(), p.radius.end());
+  // pairs: a cell list over 2 R_max (falls back to all pairs if the box is too small for it)
+  const auto check_pair = [&](std::uint32_t i, std::uint32_t j, Real r) {
+    const Real overlap = p.radius[i] + p.radius[j] - r;
+    const Real ratio = overlap / std::min(p.radius[i], p.radius[j]);
+    if (ratio > max_initial_overlap) {
+      throw_invalid("overlap[" + std::to_string(i) + "," + std::to_string(j) + "]", ratio,
+                    "particles " + std::to_string(i) + " and " + std::to_string(j) +
+                        " overlap by more than max_initial_overlap = " +
+                        detail::to_text(max_initial_overlap) + " of the smaller radius at start");
+    }
+  };
+  bool small_box = false;
+  for (int a = 0; a < Dim; ++a)
+    small_box = small_box || (box.periodic(a) && Real(4) * r_max > box.length()[a]);
+  if (!small_box) {
+    cell_list<Dim, Real> cells(box, Real(2) * r_max);
+    cells.for_each_pair(p.position, [&](std::uint32_t i, std::uint32_t j, const auto&, Real r2) {
+      check_pair(i, j, std::sqrt(r2));
+    });
+  } else {
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (std::size_t j = i + 1; j < p.size(); ++j)
+        check_pair(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j),
+                   box.minimum_image(p.position[i], p.position[j]).norm());
+  }
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Real ratio = (p.radius[i] - walls[w].distance(p.position[i])) / p.radius[i];
+      if (ratio > max_initial_overlap) {
+        throw_invalid("wall_overlap[" + std::to_string(i) + "]", ratio,
+                      "particle " + std::to_string(i) + " overlaps wall " + std::to_string(w) +
+                          " by more than max_initial_overlap = " + detail::to_text(max_initial_overlap) +
+                          " of its radius at start");
+      }
+    }
+  }
+}
+
+template <int Dim, ContactLaw Law, class Integ = central_difference>
+requires Integrator<Integ, particle_set<Dim, typename Law::real>>
+class dem_system {
+ public:
+  using real = typename Law::real;
+  using particles_type = particle_set<Dim, real>;
+  using box_type = periodic_box<Dim, real>;
+  using wall_type = flat_wall<Dim, real>;
+  using law_type = Law;
+  using integrator_type = Integ;
+
+  struct params {
+    real skin_fraction = real(0.2);  ///< Verlet skin / R_max (0: search every step)
+    real max_initial_overlap = real(default_max_initial_overlap);  ///< δ / min(R_i, R_j) allowed at start
+    real max_overlap = real(0.5);  ///< δ / min(R_i, R_j) treated as a blow-up during the run
+    /// δ / R_max at which the Hertz stiffness sets the critical step (ignored by linear laws).
+    real characteristic_overlap = real(0.01);
+    bool allow_above_critical_time_step = false;
+    real energy_growth_limit = real(1e6);  ///< kinetic energy / reference energy treated as a blow-up
+    real energy_scale = real(0);           ///< floor of the reference energy [J]
+    std::size_t check_interval = 1;        ///< steps between the kinetic-energy checks
+  };
+
+  /// Without walls.
+  dem_system(particles_type particles, const box_type& box, const Law& law, Integ integrator = {},
+             const params& prm = params{})
+      : dem_system(std::move(particles), box, law, law, {}, std::move(integrator), prm) {}
+
+  /// With walls; `wall_law` is the particle-wall law (e.g. hertz(particle, wall material)).
+  dem_system(particles_type particles, const box_type& box, const Law& pair_law, const Law& wall_law,
+             std::vector<wall_type> walls, Integ integrator = {}, const params& prm = params{})
+      : p_(std::move(particles)),
+        walls_(std::move(walls)),
+        pair_law_(pair_law),
+        wall_law_(wall_law),
+        integrator_(std::move(integrator)),
+        prm_(checked(prm)),
+        r_max_(extreme_radius()),
+        neighbours_(box, real(2) * r_max_, prm_.skin_fraction * r_max_) {
+    check_initial_configuration<Dim, real>(p_, box, walls_, prm_.max_initial_overlap);
+  }
+
+  /// One step of size dt with contact forces only.
+  void step(real dt) {
+    step(dt, [](particles_type&) {});
+  }
+
+  /// One step; extra_forces(particles) adds further forces and torques after the contact forces
+  /// (it must not clear them).
+  template <class ExtraForces>
+  void step(real dt, ExtraForces&& extra_forces) {
+    check_time_step(dt, critical_time_step(), prm_.allow_above_critical_time_step);
+    if (!forces_ready_) {
+      evaluate_forces(extra_forces);
+      reference_energy_ = std::max(p_.kinetic_energy() + potential_energy(), prm_.energy_scale);
+      forces_ready_ = true;
+    }
+    integrator_.pre_force(p_, dt);
+    advance_walls(std::span<wall_type>(walls_), dt);
+    for (auto& x : p_.position) x = box().wrap(x);
+    evaluate_forces(extra_forces);
+    integrator_.post_force(p_, dt);
+    ++steps_;
+    time_ += dt;
+    if (prm_.max_overlap > real(0) && stats_.max_overlap_ratio > prm_.max_overlap) {
+      throw instability_error("mrfluid: blow-up at step " + std::to_string(steps_) + ": particle " +
+                                  std::to_string(stats_.worst_particle) + " overlaps by " +
+                                  detail::to_text(stats_.max_overlap_ratio) +
+                                  " of the smaller radius (limit " + detail::to_text(prm_.max_overlap) +
+                                  "); dt = " + detail::to_text(dt) +
+                                  ", critical dt = " + detail::to_text(critical_time_step()),
+                              steps_);
+    }
+    if (steps_ % prm_.check_interval == 0) check_energy(dt);
+  }
+
+  /// Forget the integrator history and re-evaluate forces before the next step (call after
+  /// changing positions or velocities by hand).
+  void reset() {
+    integrator_.reset();
+    neighbours_.invalidate();
+    forces_ready_ = false;
+  }
+
+  /// Eq. 2.10 for the stiffest contact (critical_time_step.hpp); for Hertz at the larger of
+  /// params.characteristic_overlap and the largest overlap of the last force evaluation.
+  [[nodiscard]] real critical_time_step() const {
+    const real ratio = std::max(prm_.characteristic_overlap, stats_.max_overlap_ratio);
+    return mrfluid::critical_time_step(pair_law_, walls_.empty() ? nullptr : &wall_law_, p_, ratio * r_max_);
+  }
+  /// default_safety_factor (0.1, the seed's) times the critical step.
+  [[nodiscard]] real recommended_time_step() const {
+    return real(default_safety_factor) * critical_time_step();
+  }
+
+  /// Kinetic energy (with CD, of the mid-step velocities).
+  [[nodiscard]] real kinetic_energy() const noexcept { return p_.kinetic_energy(); }
+  /// Elastic energy in pair and wall contacts (uses the current neighbour list).
+  [[nodiscard]] real potential_energy() const {
+    return contact_energy(std::span<const index_pair>(neighbours_.pairs()), p_, box(), pair_law_) +
+           wall_contact_energy(std::span<const wall_type>(walls_), p_, wall_law_);
+  }
+
+  [[nodiscard]] particles_type& particles() noexcept { return p_; }
+  [[nodiscard]] const particles_type& particles() const noexcept { return p_; }
+  [[nodiscard]] const box_type& box() const noexcept { return neighbours_.box(); }
+  [[nodiscard]] std::vector<wall_type>& walls() noexcept { return walls_; }
+  [[nodiscard]] const std::vector<wall_type>& walls() const noexcept { return walls_; }
+  [[nodiscard]] const verlet_list<Dim, real>& neighbours() const noexcept { return neighbours_; }
+  [[nodiscard]] const contact_statistics<real>& contact_stats() const noexcept { return stats_; }
+  [[nodiscard]] std::size_t contacts() const noexcept { return stats_.contacts; }
+  [[nodiscard]] const Law& pair_law() const noexcept { return pair_law_; }
+  [[nodiscard]] const Law& wall_law() const noexcept { return wall_law_; }
+  [[nodiscard]] Integ& integrator() noexcept { return integrator_; }
+  [[nodiscard]] const params& parameters() const noexcept { return prm_; }
+  [[nodiscard]] std::size_t steps() const noexcept { return steps_; }
+  [[nodiscard]] real time() const noexcept { return time_; }
+
+ private:
+  static params checked(const params& p) {
+    require(p.skin_fraction >= real(0) && std::isfinite(p.skin_fraction), "skin_fraction", p.skin_fraction,
+            "must be non-negative and finite");
+    require(p.max_initial_overlap >= real(0), "max_initial_overlap", p.max_initial_overlap,
+            "must be non-negative");
+    require(p.characteristic_overlap > real(0), "characteristic_overlap", p.characteristic_overlap,
+            "must be positive");
+    require(p.energy_growth_limit > real(1), "energy_growth_limit", p.energy_growth_limit, "must exceed 1");
+    require(p.check_interval > 0, "check_interval", p.check_interval, "must be positive");
+    return p;
+  }
+
+  real extreme_radius() const {
+    require(!p_.empty(), "particles.size()", p_.size(), "must be positive");
+    p_.validate();
+    return *std::max_element(p_.radius.begin(), p_.radius.end());
+  }
+
+  template <class ExtraForces>
+  void evaluate_forces(ExtraForces& extra_forces) {
+    neighbours_.update(p_.position);
+    p_.clear_forces();
+    stats_ = {};
+    accumulate_contact_forces(std::span<const index_pair>(neighbours_.pairs()), p_, box(), pair_law_, r_max_,
+                              stats_);
+    if (!walls_.empty()) accumulate_wall_forces(std::span<wall_type>(walls_), p_, wall_law_, stats_);
+    extra_forces(p_);
+  }
+
+  void check_energy(real dt) const {
+    const real ke = p_.kinetic_energy();
+    if (!std::isfinite(ke)) {
+      std::size_t bad = 0;
+      while (bad < p_.size() && p_.velocity[bad].allFinite() && p_.position[bad].allFinite()) ++bad;
+      throw instability_error("mrfluid: non-finite kinetic energy at step " + std::to_string(steps_) +
+                                  " (first non-finite particle: " + std::to_string(bad) + ")",
+                              steps_);
+    }
+    if (reference_energy_ > real(0) && ke > prm_.energy_growth_limit * reference_energy_) {
+      throw instability_error("mrfluid: blow-up at step " + std::to_string(steps_) + ": kinetic energy " +
+                                  detail::to_text(ke) + " exceeds " +
+                                  detail::to_text(prm_.energy_growth_limit) + " times the reference energy " +
+                                  detail::to_text(reference_energy_) + "; dt = " + detail::to_text(dt) +
+                                  ", critical dt = " + detail::to_text(critical_time_step()),
+                              steps_);
+    }
+  }
+
+  particles_type p_;
+  std::vector<wall_type> walls_;
+  Law pair_law_;
+  Law wall_law_;
+  [[no_unique_address]] Integ integrator_;
+  params prm_;
+  real r_max_;
+  verlet_list<Dim, real> neighbours_;
+  contact_statistics<real> stats_{};
+  real reference_energy_ = 0;
+  std::size_t steps_ = 0;
+  real time_ = 0;
+  bool forces_ready_ = false;
+};
+
+}  // namespace mrfluid

@@ -1,0 +1,89 @@
+// A Verlet neighbour list on top of the cell list: all pairs within cutoff + skin, rebuilt only
+// when some particle has moved more than half the skin since the last build (then no pair can
+// have come from beyond cutoff + skin to within cutoff). Between rebuilds the list is reused
+// unchanged; pair_loop recomputes every displacement by the minimum image, so wrapped positions
+// are fine.
+//
+// Requirement: cutoff + skin <= half the box length along every periodic axis (checked by the
+// cell list). No allocation in update() once the capacities are reached.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "mrfluid/core/box.hpp"
+#include "mrfluid/core/errors.hpp"
+#include "mrfluid/core/index_pair.hpp"
+#include "mrfluid/dem/cell_list.hpp"
+
+namespace mrfluid {
+
+template <int Dim, class Real = double>
+class verlet_list {
+ public:
+  using box_type = periodic_box<Dim, Real>;
+  using vector = typename box_type::vector;
+
+  /// skin = 0 rebuilds at every update (a plain cell-list search).
+  verlet_list(const box_type& box, Real cutoff, Real skin)
+      : cells_(box, checked(cutoff, skin)), cutoff_(cutoff), skin_(skin) {}
+
+  /// Rebuilds when needed (first call, particle count changed, or a displacement > skin/2);
+  /// returns whether it rebuilt.
+  bool update(std::span<const vector> x) {
+    if (needs_rebuild(x)) {
+      rebuild(x);
+      return true;
+    }
+    return false;
+  }
+
+  void rebuild(std::span<const vector> x) {
+    cells_.find_pairs(x, pairs_);
+    reference_.assign(x.begin(), x.end());
+    ++rebuilds_;
+    valid_ = true;
+  }
+
+  [[nodiscard]] bool needs_rebuild(std::span<const vector> x) const {
+    if (!valid_ || x.size() != reference_.size() || skin_ == Real(0)) return true;
+    const Real limit2 = Real(0.25) * skin_ * skin_;
+    const box_type& box = cells_.box();
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const Real d2 = box.minimum_image(reference_[i], x[i]).squaredNorm();
+      if (!(d2 <= limit2)) return true;  // also NaN: rebuild (the driver reports the NaN)
+    }
+    return false;
+  }
+
+  /// Forces a rebuild at the next update (e.g. after particles were moved by hand).
+  void invalidate() noexcept { valid_ = false; }
+
+  [[nodiscard]] const std::vector<index_pair>& pairs() const noexcept { return pairs_; }
+  [[nodiscard]] Real cutoff() const noexcept { return cutoff_; }
+  [[nodiscard]] Real skin() const noexcept { return skin_; }
+  [[nodiscard]] Real range() const noexcept { return cells_.range(); }
+  [[nodiscard]] std::size_t rebuilds() const noexcept { return rebuilds_; }
+  [[nodiscard]] const box_type& box() const noexcept { return cells_.box(); }
+
+ private:
+  static Real checked(Real cutoff, Real skin) {
+    require(cutoff > Real(0) && std::isfinite(cutoff), "verlet_list.cutoff", cutoff,
+            "must be positive and finite");
+    require(skin >= Real(0) && std::isfinite(skin), "verlet_list.skin", skin,
+            "must be non-negative and finite");
+    return cutoff + skin;
+  }
+
+  cell_list<Dim, Real> cells_;
+  Real cutoff_, skin_;
+  std::vector<index_pair> pairs_;
+  std::vector<vector> reference_;
+  std::size_t rebuilds_ = 0;
+  bool valid_ = false;
+};
+
+}  // namespace mrfluid

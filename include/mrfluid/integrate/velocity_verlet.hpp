@@ -1,0 +1,55 @@
+// Velocity Verlet (kick-drift-kick), translational and rotational, with the diagonal damping of
+// seed Eq. 2.1 (force -c v) treated so that damping alone decays like exp(-c t / m) to second
+// order. Velocities are synchronous with positions after every step (unlike central_difference).
+//
+//   pre_force:   v_{n+1/2} = v_n + (dt / 2m) (F_n - c v_n);   x_{n+1} = x_n + dt v_{n+1/2}
+//   (forces F_{n+1} at x_{n+1})
+//   post_force:  v_{n+1} = (v_{n+1/2} + (dt / 2m) F_{n+1}) / (1 + c dt / 2m)
+// The split follows waLBerla mesa_pd's VelocityVerletPreForceUpdate / PostForceUpdate. With
+// c = 0 it is the symplectic, time-reversible Störmer-Verlet scheme.
+#pragma once
+
+#include <cstddef>
+
+#include "mrfluid/concepts/integrator.hpp"
+#include "mrfluid/dem/particles.hpp"
+
+namespace mrfluid {
+
+class velocity_verlet {
+ public:
+  struct params {};
+
+  velocity_verlet() = default;
+  explicit velocity_verlet(const params&) {}
+
+  template <int Dim, class Real>
+  void pre_force(particle_set<Dim, Real>& p, Real dt) noexcept {
+    const std::size_t n = p.size();
+    const Real h = Real(0.5) * dt;
+    for (std::size_t i = 0; i < n; ++i) {
+      p.velocity[i] += (p.force[i] - p.damping[i] * p.velocity[i]) * (h / p.mass[i]);
+      p.position[i] += dt * p.velocity[i];
+      p.omega[i] += (p.torque[i] - p.angular_damping[i] * p.omega[i]) * (h / p.inertia[i]);
+    }
+  }
+
+  template <int Dim, class Real>
+  void post_force(particle_set<Dim, Real>& p, Real dt) noexcept {
+    const std::size_t n = p.size();
+    const Real h = Real(0.5) * dt;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Real a = h / p.mass[i];
+      p.velocity[i] = (p.velocity[i] + a * p.force[i]) / (Real(1) + a * p.damping[i]);
+      const Real b = h / p.inertia[i];
+      p.omega[i] = (p.omega[i] + b * p.torque[i]) / (Real(1) + b * p.angular_damping[i]);
+    }
+  }
+
+  void reset() noexcept {}
+};
+
+static_assert(Integrator<velocity_verlet, particle_set<2, double>>);
+static_assert(Integrator<velocity_verlet, particle_set<3, float>>);
+
+}  // namespace mrfluid
