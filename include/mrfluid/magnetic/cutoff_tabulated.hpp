@@ -1,0 +1,488 @@
+// Cutoff-tabulated magnetic model: the exact two-sphere forces (two_sphere.hpp), solved once for
+// the scene's mu_r, tabulated over the centre distance and interpolated, so that a pair costs
+// about what a fixed point-dipole pair costs. Method, measured errors and advice: docs/two_sphere.md.
+//
+// The table (two_sphere_table). Nodes uniform in the stretched coordinate u = ln((d - 2a)/a)
+// from the smallest gap delta_min (default 1e-3 a) to the table cutoff r_t (default 4a): dense
+// near contact, where the functions vary fast. Columns f_par, f_perp, f_gamma, m_par, m_perp
+// (two_sphere_result). Between nodes: cubic Hermite in u with fourth-order finite-difference
+// slopes (error O(h^4); measured below 2e-6 relative at the default 48 nodes for mu_r = 5..2000; see the
+// tests and docs). Outside the table: d > r_t is the caller's business (the model switches to point dipoles);
+// d < 2a + delta_min (near contact, and overlapping spheres under a Hertz contact) takes the values at
+// delta_min. Files: save()/load() a text file whose header states mu_r, delta_min, r_t, the grid and the
+// solver tolerance; a bad file throws io_error.
+//
+// The model (cutoff_tabulated<Dim, Real, Moments>, a MagneticModel). Identical spheres only (the
+// table is for two equal radii; a mixed-radius particle_set is refused). For a pair at distance
+// d with d = x_j - x_i:
+//   Moments = fixed_moments (default; the cost of fixed_dipole):
+//     moments m_i = C_p H0; d < r_t: the exact two-body force from the table; r_t <= d < r_c:
+//     the point-dipole force of m_0 (fixed_dipole). Pure pairwise superposition.
+//   Moments = mutual_moments<Solver> (the cost of mutual_dipole plus a table look-up):
+//     moments from the mutual dipole system (mutual_dipole with Solver, warm-started);
+//     every pair within r_c gets the point-dipole force of those moments, and pairs with d < r_t
+//     add the two-body near-field correction F_exact2(d) - F_mutual2(d), both for an isolated
+//     pair in H0 (Keaveny & Maxey 2008, Sec. 5). Far field many-body, near field exact two-body.
+// Both are exact for an isolated pair (up to the table's interpolation error). Their many-body
+// error is measured against the exact collinear N-sphere solver (collinear_spheres.hpp) in
+// tests/validation/two_sphere and docs/two_sphere.md. No magnetic torque (isotropic spheres).
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <span>
+#include <sstream>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "mrfluid/concepts/magnetic_model.hpp"
+#include "mrfluid/core/errors.hpp"
+#include "mrfluid/dem/pair_loop.hpp"
+#include "mrfluid/magnetic/dipole.hpp"
+#include "mrfluid/magnetic/dipole_forces.hpp"
+#include "mrfluid/magnetic/gauss_seidel.hpp"
+#include "mrfluid/magnetic/magnetic_properties.hpp"
+#include "mrfluid/magnetic/mutual_dipole.hpp"
+#include "mrfluid/magnetic/two_sphere.hpp"
+
+namespace mrfluid {
+
+/// How a two_sphere_table is built.
+struct two_sphere_table_params {
+  double min_gap = 1e-3;      ///< delta_min / a: the first node; closer pairs take its values
+  double table_cutoff = 4.0;  ///< r_t / a: the last node
+  int nodes = 48;             ///< nodes, uniform in ln(gap)
+  double tolerance = 1e-10;   ///< the two-sphere solver's convergence tolerance
+  int max_multipoles = 1200;  ///< the solver's L limit
+};
+
+/// f_par, f_perp, f_gamma (force factors) and m_par, m_perp (moment factors) of an isolated pair.
+struct two_sphere_factors {
+  double f_par = 1, f_perp = 1, f_gamma = 1, m_par = 1, m_perp = 1;
+};
+
+/// The exact two-sphere factors tabulated over d/a for one mu_r, with cubic Hermite interpolation.
+class two_sphere_table {
+ public:
+  static constexpr int columns = 5;  // f_par f_perp f_gamma m_par m_perp
+  static constexpr const char* magic = "# mrfluid two_sphere_table v1";
+
+  two_sphere_table() = default;
+
+  /// Solves the two-sphere problem at every node (exact solver, automatic L).
+  static two_sphere_table build(double mu_r, const two_sphere_table_params& p) {
+    require(p.min_gap > 0.0, "two_sphere_table.min_gap", p.min_gap, "must be positive");
+    require(p.table_cutoff > 2.0 + p.min_gap, "two_sphere_table.table_cutoff", p.table_cutoff,
+            "must exceed 2 + min_gap");
+    require(p.nodes >= 6, "two_sphere_table.nodes", p.nodes, "must be at least 6");
+    two_sphere_params sp;
+    sp.tolerance = p.tolerance;
+    sp.max_multipoles = p.max_multipoles;
+    sp.min_gap = p.min_gap;
+    const two_sphere_solver solver(mu_r, sp);
+    two_sphere_table t;
+    t.init_grid(mu_r, p);
+    t.y_.resize(static_cast<std::size_t>(p.nodes));
+    t.L_.resize(static_cast<std::size_t>(p.nodes));
+    for (int i = 0; i < p.nodes; ++i) {
+      const double d = (i == 0) ? 2.0 + p.min_gap : (i == p.nodes - 1 ? p.table_cutoff : t.node_d(i));
+      const two_sphere_result r = solver.solve(d);
+      t.y_[static_cast<std::size_t>(i)] = {r.f_par, r.f_perp, r.f_gamma, r.m_par, r.m_perp};
+      t.L_[static_cast<std::size_t>(i)] = r.multipoles;
+    }
+    t.finish();
+    return t;
+  }
+
+  /// Reads a table written by save(); throws io_error naming the file and the problem.
+  static two_sphere_table load(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw io_error("mrfluid: cannot open two_sphere_table file '" + path + "'");
+    const auto fail = [&](const std::string& what) -> void {
+      throw io_error("mrfluid: bad two_sphere_table file '" + path + "': " + what);
+    };
+    std::string line;
+    if (!std::getline(in, line) || line != magic) fail("missing header line '" + std::string(magic) + "'");
+    two_sphere_table_params p;
+    double mu_r = -1;
+    std::string grid, columns_line;
+    const auto read_kv = [&](const char* key, auto& value) {
+      std::string k;
+      if (!std::getline(in, line)) fail(std::string("missing '") + key + "'");
+      std::istringstream is(line);
+      if (!(is >> k >> value) || k != key)
+        fail(std::string("expected '") + key + " <value>', got '" + line + "'");
+    };
+    read_kv("mu_r", mu_r);
+    read_kv("min_gap", p.min_gap);
+    read_kv("table_cutoff", p.table_cutoff);
+    read_kv("nodes", p.nodes);
+    read_kv("grid", grid);
+    read_kv("tolerance", p.tolerance);
+    read_kv("max_multipoles", p.max_multipoles);
+    if (grid != "uniform_log_gap") fail("unknown grid '" + grid + "'");
+    if (!(mu_r > 0) || !(p.min_gap > 0) || !(p.table_cutoff > 2 + p.min_gap) || p.nodes < 6 ||
+        p.nodes > 1000000)
+      fail("header values out of range");
+    if (!std::getline(in, columns_line) || columns_line.rfind("# d_over_a", 0) != 0)
+      fail("missing column line");
+    two_sphere_table t;
+    t.init_grid(mu_r, p);
+    t.y_.resize(static_cast<std::size_t>(p.nodes));
+    t.L_.resize(static_cast<std::size_t>(p.nodes));
+    for (int i = 0; i < p.nodes; ++i) {
+      if (!std::getline(in, line))
+        fail("only " + std::to_string(i) + " of " + std::to_string(p.nodes) + " rows");
+      std::istringstream is(line);
+      double d = 0;
+      auto& y = t.y_[static_cast<std::size_t>(i)];
+      if (!(is >> d >> y[0] >> y[1] >> y[2] >> y[3] >> y[4] >> t.L_[static_cast<std::size_t>(i)]))
+        fail("unreadable row " + std::to_string(i));
+      for (double v : y)
+        if (!std::isfinite(v) || v <= 0) fail("non-positive or non-finite value in row " + std::to_string(i));
+      if (std::abs(d - t.node_d(i)) > 1e-9 * d)
+        fail("row " + std::to_string(i) + " is not on the stated grid");
+    }
+    t.finish();
+    return t;
+  }
+
+  /// Writes the table (text, 17 significant digits) with its header; throws io_error on failure.
+  void save(const std::string& path) const {
+    std::ofstream out(path);
+    if (!out) throw io_error("mrfluid: cannot write two_sphere_table file '" + path + "'");
+    out.precision(17);
+    out << magic << '\n'
+        << "mu_r " << mu_r_ << '\n'
+        << "min_gap " << p_.min_gap << '\n'
+        << "table_cutoff " << p_.table_cutoff << '\n'
+        << "nodes " << p_.nodes << '\n'
+        << "grid uniform_log_gap\n"
+        << "tolerance " << p_.tolerance << '\n'
+        << "max_multipoles " << p_.max_multipoles << '\n'
+        << "# d_over_a f_par f_perp f_gamma m_par m_perp multipoles\n";
+    for (int i = 0; i < p_.nodes; ++i) {
+      const auto& y = y_[static_cast<std::size_t>(i)];
+      out << node_d(i) << ' ' << y[0] << ' ' << y[1] << ' ' << y[2] << ' ' << y[3] << ' ' << y[4] << ' '
+          << L_[static_cast<std::size_t>(i)] << '\n';
+    }
+    out.flush();
+    if (!out) throw io_error("mrfluid: writing two_sphere_table file '" + path + "' failed");
+  }
+
+  [[nodiscard]] bool empty() const noexcept { return y_.empty(); }
+  [[nodiscard]] double mu_r() const noexcept { return mu_r_; }
+  [[nodiscard]] const two_sphere_table_params& parameters() const noexcept { return p_; }
+  [[nodiscard]] double min_distance() const noexcept { return 2.0 + p_.min_gap; }  ///< d/a of the first node
+  [[nodiscard]] double max_distance() const noexcept { return p_.table_cutoff; }   ///< d/a of the last node
+  [[nodiscard]] int nodes() const noexcept { return p_.nodes; }
+  /// d/a of node i.
+  [[nodiscard]] double node_d(int i) const noexcept { return 2.0 + std::exp(u0_ + i * h_); }
+  /// The exact values at node i, and the L the solver used there.
+  [[nodiscard]] two_sphere_factors node(int i) const noexcept {
+    return unpack(y_[static_cast<std::size_t>(i)]);
+  }
+  [[nodiscard]] int node_multipoles(int i) const noexcept { return L_[static_cast<std::size_t>(i)]; }
+
+  /// All five factors at d/a (clamped to [min_distance, max_distance]).
+  [[nodiscard]] two_sphere_factors operator()(double d_over_a) const noexcept {
+    std::array<double, columns> v{};
+    const auto [k, t] = locate(d_over_a);
+    const double* c = &coef_[static_cast<std::size_t>(k) * columns * 4];
+    for (int j = 0; j < columns; ++j, c += 4)
+      v[static_cast<std::size_t>(j)] = c[0] + t * (c[1] + t * (c[2] + t * c[3]));
+    return unpack(v);
+  }
+
+  /// The three force factors only (the hot path of the pair loop).
+  template <class Real>
+  MRFLUID_ALWAYS_INLINE void forces(Real d_over_a, Real& f_par, Real& f_perp, Real& f_gamma) const noexcept {
+    const auto [k, t] = locate(static_cast<double>(d_over_a));
+    const double* c = &coef_[static_cast<std::size_t>(k) * columns * 4];
+    f_par = static_cast<Real>(c[0] + t * (c[1] + t * (c[2] + t * c[3])));
+    f_perp = static_cast<Real>(c[4] + t * (c[5] + t * (c[6] + t * c[7])));
+    f_gamma = static_cast<Real>(c[8] + t * (c[9] + t * (c[10] + t * c[11])));
+  }
+
+ private:
+  static two_sphere_factors unpack(const std::array<double, columns>& y) noexcept {
+    return {y[0], y[1], y[2], y[3], y[4]};
+  }
+
+  void init_grid(double mu_r, const two_sphere_table_params& p) {
+    mu_r_ = mu_r;
+    p_ = p;
+    u0_ = std::log(p.min_gap);
+    h_ = (std::log(p.table_cutoff - 2.0) - u0_) / (p.nodes - 1);
+    inv_h_ = 1.0 / h_;
+  }
+
+  // interval index and local coordinate t in [0, 1]
+  MRFLUID_ALWAYS_INLINE std::pair<int, double> locate(double d_over_a) const noexcept {
+    const double gap = std::max(d_over_a - 2.0, p_.min_gap);
+    const double s = std::min((std::log(gap) - u0_) * inv_h_, static_cast<double>(p_.nodes - 1));
+    const int k = std::min(static_cast<int>(s), p_.nodes - 2);
+    return {k, s - k};
+  }
+
+  // Slopes (per grid step) by fourth-order differences, then per-interval cubic coefficients.
+  void finish() {
+    const int n = p_.nodes;
+    coef_.assign(static_cast<std::size_t>(n - 1) * columns * 4, 0.0);
+    std::vector<double> y(static_cast<std::size_t>(n)), s(static_cast<std::size_t>(n));
+    for (int j = 0; j < columns; ++j) {
+      for (int i = 0; i < n; ++i)
+        y[static_cast<std::size_t>(i)] = y_[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+      const auto Y = [&](int i) { return y[static_cast<std::size_t>(i)]; };
+      for (int i = 2; i < n - 2; ++i)
+        s[static_cast<std::size_t>(i)] = (Y(i - 2) - 8 * Y(i - 1) + 8 * Y(i + 1) - Y(i + 2)) / 12;
+      s[0] = (-25 * Y(0) + 48 * Y(1) - 36 * Y(2) + 16 * Y(3) - 3 * Y(4)) / 12;
+      s[1] = (-3 * Y(0) - 10 * Y(1) + 18 * Y(2) - 6 * Y(3) + Y(4)) / 12;
+      s[static_cast<std::size_t>(n - 1)] =
+          (25 * Y(n - 1) - 48 * Y(n - 2) + 36 * Y(n - 3) - 16 * Y(n - 4) + 3 * Y(n - 5)) / 12;
+      s[static_cast<std::size_t>(n - 2)] =
+          (3 * Y(n - 1) + 10 * Y(n - 2) - 18 * Y(n - 3) + 6 * Y(n - 4) - Y(n - 5)) / 12;
+      for (int k = 0; k < n - 1; ++k) {
+        const double y0 = Y(k), y1 = Y(k + 1), s0 = s[static_cast<std::size_t>(k)],
+                     s1 = s[static_cast<std::size_t>(k + 1)];
+        double* c = &coef_[(static_cast<std::size_t>(k) * columns + static_cast<std::size_t>(j)) * 4];
+        c[0] = y0;
+        c[1] = s0;
+        c[2] = 3 * (y1 - y0) - 2 * s0 - s1;
+        c[3] = 2 * (y0 - y1) + s0 + s1;
+      }
+    }
+  }
+
+  double mu_r_ = 0;
+  two_sphere_table_params p_{};
+  double u0_ = 0, h_ = 1, inv_h_ = 1;
+  std::vector<std::array<double, columns>> y_;
+  std::vector<int> L_;
+  std::vector<double> coef_;  // [interval][column][4]
+};
+
+/// Moments policy of cutoff_tabulated: isolated moments C_p H0 and pure pairwise exact forces.
+struct fixed_moments {
+  static constexpr const char* name = "fixed";
+};
+/// Moments policy of cutoff_tabulated: mutual dipole moments (Solver) and a near-field correction.
+template <class Solver = gauss_seidel>
+struct mutual_moments {
+  static constexpr const char* name = "mutual";
+  using solver_type = Solver;
+};
+
+namespace detail {
+template <class T>
+struct is_mutual_moments : std::false_type {};
+template <class S>
+struct is_mutual_moments<mutual_moments<S>> : std::true_type {};
+
+/// The mutual point-dipole factors of an isolated pair, x = beta a^3 / d^3 (REFERENCES.md).
+/// Where the mutual variant keeps its mutual_dipole model (nothing for fixed_moments).
+struct no_mutual_model {};
+template <int Dim, class Real, class Moments>
+struct mutual_storage {
+  using type = no_mutual_model;
+};
+template <int Dim, class Real, class S>
+struct mutual_storage<Dim, Real, mutual_moments<S>> {
+  using type = std::optional<mutual_dipole<Dim, Real, S>>;
+};
+
+inline two_sphere_factors mutual_pair_factors(double x) noexcept {
+  const double p = 1.0 / (1.0 - 2.0 * x), q = 1.0 / (1.0 + x);
+  return {p * p, q * q, p * q, p, q};
+}
+}  // namespace detail
+
+template <int Dim, class Real = double, class Moments = fixed_moments>
+class cutoff_tabulated {
+  static_assert(std::is_same_v<Moments, fixed_moments> || detail::is_mutual_moments<Moments>::value,
+                "cutoff_tabulated: Moments must be fixed_moments or mutual_moments<Solver>");
+
+ public:
+  static constexpr int dimension = Dim;
+  using real = Real;
+  using moments_type = Moments;
+  using particles_type = particle_set<Dim, Real>;
+  using box_type = periodic_box<Dim, Real>;
+  using vector = Eigen::Matrix<Real, Dim, 1>;
+
+  struct params {
+    magnetic_properties<Dim, Real> magnetic{};
+    Real cutoff_radii = 4;            ///< r_c (interaction range) in radii, when cutoff == 0 (Eq. 2.21)
+    Real cutoff = 0;                  ///< absolute r_c [m]; overrides cutoff_radii when > 0
+    Real table_cutoff_radii = 4;      ///< r_t in radii: pairs closer than r_t use the exact two-body table
+    two_sphere_table_params table{};  ///< how the table is built (its table_cutoff is set to r_t)
+    on_failure failure = on_failure::fall_back;  ///< mutual_moments only (see mutual_dipole)
+  };
+
+  /// Builds the table for the scene's mu_r (seconds at large mu_r; save() it to reuse).
+  explicit cutoff_tabulated(const params& prm) : prm_(checked(prm)) {
+    two_sphere_table_params tp = prm_.table;
+    tp.table_cutoff = static_cast<double>(prm_.table_cutoff_radii);
+    table_ = two_sphere_table::build(static_cast<double>(prm_.magnetic.chi()), tp);
+    init_mutual();
+  }
+  /// Uses a table built or loaded before; it must be for the scene's mu_r and reach r_t.
+  cutoff_tabulated(const params& prm, two_sphere_table table) : prm_(checked(prm)), table_(std::move(table)) {
+    const double chi = static_cast<double>(prm_.magnetic.chi());
+    require(!table_.empty() && std::abs(table_.mu_r() - chi) <= 1e-9 * chi, "cutoff_tabulated.table.mu_r",
+            table_.mu_r(), "must equal the scene's mu_p / mu_f = " + detail::to_text(chi));
+    require(table_.max_distance() >= static_cast<double>(prm_.table_cutoff_radii) * (1 - 1e-12),
+            "cutoff_tabulated.table_cutoff_radii", prm_.table_cutoff_radii,
+            "must not exceed the table's last node d/a = " + detail::to_text(table_.max_distance()));
+    init_mutual();
+  }
+
+  [[nodiscard]] const params& parameters() const noexcept { return prm_; }
+  [[nodiscard]] const two_sphere_table& table() const noexcept { return table_; }
+  [[nodiscard]] const magnetic_report& last_report() const noexcept { return report_; }
+
+  [[nodiscard]] Real cutoff(const particles_type& p) const {
+    return detail::dipole_cutoff(p, prm_.cutoff, prm_.cutoff_radii);
+  }
+
+  /// fixed_moments: m_i = C_p H0. mutual_moments: the mutual dipole solve (warm start).
+  magnetic_report update_moments(particles_type& p, const box_type& box, std::span<const index_pair> pairs) {
+    check_radii(p);
+    if constexpr (std::is_same_v<Moments, fixed_moments>) {
+      detail::require_cutoff_fits(box, cutoff(p));
+      for (std::size_t i = 0; i < p.size(); ++i) p.moment[i] = prm_.magnetic.primary_moment(p.radius[i]);
+      report_ = {};
+    } else {
+      report_ = mutual_->update_moments(p, box, pairs);
+    }
+    return report_;
+  }
+
+  /// Adds the pair forces (see the header comment) to p.force.
+  void accumulate_forces(particles_type& p, const box_type& box, std::span<const index_pair> pairs) const {
+    const pair_constants c = constants(p);
+    const vector* m = p.moment.data();
+    const two_sphere_table& tab = table_;
+    pair_loop(
+        pairs, p, box,
+        [&c, m, &tab](std::uint32_t i, std::uint32_t j, const vector& d, Real r) -> vector {
+          // every vector below is the force on j (d points from i to j); i receives its opposite
+          if (!(r < c.r_t)) return -dipole::force(c.mu_f, m[i], m[j], d);
+          const vector de = r < c.r_min ? vector(d * (c.r_min / r)) : d;
+          const Real s = (r < c.r_min ? c.r_min : r) * c.inv_a;
+          Real fp, fq, fg;
+          tab.forces(s, fp, fq, fg);
+          if constexpr (std::is_same_v<Moments, fixed_moments>) {
+            return -two_sphere_force(fp, fq, fg, c.k, c.mu_f, c.H0, de);
+          } else {
+            const Real x = c.beta / (s * s * s);
+            const Real p2 = Real(1) / (Real(1) - Real(2) * x), q2 = Real(1) / (Real(1) + x);
+            return -(dipole::force(c.mu_f, m[i], m[j], d) +
+                     two_sphere_force(fp - p2 * p2, fq - q2 * q2, fg - p2 * q2, c.k, c.mu_f, c.H0, de));
+          }
+        },
+        cutoff(p));
+  }
+
+  /// The pair energy [J] whose gradient the forces are: d < r_t: the exact two-body interaction
+  /// energy -mu_f k [(m_par - 1)(H0.e)^2 + (m_perp - 1)(|H0|^2 - (H0.e)^2)] (fixed_moments) or the
+  /// dipole energy of the current moments plus the exact-minus-mutual pair difference (mutual);
+  /// beyond r_t the point-dipole energy -mu_f m_j . H_i of the current moments.
+  [[nodiscard]] Real energy(const particles_type& p, const box_type& box,
+                            std::span<const index_pair> pairs) const {
+    const pair_constants c = constants(p);
+    const vector* m = p.moment.data();
+    Real u = 0;
+    const auto pair_w = [&c](const two_sphere_factors& f, const vector& d) {
+      const Real he = c.H0.dot(d.normalized());
+      return -c.mu_f * c.k *
+             (static_cast<Real>(f.m_par - 1) * he * he +
+              static_cast<Real>(f.m_perp - 1) * (c.H0.squaredNorm() - he * he));
+    };
+    pair_loop(
+        pairs, p, box,
+        [&](std::uint32_t i, std::uint32_t j, const vector& d, Real r) {
+          if (r < c.r_t) {
+            const Real s = (r < c.r_min ? c.r_min : r) * c.inv_a;
+            const two_sphere_factors f = table_(static_cast<double>(s));
+            if constexpr (std::is_same_v<Moments, fixed_moments>) {
+              u += pair_w(f, d);
+            } else {
+              u += dipole::energy(c.mu_f, m[i], m[j], d) + pair_w(f, d) -
+                   pair_w(detail::mutual_pair_factors(static_cast<double>(c.beta / (s * s * s))), d);
+            }
+          } else {
+            u += dipole::energy(c.mu_f, m[i], m[j], d);
+          }
+        },
+        cutoff(p));
+    return u;
+  }
+
+ private:
+  struct pair_constants {
+    Real mu_f, k, beta, inv_a, r_min, r_t;
+    vector H0;
+  };
+
+  static params checked(const params& prm) {
+    prm.magnetic.validate();
+    require(prm.cutoff >= Real(0), "cutoff_tabulated.cutoff", prm.cutoff, "must be >= 0");
+    require(prm.cutoff_radii > Real(0), "cutoff_tabulated.cutoff_radii", prm.cutoff_radii,
+            "must be positive");
+    require(prm.table_cutoff_radii > Real(2) + static_cast<Real>(prm.table.min_gap),
+            "cutoff_tabulated.table_cutoff_radii", prm.table_cutoff_radii, "must exceed 2 + table.min_gap");
+    require(prm.magnetic.chi() != Real(1), "cutoff_tabulated.magnetic.chi", prm.magnetic.chi(),
+            "must differ from 1 (no magnetization)");
+    return prm;
+  }
+
+  void init_mutual() {
+    if constexpr (detail::is_mutual_moments<Moments>::value) {
+      typename mutual_dipole<Dim, Real, typename Moments::solver_type>::params mp;
+      mp.magnetic = prm_.magnetic;
+      mp.cutoff_radii = prm_.cutoff_radii;
+      mp.cutoff = prm_.cutoff;
+      mp.failure = prm_.failure;
+      mutual_.emplace(mp);
+    }
+  }
+
+  static void check_radii(const particles_type& p) {
+    if (p.empty()) return;
+    const Real a = p.radius[0];
+    for (std::size_t i = 1; i < p.size(); ++i) {
+      require(std::abs(p.radius[i] - a) <= Real(1e-9) * a,
+              "cutoff_tabulated.radius[" + std::to_string(i) + "]", p.radius[i],
+              "must equal radius[0] = " + detail::to_text(a) + " (the table is for identical spheres)");
+    }
+  }
+
+  pair_constants constants(const particles_type& p) const {
+    const Real a = p.empty() ? Real(1) : p.radius[0];
+    const Real beta = prm_.magnetic.beta();
+    return {prm_.magnetic.mu_f,
+            Real(4) * std::numbers::pi_v<Real> * beta * a * a * a,
+            beta,
+            Real(1) / a,
+            static_cast<Real>(table_.min_distance()) * a,
+            prm_.table_cutoff_radii * a,
+            prm_.magnetic.H0};
+  }
+
+  params prm_;
+  two_sphere_table table_;
+  [[no_unique_address]] typename detail::mutual_storage<Dim, Real, Moments>::type mutual_;
+  magnetic_report report_{};
+};
+
+}  // namespace mrfluid

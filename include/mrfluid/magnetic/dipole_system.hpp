@@ -1,0 +1,218 @@
+// The linear system of the mutual dipole model (seed Eqs. 2.22-2.23) and what its solvers share.
+//
+//   m_i = C_p,i [H0 + sum_{j != i, r_ij < r_c} T_ij m_j],   T_ij = (3 e e^T - I) / (4 pi r_ij^3),
+//
+// e the unit vector between i and j (T_ij = T_ji: it is even in e). Dividing row i by C_p,i gives
+//   A m = b,   A = diag(1 / C_p,i) - T,   b_i = H0,
+// a symmetric system (Dim N x Dim N). For non-overlapping spheres with beta <= 1 it has been
+// positive definite in every case checked (so Gauss-Seidel and CG converge); overlapping spheres
+// and extreme permeabilities can make it indefinite, which the solvers detect.
+//
+// Storage: the pair list (each pair once, any order) is expanded once per step into a
+// compressed-row (CSR) neighbour table holding, per directed neighbour, its index, the unit vector
+// e and s = 1 / (4 pi r^3), so each iteration applies T_ij m = s (3 e (e.m) - m) without
+// recomputing distances. Neighbours are found with the box's minimum image (periodic images) and
+// kept when r < cutoff.
+//
+// Residual convention, shared by every solver and reported each step: the relative residual
+// ||b - A m||_2 / ||b||_2 of the scaled system (a field, relative to sqrt(N) |H0|).
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numbers>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mrfluid/config.hpp"
+#include "mrfluid/core/box.hpp"
+#include "mrfluid/core/errors.hpp"
+#include "mrfluid/core/index_pair.hpp"
+
+namespace mrfluid {
+
+/// How an iterative moment solve ended.
+enum class solver_status {
+  converged,              ///< relative residual <= tolerance
+  diverged,               ///< the update grew for `growth_window` iterations in a row, blew up, or became NaN
+  stalled,                ///< the iteration limit was reached without convergence
+  not_positive_definite,  ///< CG met a direction of non-positive curvature (A is not SPD)
+};
+
+[[nodiscard]] constexpr const char* to_string(solver_status s) noexcept {
+  switch (s) {
+    case solver_status::converged:
+      return "converged";
+    case solver_status::diverged:
+      return "diverged";
+    case solver_status::stalled:
+      return "stalled";
+    case solver_status::not_positive_definite:
+      return "not positive definite";
+  }
+  return "?";
+}
+
+/// Stopping rule and divergence detection shared by the iterative solvers.
+struct solver_control {
+  double tolerance = 1e-6;   ///< on the relative residual (seed: 1e-5)
+  int max_iterations = 200;  ///< beyond it the solve is reported as stalled
+  int growth_window = 4;     ///< this many consecutive growing updates: diverged
+  double blowup = 1e4;       ///< an update this many times the smallest seen so far: diverged
+};
+
+/// What one solve did.
+struct solve_result {
+  solver_status status = solver_status::converged;
+  int iterations = 0;     ///< sweeps (Gauss-Seidel, Jacobi) or Krylov iterations (CG)
+  double residual = 0.0;  ///< final relative residual ||b - A m|| / ||b||
+  [[nodiscard]] bool converged() const noexcept { return status == solver_status::converged; }
+};
+
+template <int Dim, class Real = double>
+class dipole_system {
+ public:
+  using vector = Eigen::Matrix<Real, Dim, 1>;
+  struct neighbour {
+    std::uint32_t j;
+    Real s;    ///< 1 / (4 pi r^3)
+    vector e;  ///< unit vector between the two centres (sign irrelevant)
+  };
+
+  /// Builds the CSR table. `cp` holds C_p,i (non-zero); pairs at or beyond `cutoff` are dropped.
+  void build(std::span<const vector> x, std::span<const Real> cp, const periodic_box<Dim, Real>& box,
+             std::span<const index_pair> pairs, Real cutoff, const vector& H0) {
+    const std::size_t n = x.size();
+    H0_ = H0;
+    inv_cp_.resize(n);
+    cp_.assign(cp.begin(), cp.end());
+    for (std::size_t i = 0; i < n; ++i) inv_cp_[i] = Real(1) / cp[i];
+    offset_.assign(n + 1, 0);
+    const Real cut2 = cutoff * cutoff;
+    // pass 1: distances once, count per particle
+    kept_.clear();
+    kept_.reserve(pairs.size());
+    for (const index_pair& pr : pairs) {
+      const vector d = box.minimum_image(x[pr.i], x[pr.j]);
+      const Real r2 = d.squaredNorm();
+      if (!(r2 < cut2) || r2 == Real(0)) continue;
+      const Real inv_r = Real(1) / std::sqrt(r2);
+      kept_.push_back({pr, d * inv_r, inv_four_pi * inv_r * inv_r * inv_r});
+      ++offset_[pr.i + 1];
+      ++offset_[pr.j + 1];
+    }
+    for (std::size_t i = 0; i < n; ++i) offset_[i + 1] += offset_[i];
+    table_.resize(offset_[n]);
+    fill_.assign(offset_.begin(), offset_.end() - 1);
+    for (const auto& k : kept_) {
+      table_[fill_[k.pr.i]++] = {k.pr.j, k.s, k.e};
+      table_[fill_[k.pr.j]++] = {k.pr.i, k.s, k.e};
+    }
+  }
+
+  [[nodiscard]] std::size_t size() const noexcept { return inv_cp_.size(); }
+  [[nodiscard]] std::size_t pairs() const noexcept { return kept_.size(); }
+  [[nodiscard]] const vector& H0() const noexcept { return H0_; }
+  [[nodiscard]] Real inv_cp(std::size_t i) const noexcept { return inv_cp_[i]; }
+  [[nodiscard]] Real cp(std::size_t i) const noexcept { return cp_[i]; }
+  [[nodiscard]] std::span<const neighbour> row(std::size_t i) const noexcept {
+    return {table_.data() + offset_[i], table_.data() + offset_[i + 1]};
+  }
+
+  /// Sum_j T_ij m_j: the secondary field at particle i (Eq. 2.23).
+  MRFLUID_ALWAYS_INLINE vector secondary_field(std::size_t i, const vector* MRFLUID_RESTRICT m) const {
+    vector h = vector::Zero();
+    const neighbour* b = table_.data() + offset_[i];
+    const neighbour* e = table_.data() + offset_[i + 1];
+    for (const neighbour* k = b; k != e; ++k) {
+      const vector& mj = m[k->j];
+      h += k->s * (Real(3) * k->e.dot(mj) * k->e - mj);
+    }
+    return h;
+  }
+
+  /// y = A m (scaled system).
+  void apply(std::span<const vector> m, std::span<vector> y) const {
+    for (std::size_t i = 0; i < size(); ++i) y[i] = inv_cp_[i] * m[i] - secondary_field(i, m.data());
+  }
+
+  /// ||b||_2 = sqrt(N) |H0|.
+  [[nodiscard]] Real rhs_norm() const noexcept { return std::sqrt(static_cast<Real>(size())) * H0_.norm(); }
+
+  /// The relative residual ||b - A m|| / ||b|| (0 when b = 0 and m = 0).
+  [[nodiscard]] Real relative_residual(std::span<const vector> m) const {
+    Real sum = 0;
+    for (std::size_t i = 0; i < size(); ++i) {
+      sum += (H0_ + secondary_field(i, m.data()) - inv_cp_[i] * m[i]).squaredNorm();
+    }
+    const Real bn = rhs_norm();
+    return bn > Real(0) ? std::sqrt(sum) / bn : std::sqrt(sum);
+  }
+
+ private:
+  static constexpr Real inv_four_pi = Real(1) / (Real(4) * std::numbers::pi_v<Real>);
+  struct kept_pair {
+    index_pair pr;
+    vector e;
+    Real s;
+  };
+  vector H0_ = vector::Zero();
+  std::vector<Real> inv_cp_, cp_;
+  std::vector<std::uint32_t> offset_, fill_;
+  std::vector<neighbour> table_;
+  std::vector<kept_pair> kept_;
+};
+
+namespace detail {
+
+/// Watches the size of successive updates and decides divergence (see solver_control).
+class divergence_monitor {
+ public:
+  explicit divergence_monitor(const solver_control& c) : c_(c) {}
+  /// Feeds the (scaled) update of one iteration; true when the iteration must stop as diverged.
+  bool diverging(double update) {
+    if (!std::isfinite(update)) return true;
+    // below round-off the update is noise: neither growth nor blow-up counts there
+    constexpr double noise = 1e3 * std::numeric_limits<double>::epsilon();
+    if (update > noise && update > last_) {
+      ++growth_;
+    } else {
+      growth_ = 0;
+    }
+    last_ = update;
+    if (update > noise) min_ = std::min(min_, update);
+    return growth_ >= c_.growth_window || (update > noise && update > c_.blowup * min_);
+  }
+
+ private:
+  solver_control c_;
+  double last_ = std::numeric_limits<double>::infinity();
+  double min_ = std::numeric_limits<double>::infinity();
+  int growth_ = 0;
+};
+
+/// A fixed norm for the divergence monitor: ||m_start||, or ||C_p H0|| when the start is zero.
+template <int Dim, class Real>
+double start_scale(const dipole_system<Dim, Real>& sys, std::span<const Eigen::Matrix<Real, Dim, 1>> m) {
+  double s = 0, t = 0;
+  for (std::size_t i = 0; i < sys.size(); ++i) {
+    s += static_cast<double>(m[i].squaredNorm());
+    t += static_cast<double>((sys.cp(i) * sys.H0()).squaredNorm());
+  }
+  return s > 0 ? std::sqrt(s) : (t > 0 ? std::sqrt(t) : 1.0);
+}
+
+inline void require_control(const solver_control& c, const char* who) {
+  require(c.tolerance > 0 && std::isfinite(c.tolerance), std::string(who) + ".tolerance", c.tolerance,
+          "must be positive");
+  require(c.max_iterations >= 1, std::string(who) + ".max_iterations", c.max_iterations, "must be >= 1");
+  require(c.growth_window >= 2, std::string(who) + ".growth_window", c.growth_window, "must be >= 2");
+  require(c.blowup > 1, std::string(who) + ".blowup", c.blowup, "must be > 1");
+}
+
+}  // namespace detail
+}  // namespace mrfluid

@@ -1,0 +1,65 @@
+// Gauss-Seidel solver policy for the mutual dipole moments (seed Eq. 2.24).
+//
+// One sweep visits the particles in index order and replaces m_i by C_p,i [H0 + sum_j T_ij m_j]
+// using the moments already updated in this sweep (j < i) and the old ones (j > i). The first
+// iterate is the moments passed in: the previous step's (warm start, as in the seed).
+//
+// Stopping rule: after each sweep the relative update ||m^{k+1} - m^k|| / ||m^{k+1}|| is
+// compared with the tolerance; when it is below, the true relative residual ||b - A m|| / ||b||
+// is computed (one extra pass) and must be below the tolerance too. The update sequence feeds
+// the divergence monitor (solver_control): consecutive growth or blow-up stops the solve as
+// `diverged`, the iteration limit as `stalled`; either is reported, never returned as converged.
+// Convergence is guaranteed when A is symmetric positive definite.
+#pragma once
+
+#include <cmath>
+#include <span>
+#include <vector>
+
+#include "mrfluid/magnetic/dipole_system.hpp"
+
+namespace mrfluid {
+
+struct gauss_seidel {
+  static constexpr const char* name = "gauss_seidel";
+  using params = solver_control;
+  params prm{};
+
+  template <int Dim, class Real>
+  solve_result solve(const dipole_system<Dim, Real>& sys, std::span<Eigen::Matrix<Real, Dim, 1>> m) {
+    using vector = Eigen::Matrix<Real, Dim, 1>;
+    detail::require_control(prm, name);
+    solve_result res;
+    detail::divergence_monitor monitor(prm);
+    const vector H0 = sys.H0();
+    const double scale = detail::start_scale(sys, std::span<const vector>(m.data(), m.size()));
+    vector* MRFLUID_RESTRICT mm = m.data();
+    for (int k = 1; k <= prm.max_iterations; ++k) {
+      Real du2 = 0, m2 = 0;
+      for (std::size_t i = 0; i < sys.size(); ++i) {
+        const vector mi = sys.cp(i) * (H0 + sys.secondary_field(i, mm));
+        du2 += (mi - mm[i]).squaredNorm();
+        m2 += mi.squaredNorm();
+        mm[i] = mi;
+      }
+      res.iterations = k;
+      const double update = m2 > Real(0) ? std::sqrt(static_cast<double>(du2 / m2)) : 0.0;
+      // divergence is judged on the update relative to a fixed scale (the start), since the
+      // relative update of a geometrically growing iterate tends to a constant
+      if (monitor.diverging(std::sqrt(static_cast<double>(du2)) / scale)) {
+        res.status = solver_status::diverged;
+        res.residual = static_cast<double>(sys.relative_residual(m));
+        return res;
+      }
+      if (update <= prm.tolerance) {
+        res.residual = static_cast<double>(sys.relative_residual(m));
+        if (res.residual <= prm.tolerance) return res;
+      }
+    }
+    res.status = solver_status::stalled;
+    res.residual = static_cast<double>(sys.relative_residual(m));
+    return res;
+  }
+};
+
+}  // namespace mrfluid

@@ -1,0 +1,72 @@
+// Jacobi (simultaneous update) solver policy for the mutual dipole moments.
+//
+// Every m_i is replaced at once by C_p,i [H0 + sum_j T_ij m_j^k] from the previous iterate only,
+// so the update parallelises trivially. It converges only when the spectral radius of the
+// coupling diag(C_p) T is below one, which is NOT implied by A being positive definite: for 3D
+// spheres at mu_r = 2000 a touching triangular (or square) layer perpendicular to the field has an
+// eigenvalue of the coupling below -1 (with a cutoff long enough to see the layer), and Jacobi
+// diverges where Gauss-Seidel converges (tests/validation/magnetic/test_solvers.cpp).
+//
+// Stopping rule and divergence detection as in gauss_seidel.hpp (same solver_control).
+#pragma once
+
+#include <cmath>
+#include <span>
+#include <vector>
+
+#include "mrfluid/magnetic/dipole_system.hpp"
+
+namespace mrfluid {
+
+struct jacobi {
+  static constexpr const char* name = "jacobi";
+  using params = solver_control;
+  params prm{};
+
+  template <int Dim, class Real>
+  solve_result solve(const dipole_system<Dim, Real>& sys, std::span<Eigen::Matrix<Real, Dim, 1>> m) {
+    using vector = Eigen::Matrix<Real, Dim, 1>;
+    detail::require_control(prm, name);
+    auto& next = workspace<Dim, Real>();
+    next.resize(sys.size());
+    solve_result res;
+    detail::divergence_monitor monitor(prm);
+    const vector H0 = sys.H0();
+    const double scale = detail::start_scale(sys, std::span<const vector>(m.data(), m.size()));
+    for (int k = 1; k <= prm.max_iterations; ++k) {
+      Real du2 = 0, m2 = 0;
+      const vector* MRFLUID_RESTRICT mm = m.data();
+      for (std::size_t i = 0; i < sys.size(); ++i) {  // independent rows: parallel-ready
+        next[i] = sys.cp(i) * (H0 + sys.secondary_field(i, mm));
+        du2 += (next[i] - mm[i]).squaredNorm();
+        m2 += next[i].squaredNorm();
+      }
+      std::copy(next.begin(), next.end(), m.begin());
+      res.iterations = k;
+      const double update = m2 > Real(0) ? std::sqrt(static_cast<double>(du2 / m2)) : 0.0;
+      // divergence is judged on the update relative to a fixed scale (the start), since the
+      // relative update of a geometrically growing iterate tends to a constant
+      if (monitor.diverging(std::sqrt(static_cast<double>(du2)) / scale)) {
+        res.status = solver_status::diverged;
+        res.residual = static_cast<double>(sys.relative_residual(m));
+        return res;
+      }
+      if (update <= prm.tolerance) {
+        res.residual = static_cast<double>(sys.relative_residual(m));
+        if (res.residual <= prm.tolerance) return res;
+      }
+    }
+    res.status = solver_status::stalled;
+    res.residual = static_cast<double>(sys.relative_residual(m));
+    return res;
+  }
+
+ private:
+  template <int Dim, class Real>
+  static std::vector<Eigen::Matrix<Real, Dim, 1>>& workspace() {
+    thread_local std::vector<Eigen::Matrix<Real, Dim, 1>> w;
+    return w;
+  }
+};
+
+}  // namespace mrfluid
