@@ -47,6 +47,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "mrfluid/core/errors.hpp"
 
@@ -174,23 +175,30 @@ class two_sphere_solver {
             d_over_a, "must be at least 2 + min_gap (" + detail::to_text(p_.min_gap) + ")");
   }
 
-  // Reduced translation matrix entry for order m, row k, column n (1-based):
+  // Reduced translation matrix entries for order m, row k, column n (1-based):
   //   m = 0: (n+k)!/(n! k!) rho^(n+k+1)        m = 1: (n+k)!/((n-1)! (k+1)!) rho^(n+k+1)
-  static double coeff(int m, int k, int n, long double log_rho) {
-    const long double lg =
-        std::lgamma(static_cast<long double>(n + k + 1)) - std::lgamma(static_cast<long double>(n - m + 1)) -
-        std::lgamma(static_cast<long double>(k + m + 1)) + static_cast<long double>(n + k + 1) * log_rho;
-    return static_cast<double>(std::exp(lg));
+  // from a table of ln(i!) in long double (the exponent is summed in long double, then one exp).
+  static Eigen::MatrixXd translation(int m, int L, double rho) {
+    std::vector<long double> lf(static_cast<std::size_t>(2 * L + 3));
+    lf[0] = 0;
+    for (std::size_t i = 1; i < lf.size(); ++i) lf[i] = lf[i - 1] + std::log(static_cast<long double>(i));
+    const long double log_rho = std::log(static_cast<long double>(rho));
+    Eigen::MatrixXd T(L + 1, L);
+    for (int n = 1; n <= L; ++n)
+      for (int k = 1; k <= L + 1; ++k) {
+        const long double e = lf[static_cast<std::size_t>(n + k)] - lf[static_cast<std::size_t>(n - m)] -
+                              lf[static_cast<std::size_t>(k + m)] +
+                              static_cast<long double>(n + k + 1) * log_rho;
+        T(k - 1, n - 1) = std::exp(static_cast<double>(e));
+      }
+    return T;
   }
 
   // Solves (I - s D_alpha T) A = alpha_1 e_1 with s = +1 (m = 0) or -1 (m = 1), T the reduced
   // translation matrix: the mirror-reduced boundary conditions of the pair.
   order_solution solve_order(int m, double rho, int L) const {
-    const long double log_rho = std::log(static_cast<long double>(rho));
     const double s = (m == 0) ? 1.0 : -1.0;
-    Eigen::MatrixXd T(L + 1, L);
-    for (int k = 1; k <= L + 1; ++k)
-      for (int n = 1; n <= L; ++n) T(k - 1, n - 1) = coeff(m, k, n, log_rho);
+    const Eigen::MatrixXd T = translation(m, L, rho);
     Eigen::VectorXd alpha(L);
     for (int n = 1; n <= L; ++n) alpha(n - 1) = n * (mu_r_ - 1.0) / (n * (mu_r_ + 1.0) + 1.0);
     Eigen::MatrixXd S = Eigen::MatrixXd::Identity(L, L) - s * alpha.asDiagonal() * T.topRows(L);
