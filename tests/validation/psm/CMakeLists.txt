@@ -1,0 +1,2 @@
+mrfluid_add_test(NAME validation_psm_drag SOURCES test_psm_drag.cpp LABELS validation TIMEOUT 120)
+mrfluid_add_test(NAME validation_psm_drag_sweep SOURCES test_psm_drag_sweep.cpp LABELS long TIMEOUT 1800)

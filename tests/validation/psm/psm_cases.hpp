@@ -1,0 +1,112 @@
+// Shared set-ups of the PSM validation tests (tests/validation/psm): lattice units throughout.
+#pragma once
+
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <mrfluid/coupling/hydrodynamic_force.hpp>
+#include <mrfluid/coupling/solid_fraction.hpp>
+#include <mrfluid/lattice/D2Q9.hpp>
+#include <mrfluid/lattice/D3Q19.hpp>
+#include <mrfluid/lbm/fluid.hpp>
+#include <mrfluid/lbm/psm.hpp>
+#include <numbers>
+#include <vector>
+
+namespace psm_cases {
+
+/// Sangani & Acrivos (1982), Table 1: dimensionless drag F/(mu U) per unit length of a square array
+/// of cylinders, U the superficial velocity (REFERENCES.md).
+inline double sangani_acrivos(double phi) {
+  if (std::abs(phi - 0.05) < 1e-12) return 15.56;
+  if (std::abs(phi - 0.10) < 1e-12) return 24.83;
+  if (std::abs(phi - 0.20) < 1e-12) return 51.53;
+  return std::nan("");
+}
+
+/// Zick & Homsy (1982), Table 2: K = F/(6 pi mu a U) for a simple cubic array of spheres.
+inline double zick_homsy(double phi) {
+  if (std::abs(phi - 0.027) < 1e-12) return 2.008;
+  if (std::abs(phi - 0.064) < 1e-12) return 2.810;
+  if (std::abs(phi - 0.125) < 1e-12) return 4.292;
+  return std::nan("");
+}
+
+struct drag_result {
+  double drag = 0;         ///< F/(mu U) from the driving force over the whole cell, g L^2 / (mu U)
+  double reference = 0;    ///< the published value
+  double error = 0;        ///< drag / reference - 1
+  double balance = 0;      ///< PSM force on the particle / body force put into the fluid - 1
+  double radius = 0;       ///< the radius used (lattice units), chosen so that phi is exact
+  std::size_t length = 0;  ///< the periodic cell, L x L nodes
+  std::size_t steps = 0;   ///< steps to steady state
+  double seconds = 0;
+  double reynolds = 0;  ///< U 2R / nu
+};
+
+/// Steady Stokes flow through a square array of fixed cylinders at solid fraction phi: one
+/// cylinder in a periodic L x L cell, driven by a body force g along x. L = round(r0 sqrt(pi/phi))
+/// and R = L sqrt(phi/pi), so the solid fraction is exactly phi and R is within 2 % of r0.
+template <class Weighting, class Solid>
+drag_result cylinder_array_drag(double phi, double r0, double tau, double tolerance = 1e-6,
+                                std::size_t max_steps = 400000) {
+  using policy = mrfluid::psm<Weighting, Solid, 2, double>;
+  using fluid_t = mrfluid::lattice_fluid<mrfluid::D2Q9, policy>;
+  const auto start = std::chrono::steady_clock::now();
+  drag_result res;
+  const auto L = static_cast<std::size_t>(std::lround(r0 * std::sqrt(std::numbers::pi / phi)));
+  const double R = double(L) * std::sqrt(phi / std::numbers::pi);
+  res.radius = R, res.length = L, res.reference = sangani_acrivos(phi);
+  const int n = static_cast<int>(L);
+  mrfluid::solid_coverage<2> cov(mrfluid::lattice_extent<2>{{n, n}, {true, true}});
+  // Centre on a node (cell centre L/2 + 1/2 for odd L is a node; for even L a cell corner).
+  const Eigen::Vector2d centre(0.5 * double(L), 0.5 * double(L));
+  cov.build(std::vector<Eigen::Vector2d>{centre}, std::vector<double>{R},
+            std::vector<Eigen::Vector2d>{Eigen::Vector2d::Zero()}, std::vector<double>{0.0});
+  const double nu = (tau - 0.5) / 3.0;
+  // Target U ~ 2e-4 (Re = U 2R / nu <~ 0.04): U ~ g L^2 / (mu K), so g = 2e-4 mu K / L^2.
+  const double g = 2e-4 * nu * res.reference / double(L * L);
+  typename fluid_t::params p;
+  p.extent = {L, L};
+  p.tau = tau;
+  p.body_force = {g, 0.0};
+  p.check_interval = 1000;
+  fluid_t fluid(p, policy(cov));
+  double b_sum = 0;
+  for (std::size_t node = 0; node < L * L; ++node) b_sum += Weighting::weight(cov.gamma(node), tau);
+  const double input = g * (double(L * L) - b_sum);  // body force the PSM puts into the fluid per step
+  // Superficial velocity: the flux through the column farthest from the cylinder over the width.
+  auto superficial = [&] {
+    double q = 0;
+    for (std::size_t y = 0; y < L; ++y) {
+      const auto s = fluid.at({0, y});
+      q += s.rho * s.u[0];
+    }
+    return q / double(L);
+  };
+  // Steady state: the slowest viscous mode decays on t_c = L^2 / (4 pi^2 nu); check every t_c / 4
+  // and stop when U changed by less than `tolerance` (relative) over that interval, which leaves
+  // an error of about that size in U.
+  const double tc = double(L * L) / (4.0 * std::numbers::pi * std::numbers::pi * nu);
+  const auto chunk = std::max<std::size_t>(50, static_cast<std::size_t>(tc / 4));
+  double last = 0;
+  std::size_t steps = 0;
+  while (steps < max_steps) {
+    fluid.run(chunk);
+    steps += chunk;
+    const double u = superficial();
+    if (std::abs(u - last) < tolerance * std::abs(u)) break;
+    last = u;
+  }
+  const double U = superficial();
+  const auto loads = mrfluid::sum_hydrodynamic_loads(cov, 1);
+  res.drag = g * double(L * L) / (nu * U);  // mu = rho0 nu with rho0 = 1
+  res.error = res.drag / res.reference - 1.0;
+  res.balance = loads.force[0][0] / input - 1.0;
+  res.steps = steps;
+  res.reynolds = U * 2 * R / nu;
+  res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return res;
+}
+
+}  // namespace psm_cases
