@@ -1,0 +1,50 @@
+// The CollisionModel concept: the per-node collision policy of the fused stream-collide loop.
+//
+// Contract. Inside every time step the solver visits each fluid node exactly once. It gathers the
+// node's Q incoming (post-streaming, pre-collision) populations into a small local array f, computes
+// the density and the Guo-shifted velocity from them, and calls
+//
+//     policy.collide(ctx, f);
+//
+// where ctx is a collision_context (below): the linear node index, rho, u, the body-force density
+// and the BGK relaxation rate omega = 1/tau of the fluid. On return f must hold the post-collision
+// populations, which the solver streams. A policy:
+//   - is a small value type held by the solver ([[no_unique_address]]: a stateless policy such as
+//     mrfluid::bgk costs no storage and, being inlined, no time);
+//   - may hold pointers to side arrays indexed by ctx.node (for the partially saturated cell
+//     method: solid fraction and solid velocity in; per-node momentum exchange out). Writes to such
+//     arrays must be indexed by ctx.node only: nodes are visited in an unspecified order, possibly
+//     several at a time in SIMD lanes, so a policy must carry no other state from node to node;
+//   - must not allocate, throw or call anything virtual (it runs once per node per step);
+//   - adds the body force itself (it knows its own relaxation), e.g. through lbm/forcing.hpp.
+// ctx.u is the velocity of the Guo scheme, u = (sum_i f_i c_i + F/2) / rho, the physical fluid
+// velocity at the node; ctx.node = x + nx (y + ny z).
+#pragma once
+
+#include <array>
+#include <concepts>
+#include <cstddef>
+
+#include "mrfluid/concepts/lattice.hpp"
+
+namespace mrfluid {
+
+template <Lattice L, std::floating_point Real>
+struct collision_context {
+  std::size_t node;                                        ///< x + nx (y + ny z)
+  Real rho;                                                ///< density, sum_i f_i
+  std::array<Real, static_cast<std::size_t>(L::d)> u;      ///< velocity (sum f c + F/2) / rho
+  std::array<Real, static_cast<std::size_t>(L::d)> force;  ///< body-force density F (lattice units)
+  Real omega;                                              ///< 1/tau of the fluid
+};
+
+template <Lattice L, std::floating_point Real>
+using population_array = std::array<Real, static_cast<std::size_t>(L::q)>;
+
+template <class C, class L, class Real>
+concept CollisionModel = Lattice<L> && std::floating_point<Real> && std::copy_constructible<C> &&
+    requires(C& c, const collision_context<L, Real>& ctx, population_array<L, Real>& f) {
+  { c.collide(ctx, f) } -> std::same_as<void>;
+};
+
+}  // namespace mrfluid

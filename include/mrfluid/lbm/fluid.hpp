@@ -1,0 +1,577 @@
+// mrfluid::lattice_fluid: the lattice Boltzmann fluid solver (seed Section 3.1), lattice units.
+//
+//   using fluid = mrfluid::lattice_fluid<mrfluid::D2Q9>;                 // BGK, double, two_lattice
+//   fluid::params p;
+//   p.extent = {64, 32};
+//   p.tau = 0.8;
+//   p.boundary[1] = {.walls = true, .upper_velocity = {0.01, 0.0}};     // Couette along x
+//   fluid f(p);
+//   f.initialize_uniform(1.0, {0.0, 0.0});
+//   f.run(1000);
+//   auto m = f.macroscopic();                                           // rho, u on every node
+//
+// Template parameters: the lattice (D2Q9, D3Q19: mrfluid::Lattice), the per-node collision policy
+// (mrfluid::bgk, later psm: mrfluid::CollisionModel), the floating-point type, and the streaming
+// scheme (mrfluid::two_lattice or the in-place mrfluid::aa_pattern, lbm/streaming.hpp).
+//
+// One step() is one fused stream-collide sweep over all nodes (no allocation, no virtual call),
+// then the momentum-exchange wall forces of that step are summed over the wall rows, and every
+// params::check_interval steps the density of every node is checked to lie in
+// [min_density_ratio, max_density_ratio] * rho0 (this also catches NaN and infinity); otherwise
+// mrfluid::instability_error names the step, the node and the value.
+//
+// Lattice units throughout: h = dt = 1, c_s^2 = 1/3, nu = (tau - 1/2)/3 (seed Eq. 3.10).
+// Time convention: after n steps the macroscopic fields are the moments of the populations that
+// the (n+1)-th collision will see (streamed, bounced back), with the Guo velocity
+// u = (sum f c + F/2) / rho. The initial state sets the post-collision populations to equilibrium.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <concepts>
+#include <cstddef>
+#include <sstream>
+#include <string>
+
+#include "mrfluid/concepts/collision.hpp"
+#include "mrfluid/concepts/lattice.hpp"
+#include "mrfluid/config.hpp"
+#include "mrfluid/core/errors.hpp"
+#include "mrfluid/lattice/invariants.hpp"
+#include "mrfluid/lattice/unroll.hpp"
+#include "mrfluid/lbm/bgk.hpp"
+#include "mrfluid/lbm/boundaries.hpp"
+#include "mrfluid/lbm/equilibrium.hpp"
+#include "mrfluid/lbm/forcing.hpp"
+#include "mrfluid/lbm/macroscopic.hpp"
+#include "mrfluid/lbm/populations.hpp"
+#include "mrfluid/lbm/streaming.hpp"
+
+namespace mrfluid {
+
+/// Parameters of a lattice_fluid, all in lattice units.
+template <int D, class Real>
+struct fluid_params {
+  std::array<std::size_t, D> extent{};               ///< nodes along each axis (>= 1)
+  Real tau = Real(1);                                ///< BGK relaxation time (> 1/2)
+  Real rho0 = Real(1);                               ///< reference density (> 0), used by moving walls
+  std::array<Real, D> body_force{};                  ///< body-force density F (force per volume)
+  std::array<axis_boundary<D, Real>, D> boundary{};  ///< per axis: periodic or walls; x is periodic
+  std::size_t check_interval = 100;                  ///< density/NaN check every N steps (0: never)
+  Real min_density_ratio = Real(0.5);                ///< allowed density range, times rho0
+  Real max_density_ratio = Real(2);
+};
+
+/// Density and velocity at one node (initial conditions, point queries).
+template <int D, class Real>
+struct node_state {
+  Real rho;
+  std::array<Real, D> u;
+};
+
+template <class L, class Collision = bgk, class Real = double, class Streaming = two_lattice>
+class lattice_fluid {
+  static_assert(
+      Lattice<L>,
+      "mrfluid::lattice_fluid: the lattice type does not satisfy mrfluid::Lattice (concepts/lattice.hpp)");
+  static_assert(std::floating_point<Real>, "mrfluid::lattice_fluid: Real must be a floating-point type");
+  static_assert(
+      lattice_invariants::hold<L>(),
+      "mrfluid::lattice_fluid: the lattice breaks a moment invariant (weights, isotropy or opposites)");
+  static_assert(CollisionModel<Collision, L, Real>,
+                "mrfluid::lattice_fluid: the collision type does not satisfy mrfluid::CollisionModel "
+                "(concepts/collision.hpp)");
+  static_assert(StreamingScheme<Streaming>,
+                "mrfluid::lattice_fluid: Streaming must be mrfluid::two_lattice or mrfluid::aa_pattern");
+
+ public:
+  using lattice = L;
+  using collision_type = Collision;
+  using real = Real;
+  using streaming = Streaming;
+  static constexpr int d = L::d;
+  static constexpr int q = L::q;
+  static constexpr std::size_t D = static_cast<std::size_t>(L::d);
+  static constexpr std::size_t Q = static_cast<std::size_t>(L::q);
+  static constexpr bool in_place = std::same_as<Streaming, aa_pattern>;
+  using params = fluid_params<d, Real>;
+  using vector = std::array<Real, D>;
+  using coordinates = std::array<std::size_t, D>;
+  using state = node_state<d, Real>;
+  using field = macroscopic_field<d, Real>;
+
+  explicit lattice_fluid(const params& p, Collision collision = Collision{})
+      : p_(validated(p)),
+        nx_(p.extent[0]),
+        ny_(p.extent[1]),
+        nz_(D == 3 ? p.extent[D - 1] : 1),
+        n_(nx_ * ny_ * nz_),
+        omega_(Real(1) / p.tau),
+        collision_(std::move(collision)),
+        a_(Q, n_) {
+    if constexpr (!in_place) b_ = population_storage<Real>(Q, n_);
+    for (std::size_t a = 1; a < D; ++a) {
+      if (!p_.boundary[a].walls) continue;
+      has_walls_ = true;
+      for (std::size_t i = 0; i < Q; ++i) {
+        delta_[2 * a][i] = bounce_back_correction<L>(i, p_.rho0, p_.boundary[a].lower_velocity);
+        delta_[2 * a + 1][i] = bounce_back_correction<L>(i, p_.rho0, p_.boundary[a].upper_velocity);
+      }
+    }
+    force_on_ = std::any_of(p_.body_force.begin(), p_.body_force.end(), [](Real v) { return v != Real(0); });
+    initialize_uniform(p_.rho0, vector{});
+  }
+
+  // ---- set-up -------------------------------------------------------------------------------
+  /// Sets every node to equilibrium at fn(coordinates) -> node_state{rho, u}; resets the clock.
+  template <class Fn>
+  void initialize(Fn&& fn) {
+    for (std::size_t z = 0; z < nz_; ++z)
+      for (std::size_t y = 0; y < ny_; ++y)
+        for (std::size_t x = 0; x < nx_; ++x) {
+          const state s = fn(coords(x, y, z));
+          require(s.rho > Real(0) && std::isfinite(s.rho), "initial density", s.rho,
+                  "must be positive and finite");
+          const auto feq = equilibria<L>(s.rho, s.u);
+          const std::size_t n = x + nx_ * (y + ny_ * z);
+          for (std::size_t i = 0; i < Q; ++i) post_slot(i)[n] = feq[i];
+        }
+    swapped_ = true;
+    t_ = 0;
+    wall_force_ = {};
+  }
+  void initialize_uniform(Real rho, const vector& u) {
+    initialize([&](const coordinates&) { return state{rho, u}; });
+  }
+
+  // ---- time stepping ------------------------------------------------------------------------
+  /// One fused stream-collide step (plus wall-force sums, and the stability check when due).
+  void step() {
+    if constexpr (in_place) {
+      if (swapped_) {
+        sweep_rows<stream_kind::aa_stream>();
+      } else {
+        local_sweep();
+      }
+      swapped_ = !swapped_;
+    } else {
+      sweep_rows<stream_kind::pull>();
+      std::swap(a_, b_);
+    }
+    ++t_;
+    if (has_walls_) measure_wall_forces();
+    if (p_.check_interval != 0 && t_ % p_.check_interval == 0) check_stability();
+  }
+  void run(std::size_t steps) {
+    for (std::size_t s = 0; s < steps; ++s) step();
+  }
+
+  // ---- queries ------------------------------------------------------------------------------
+  [[nodiscard]] std::size_t node_count() const noexcept { return n_; }
+  [[nodiscard]] const coordinates& extent() const noexcept { return p_.extent; }
+  [[nodiscard]] std::size_t steps_done() const noexcept { return t_; }
+  [[nodiscard]] const params& parameters() const noexcept { return p_; }
+  [[nodiscard]] Real tau() const noexcept { return p_.tau; }
+  [[nodiscard]] Real viscosity() const noexcept { return (p_.tau - Real(0.5)) / Real(3); }
+  [[nodiscard]] Collision& collision() noexcept { return collision_; }
+  [[nodiscard]] const Collision& collision() const noexcept { return collision_; }
+  /// Bytes of population storage (for the roofline: 2 Q sizeof(Real) are moved per node update).
+  [[nodiscard]] std::size_t population_bytes() const noexcept {
+    return a_.bytes() + (in_place ? 0 : b_.bytes());
+  }
+
+  /// Density and Guo velocity at one node (gathers its Q incoming populations).
+  [[nodiscard]] state at(const coordinates& x) const noexcept {
+    std::array<Real, Q> f;
+    gather(x, f);
+    Real rho;
+    vector j;
+    moments<L>(f, rho, j);
+    return {rho, guo_velocity(j, rho, p_.body_force)};
+  }
+
+  /// Density and velocity on every node (allocates the field once; reuse it to avoid that).
+  void macroscopic(field& m) const {
+    m.extent = p_.extent;
+    m.rho.resize(n_);
+    for (auto& c : m.u) c.resize(n_);
+    for (std::size_t z = 0; z < nz_; ++z)
+      for (std::size_t y = 0; y < ny_; ++y)
+        for (std::size_t x = 0; x < nx_; ++x) {
+          const std::size_t n = x + nx_ * (y + ny_ * z);
+          const state s = at(coords(x, y, z));
+          m.rho[n] = s.rho;
+          for (std::size_t a = 0; a < D; ++a) m.u[a][n] = s.u[a];
+        }
+  }
+  [[nodiscard]] field macroscopic() const {
+    field m;
+    macroscopic(m);
+    return m;
+  }
+
+  /// Total mass sum_x sum_i f_i (accumulated in double).
+  [[nodiscard]] double total_mass() const noexcept {
+    double m = 0;
+    for (std::size_t i = 0; i < Q; ++i) {
+      const Real* a = a_[i];
+      double s = 0;
+      for (std::size_t n = 0; n < n_; ++n) s += double(a[n]);
+      m += s;
+    }
+    return m;
+  }
+  /// Total momentum sum_x rho u (Guo velocity, accumulated in double).
+  [[nodiscard]] std::array<double, D> total_momentum() const {
+    std::array<double, D> j{};
+    for (std::size_t z = 0; z < nz_; ++z)
+      for (std::size_t y = 0; y < ny_; ++y)
+        for (std::size_t x = 0; x < nx_; ++x) {
+          const state s = at(coords(x, y, z));
+          for (std::size_t a = 0; a < D; ++a) j[a] += double(s.rho) * double(s.u[a]);
+        }
+    return j;
+  }
+
+  /// Force the fluid exerted on the wall at the low (side 0) or high (side 1) end of `axis`
+  /// during the last step, by momentum exchange summed over every link crossing that wall.
+  [[nodiscard]] std::array<double, D> wall_force(std::size_t axis, std::size_t side) const {
+    require(axis >= 1 && axis < D && p_.boundary[axis].walls, "axis", axis, "this axis has no walls");
+    require(side <= 1, "side", side, "0 (lower wall) or 1 (upper wall)");
+    return wall_force_[2 * axis + side];
+  }
+
+ private:
+  enum class stream_kind { pull, aa_stream, aa_local };
+
+  static params validated(const params& p) {
+    static constexpr const char* axis_names[3] = {"x", "y", "z"};
+    for (std::size_t a = 0; a < D; ++a)
+      require(p.extent[a] >= 1, std::string("extent.") + axis_names[a], p.extent[a],
+              "the domain needs at least one node along every axis");
+    require(p.tau > Real(0.5) && std::isfinite(p.tau), "tau", p.tau,
+            "the relaxation time must exceed 1/2 (viscosity nu = (tau - 1/2)/3 > 0)");
+    require(p.rho0 > Real(0) && std::isfinite(p.rho0), "rho0", p.rho0,
+            "the reference density must be positive");
+    for (std::size_t a = 0; a < D; ++a)
+      require(std::isfinite(p.body_force[a]), std::string("body_force.") + axis_names[a], p.body_force[a],
+              "must be finite");
+    require(!p.boundary[0].walls, "boundary.x.walls", p.boundary[0].walls,
+            "walls are supported on y (and z) only; the x axis is periodic");
+    const double cs = std::sqrt(double(L::template cs2<Real>));
+    for (std::size_t a = 1; a < D; ++a) {
+      if (!p.boundary[a].walls) continue;
+      for (int side = 0; side < 2; ++side) {
+        const auto& uw = side == 0 ? p.boundary[a].lower_velocity : p.boundary[a].upper_velocity;
+        const std::string name =
+            std::string("boundary.") + axis_names[a] + (side == 0 ? ".lower_velocity" : ".upper_velocity");
+        require(uw[a] == Real(0), name + "." + axis_names[a], uw[a],
+                "a wall moves tangentially only (no velocity normal to it)");
+        double s = 0;
+        for (std::size_t b = 0; b < D; ++b) s += double(uw[b]) * double(uw[b]);
+        const double mach = std::sqrt(s) / cs;
+        require(std::isfinite(mach) && mach <= max_wall_mach, name + " (lattice Mach |u_w|/c_s)", mach,
+                "must not exceed mrfluid::max_wall_mach = 0.3");
+      }
+    }
+    require(p.min_density_ratio > Real(0) && p.min_density_ratio < Real(1), "min_density_ratio",
+            p.min_density_ratio, "must lie in (0, 1)");
+    require(p.max_density_ratio > Real(1) && std::isfinite(p.max_density_ratio), "max_density_ratio",
+            p.max_density_ratio, "must exceed 1");
+    return p;
+  }
+
+  [[nodiscard]] coordinates coords(std::size_t x, std::size_t y, std::size_t z) const noexcept {
+    coordinates c{};
+    c[0] = x;
+    c[1] = y;
+    if constexpr (D == 3) c[2] = z;
+    return c;
+  }
+
+  /// Where the link from row (y, z) along sign * c_i leads: the row it reaches (periodic wrap), or
+  /// the wall face it crosses (2 axis + side; -1 if none). The first walled axis crossed wins,
+  /// which attributes edge links of a duct to the y wall, consistently everywhere.
+  struct link {
+    std::size_t row;
+    int face;
+  };
+  [[nodiscard]] link follow(std::size_t y, std::size_t z, std::size_t i, int sign) const noexcept {
+    std::array<std::ptrdiff_t, 3> v{0, std::ptrdiff_t(y), std::ptrdiff_t(z)};
+    const std::array<std::ptrdiff_t, 3> len{std::ptrdiff_t(nx_), std::ptrdiff_t(ny_), std::ptrdiff_t(nz_)};
+    for (std::size_t a = 1; a < D; ++a) {
+      v[a] += sign * L::c[i][a];
+      if (v[a] < 0 || v[a] >= len[a]) {
+        if (p_.boundary[a].walls) return {0, int(2 * a + (v[a] < 0 ? 0 : 1))};
+        v[a] = (v[a] + len[a]) % len[a];
+      }
+    }
+    return {std::size_t(v[1]) + ny_ * std::size_t(v[2]), -1};
+  }
+
+  /// The array holding the post-collision population f_j* in the post-collision layout
+  /// (two_lattice: A_j; aa_pattern after a local step or initialisation: A_opp(j)).
+  [[nodiscard]] Real* post_slot(std::size_t j) noexcept {
+    if constexpr (in_place) {
+      return a_[std::size_t(L::opposite[j])];
+    } else {
+      return a_[j];
+    }
+  }
+  [[nodiscard]] const Real* post_slot(std::size_t j) const noexcept {
+    if constexpr (in_place) {
+      return a_[std::size_t(L::opposite[j])];
+    } else {
+      return a_[j];
+    }
+  }
+
+  /// The Q incoming populations of node x (what the next collision will see).
+  void gather(const coordinates& c, std::array<Real, Q>& f) const noexcept {
+    const std::size_t x = c[0], y = c[1], z = D == 3 ? c[D - 1] : 0;
+    const std::size_t n = x + nx_ * (y + ny_ * z);
+    if (in_place && !swapped_) {
+      for (std::size_t i = 0; i < Q; ++i) f[i] = a_[i][n];
+      return;
+    }
+    for (std::size_t i = 0; i < Q; ++i) {
+      const link l = follow(y, z, i, -1);
+      if (l.face >= 0) {
+        f[i] = post_slot(std::size_t(L::opposite[i]))[n] + delta_[std::size_t(l.face)][i];
+      } else {
+        const std::size_t xs = wrap(std::ptrdiff_t(x) - L::c[i][0]);
+        f[i] = post_slot(i)[xs + nx_ * l.row];
+      }
+    }
+  }
+  [[nodiscard]] std::size_t wrap(std::ptrdiff_t x) const noexcept {
+    const auto nx = std::ptrdiff_t(nx_);
+    return std::size_t(x < 0 ? x + nx : (x >= nx ? x - nx : x));
+  }
+
+  /// Moments, Guo velocity and the collision policy at one node.
+  template <bool Force>
+  MRFLUID_ALWAYS_INLINE void collide_node(std::size_t node, std::array<Real, Q>& f, const vector& force,
+                                          Real omega) {
+    Real rho;
+    vector j;
+    moments<L>(f, rho, j);
+    collision_context<L, Real> ctx{node, rho, {}, {}, omega};
+    const Real inv = Real(1) / rho;
+    if constexpr (Force) {
+      ctx.force = force;
+      unroll<D>([&](auto a) { ctx.u[a] = (j[a] + Real(0.5) * force[a]) * inv; });
+    } else {
+      unroll<D>([&](auto a) { ctx.u[a] = j[a] * inv; });
+    }
+    collision_.collide(ctx, f);
+  }
+
+  /// Per-row addressing: f_i = src_i[x - cx_i] (+ radd_i), dst_i[x + cx_i] = f_i* (+ wadd_i), with
+  /// the shifts applied only where the scheme streams. A bounced link points src/dst at the node's
+  /// own slot of the opposite direction, pre-shifted by cx_i so the same index expression works.
+  struct row_plan {
+    std::array<const Real*, Q> src;
+    std::array<Real*, Q> dst;
+    std::array<Real, Q> radd, wadd;
+    std::array<bool, Q> rbounce, wbounce;
+  };
+
+  template <bool ReadShift, bool WriteShift, bool Wall, bool Force>
+  void run_row(const row_plan& plan, std::size_t offset, std::size_t length) {
+    const std::array<const Real*, Q> src = plan.src;
+    const std::array<Real*, Q> dst = plan.dst;
+    const std::array<Real, Q> radd = plan.radd, wadd = plan.wadd;
+    const vector force = p_.body_force;
+    const Real omega = omega_;
+    const auto len = std::ptrdiff_t(length);
+    constexpr bool shifts = ReadShift || WriteShift;
+    const std::ptrdiff_t x0 = shifts ? 1 : 0, x1 = shifts ? len - 1 : len;
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC ivdep
+#endif
+    for (std::ptrdiff_t x = x0; x < x1; ++x) {
+      std::array<Real, Q> f;
+      unroll<Q>([&](auto i) {
+        constexpr int cx = ReadShift ? L::c[i][0] : 0;
+        f[i] = src[i][x - cx];
+        if constexpr (Wall) f[i] += radd[i];
+      });
+      collide_node<Force>(offset + std::size_t(x), f, force, omega);
+      unroll<Q>([&](auto i) {
+        constexpr int cx = WriteShift ? L::c[i][0] : 0;
+        if constexpr (Wall && WriteShift) {
+          dst[i][x + cx] = f[i] + wadd[i];
+        } else {
+          dst[i][x + cx] = f[i];
+        }
+      });
+    }
+    if constexpr (shifts) {
+      // The two end nodes of the row wrap around the periodic x axis.
+      for (std::ptrdiff_t x : {std::ptrdiff_t(0), len - 1}) {
+        if (x == len - 1 && len == 1) break;
+        std::array<Real, Q> f;
+        unroll<Q>([&](auto i) {
+          constexpr int cx = L::c[i][0];
+          const std::ptrdiff_t xs =
+              (!ReadShift || plan.rbounce[i]) ? x - (ReadShift ? cx : 0) : std::ptrdiff_t(wrap(x - cx));
+          f[i] = src[i][xs];
+          if constexpr (Wall) f[i] += radd[i];
+        });
+        collide_node<Force>(offset + std::size_t(x), f, force, omega);
+        unroll<Q>([&](auto i) {
+          constexpr int cx = L::c[i][0];
+          const std::ptrdiff_t xd =
+              (!WriteShift || plan.wbounce[i]) ? x + (WriteShift ? cx : 0) : std::ptrdiff_t(wrap(x + cx));
+          if constexpr (Wall && WriteShift) {
+            dst[i][xd] = f[i] + wadd[i];
+          } else {
+            dst[i][xd] = f[i];
+          }
+        });
+      }
+    }
+  }
+
+  template <bool ReadShift, bool WriteShift>
+  void dispatch_row(const row_plan& plan, bool wall, std::size_t offset, std::size_t length) {
+    if (wall) {
+      if (force_on_) {
+        run_row<ReadShift, WriteShift, true, true>(plan, offset, length);
+      } else {
+        run_row<ReadShift, WriteShift, true, false>(plan, offset, length);
+      }
+    } else {
+      if (force_on_) {
+        run_row<ReadShift, WriteShift, false, true>(plan, offset, length);
+      } else {
+        run_row<ReadShift, WriteShift, false, false>(plan, offset, length);
+      }
+    }
+  }
+
+  /// The streaming sweeps (two_lattice pull, AA streaming step), row by row.
+  template <stream_kind Kind>
+  void sweep_rows() {
+    row_plan plan{};
+    for (std::size_t z = 0; z < nz_; ++z)
+      for (std::size_t y = 0; y < ny_; ++y) {
+        const std::size_t row = y + ny_ * z, off = row * nx_;
+        bool wall = false;
+        for (std::size_t i = 0; i < Q; ++i) {
+          const auto o = std::size_t(L::opposite[i]);
+          const int cx = L::c[i][0];
+          const link in = follow(y, z, i, -1);
+          plan.rbounce[i] = in.face >= 0;
+          plan.radd[i] = in.face >= 0 ? delta_[std::size_t(in.face)][i] : Real(0);
+          plan.wadd[i] = Real(0);
+          plan.wbounce[i] = false;
+          wall = wall || in.face >= 0;
+          if constexpr (Kind == stream_kind::pull) {
+            plan.src[i] = in.face >= 0 ? a_[o] + off + cx : a_[i] + in.row * nx_;
+            plan.dst[i] = b_[i] + off;
+          } else {
+            plan.src[i] = in.face >= 0 ? a_[i] + off + cx : a_[o] + in.row * nx_;
+            const link out = follow(y, z, i, +1);
+            plan.wbounce[i] = out.face >= 0;
+            plan.wadd[i] = out.face >= 0 ? delta_[std::size_t(out.face)][o] : Real(0);
+            plan.dst[i] = out.face >= 0 ? a_[o] + off - cx : a_[i] + out.row * nx_;
+            wall = wall || out.face >= 0;
+          }
+        }
+        if constexpr (Kind == stream_kind::pull) {
+          dispatch_row<true, false>(plan, wall, off, nx_);
+        } else {
+          dispatch_row<true, true>(plan, wall, off, nx_);
+        }
+      }
+  }
+
+  /// AA local step: no streaming, so the whole domain is one contiguous loop.
+  void local_sweep() {
+    row_plan plan{};
+    for (std::size_t i = 0; i < Q; ++i) {
+      plan.src[i] = a_[i];
+      plan.dst[i] = a_[std::size_t(L::opposite[i])];
+    }
+    dispatch_row<false, false>(plan, false, 0, n_);
+  }
+
+  /// Momentum exchange over every wall link of the last step (see lbm/boundaries.hpp).
+  void measure_wall_forces() {
+    wall_force_ = {};
+    for (std::size_t a = 1; a < D; ++a) {
+      if (!p_.boundary[a].walls) continue;
+      for (std::size_t side = 0; side < 2; ++side) {
+        const std::size_t face = 2 * a + side;
+        const std::size_t fixed = side == 0 ? 0 : (a == 1 ? ny_ : nz_) - 1;
+        const std::size_t other = a == 1 ? nz_ : ny_;
+        std::array<double, D>& force = wall_force_[face];
+        for (std::size_t k = 0; k < Q; ++k) {
+          if (L::c[k][a] != (side == 0 ? -1 : 1)) continue;
+          const auto o = std::size_t(L::opposite[k]);
+          // After a local step or a pull step, f_k* sits in the post-collision slot; after an AA
+          // streaming step the bounced value f_k* + delta_o sits in the natural slot A_o.
+          const bool natural = in_place && !swapped_;
+          const Real* slot = natural ? a_[o] : post_slot(k);
+          double sum = 0;
+          std::size_t links = 0;
+          for (std::size_t s = 0; s < other; ++s) {
+            const std::size_t y = a == 1 ? fixed : s, z = a == 1 ? s : fixed;
+            if (follow(y, z, k, +1).face != int(face)) continue;  // edge link owned by another wall
+            const Real* row = slot + (y + ny_ * z) * nx_;
+            for (std::size_t x = 0; x < nx_; ++x) sum += double(row[x]);
+            links += nx_;
+          }
+          const double dlt = double(delta_[face][o]);
+          const double fk2 = natural ? 2.0 * sum - 2.0 * dlt * double(links) : 2.0 * sum;
+          const double momentum = fk2 + dlt * double(links);
+          for (std::size_t b = 0; b < D; ++b) force[b] += double(L::c[k][b]) * momentum;
+        }
+      }
+    }
+  }
+
+  /// Density of every node in range (NaN fails the comparison too); throws instability_error.
+  void check_stability() const {
+    const Real lo = p_.min_density_ratio * p_.rho0, hi = p_.max_density_ratio * p_.rho0;
+    for (std::size_t r = 0; r < ny_ * nz_; ++r) {
+      const std::size_t off = r * nx_;
+      int bad = 0;
+      for (std::size_t x = 0; x < nx_; ++x) {
+        Real rho(0);
+        unroll<Q>([&](auto i) { rho += a_[i][off + x]; });
+        bad |= int(!(rho >= lo && rho <= hi));
+      }
+      if (bad == 0) continue;
+      for (std::size_t x = 0; x < nx_; ++x) {
+        Real rho(0);
+        for (std::size_t i = 0; i < Q; ++i) rho += a_[i][off + x];
+        if (rho >= lo && rho <= hi) continue;
+        std::ostringstream os;
+        os.precision(10);
+        const std::size_t y = r % ny_, z = r / ny_;
+        os << "mrfluid: lattice_fluid: density rho = " << rho << " at node (" << x << ", " << y;
+        if constexpr (D == 3) os << ", " << z;
+        os << ") [index " << off + x << "] left the allowed range [" << lo << ", " << hi
+           << "] (min/max_density_ratio * rho0) at step " << t_
+           << ": the run is unstable (tau too close to 1/2, or velocity or force too large)";
+        throw instability_error(os.str(), t_);
+      }
+    }
+  }
+
+  params p_;
+  std::size_t nx_, ny_, nz_, n_;
+  Real omega_;
+  [[no_unique_address]] Collision collision_;
+  population_storage<Real> a_, b_;
+  std::array<std::array<Real, Q>, 2 * D> delta_{};
+  std::array<std::array<double, D>, 2 * D> wall_force_{};
+  bool has_walls_ = false, force_on_ = false, swapped_ = true;
+  std::size_t t_ = 0;
+};
+
+}  // namespace mrfluid

@@ -1,0 +1,7 @@
+# Must-not-compile tests: each passes when the compiler rejects the source with the given message.
+mrfluid_add_failtest(NAME failtest_lbm_not_a_lattice SOURCE lbm_not_a_lattice.cpp
+  REGEX "does not satisfy mrfluid::Lattice")
+mrfluid_add_failtest(NAME failtest_lbm_wrong_weight SOURCE lbm_wrong_weight.cpp
+  REGEX "the lattice breaks a moment invariant")
+mrfluid_add_failtest(NAME failtest_lbm_not_a_collision SOURCE lbm_not_a_collision.cpp
+  REGEX "does not satisfy mrfluid::CollisionModel")
