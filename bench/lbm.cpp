@@ -15,9 +15,17 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <tuple>
 #include <utility>
+#include <vector>
+
+#include <mrfluid/lattice/D2Q9.hpp>
+#include <mrfluid/lattice/D3Q19.hpp>
+#include <mrfluid/lbm/bgk.hpp>
+#include <mrfluid/lbm/fluid.hpp>
+#include <mrfluid/lbm/streaming.hpp>
 
 #include "reference_lbm.hpp"
 #include "roofline.hpp"
@@ -61,8 +69,6 @@ void BM_bandwidth_update(benchmark::State& state) {
   for (auto _ : state) best = std::max(best, mrfluid::bench::measure_update(1, bytes));
   state.counters["GBps"] = best * 1e-9;
 }
-BENCHMARK(BM_bandwidth_copy)->Iterations(3)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_bandwidth_update)->Iterations(3)->Unit(benchmark::kMillisecond);
 
 // ---- hand-written reference: D2Q9 BGK periodic, two-lattice pull
 template <class Real>
@@ -93,16 +99,62 @@ void BM_reference_D2Q9_aa(benchmark::State& state) {
   set_counters(state, 2.0 * double(state.iterations()) * double(nx * ny), lbm_bytes_per_node<Real>(9));
 }
 
-#define MRFLUID_BENCH_2D(fn)                                                                           \
-  BENCHMARK_TEMPLATE(fn, double)->Args({475, 201})->Args({2048, 2048})->Unit(benchmark::kMillisecond); \
-  BENCHMARK_TEMPLATE(fn, float)->Args({475, 201})->Args({2048, 2048})->Unit(benchmark::kMillisecond)
+// ---- the library: mrfluid::lattice_fluid<L, bgk, Real, Streaming>, periodic, no body force.
+// The density check is switched off (check_interval = 0) so that the kernel alone is timed; with
+// the default (every 100 steps) it adds one read of the populations per 100 steps (~1 %).
+template <class L, class Real, class Streaming>
+void BM_library(benchmark::State& state) {
+  using fluid_t = mrfluid::lattice_fluid<L, mrfluid::bgk, Real, Streaming>;
+  typename fluid_t::params p;
+  std::size_t nodes = 1;
+  for (std::size_t a = 0; a < fluid_t::D; ++a) {
+    p.extent[a] = static_cast<std::size_t>(state.range(static_cast<int>(a)));
+    nodes *= p.extent[a];
+  }
+  p.tau = Real(tau);
+  p.check_interval = 0;
+  fluid_t fluid(p);
+  const double kx = 6.283185307179586 / double(p.extent[0]), ky = 6.283185307179586 / double(p.extent[1]);
+  fluid.initialize([&](const typename fluid_t::coordinates& c) {
+    typename fluid_t::state s{Real(1), {}};
+    s.u[0] = Real(0.05 * std::sin(ky * double(c[1])));
+    s.u[1] = Real(0.05 * std::sin(kx * double(c[0])));
+    return s;
+  });
+  for (auto _ : state) {
+    fluid.step();  // two steps per iteration: an AA pair (local + streaming sweep)
+    fluid.step();
+    benchmark::ClobberMemory();
+  }
+  set_counters(state, 2.0 * double(state.iterations()) * double(nodes), lbm_bytes_per_node<Real>(L::q));
+}
 
-MRFLUID_BENCH_2D(BM_reference_D2Q9_pull);
-MRFLUID_BENCH_2D(BM_reference_D2Q9_aa);
+/// Registers every case, library and reference side by side so that each ratio is taken from
+/// neighbouring measurements: D2Q9 on 475x201 and 2048x2048, D3Q19 on 128^3; double and float;
+/// two-lattice pull and AA pattern.
+template <class Real>
+void register_cases(const char* real) {
+  const std::string r = std::string("<") + real + ">";
+  const auto add = [&](const std::string& name, auto fn, std::vector<std::int64_t> args) {
+    benchmark::RegisterBenchmark((name + r).c_str(), fn)->Args(args)->Unit(benchmark::kMillisecond);
+  };
+  for (const auto& [nx, ny] : {std::pair<std::int64_t, std::int64_t>{475, 201}, {2048, 2048}}) {
+    add("D2Q9_pull_reference", BM_reference_D2Q9_pull<Real>, {nx, ny});
+    add("D2Q9_pull_library", BM_library<mrfluid::D2Q9, Real, mrfluid::two_lattice>, {nx, ny});
+    add("D2Q9_aa_reference", BM_reference_D2Q9_aa<Real>, {nx, ny});
+    add("D2Q9_aa_library", BM_library<mrfluid::D2Q9, Real, mrfluid::aa_pattern>, {nx, ny});
+  }
+  add("D3Q19_pull_library", BM_library<mrfluid::D3Q19, Real, mrfluid::two_lattice>, {128, 128, 128});
+  add("D3Q19_aa_library", BM_library<mrfluid::D3Q19, Real, mrfluid::aa_pattern>, {128, 128, 128});
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  benchmark::RegisterBenchmark("bandwidth_copy", BM_bandwidth_copy)->Iterations(3);
+  benchmark::RegisterBenchmark("bandwidth_update", BM_bandwidth_update)->Iterations(3);
+  register_cases<double>("double");
+  register_cases<float>("float");
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   const auto& b = process_bandwidth();
