@@ -36,6 +36,7 @@
 #include "mrfluid/core/box.hpp"
 #include "mrfluid/core/errors.hpp"
 #include "mrfluid/core/index_pair.hpp"
+#include "mrfluid/dem/minimum_image.hpp"
 
 namespace mrfluid {
 
@@ -73,6 +74,7 @@ class cell_list {
   void for_each_pair(std::span<const vector> x, F&& f) {
     bin(x);
     const Real r2max = range_ * range_;
+    const detail::image_folder<Dim, Real> fold(box_);
     std::array<int, Dim> c{};
     const int ncell = total_cells();
     for (int lin = 0; lin < ncell; ++lin) {
@@ -89,7 +91,7 @@ class cell_list {
           for (std::uint32_t t = (other == lin ? s + 1 : b1); t < e1; ++t) {
             const std::uint32_t q = order_[t];
             const std::uint32_t i = p < q ? p : q, j = p < q ? q : p;
-            const vector d = box_.minimum_image(x[i], x[j]);
+            const vector d = fold.minimum_image(x[i], x[j]);
             const Real r2 = d.squaredNorm();
             if (r2 < r2max) f(i, j, d, r2);
           }

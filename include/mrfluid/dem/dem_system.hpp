@@ -36,6 +36,7 @@
 #include "mrfluid/core/errors.hpp"
 #include "mrfluid/dem/cell_list.hpp"
 #include "mrfluid/dem/contact_forces.hpp"
+#include "mrfluid/dem/minimum_image.hpp"
 #include "mrfluid/dem/particles.hpp"
 #include "mrfluid/dem/verlet_list.hpp"
 #include "mrfluid/dem/walls.hpp"
@@ -55,9 +56,11 @@ void check_initial_configuration(const particle_set<Dim, Real>& p, const periodi
                                  Real max_initial_overlap = Real(default_max_initial_overlap)) {
   p.validate();
   for (std::size_t i = 0; i < p.size(); ++i) {
-    require(box.contains(p.position[i]), "position[" + std::to_string(i) + "]", p.position[i].transpose(),
-            "lies outside the box [" + detail::to_text(box.lower().transpose()) + "; " +
-                detail::to_text(box.upper().transpose()) + "]");
+    if (!box.contains(p.position[i])) {
+      throw_invalid("position[" + std::to_string(i) + "]", p.position[i].transpose(),
+                    "lies outside the box [" + detail::to_text(box.lower().transpose()) + "; " +
+                        detail::to_text(box.upper().transpose()) + "]");
+    }
   }
   if (p.empty()) return;
   const Real r_max = *std::max_element(p.radius.begin(), p.radius.end());
@@ -139,6 +142,7 @@ class dem_system {
         r_max_(extreme_radius()),
         neighbours_(box, real(2) * r_max_, prm_.skin_fraction * r_max_) {
     check_initial_configuration<Dim, real>(p_, box, walls_, prm_.max_initial_overlap);
+    m_min_ = *std::min_element(p_.mass.begin(), p_.mass.end());
   }
 
   /// One step of size dt with contact forces only.
@@ -158,7 +162,10 @@ class dem_system {
     }
     integrator_.pre_force(p_, dt);
     advance_walls(std::span<wall_type>(walls_), dt);
-    for (auto& x : p_.position) x = box().wrap(x);
+    {
+      const detail::image_folder<Dim, real> fold(box());
+      for (auto& x : p_.position) x = fold.wrap(x);
+    }
     evaluate_forces(extra_forces);
     integrator_.post_force(p_, dt);
     ++steps_;
@@ -176,8 +183,15 @@ class dem_system {
   }
 
   /// Forget the integrator history and re-evaluate forces before the next step (call after
-  /// changing positions or velocities by hand).
+  /// changing positions, velocities, radii or masses by hand; radii may not grow beyond the
+  /// largest radius at construction, which sized the neighbour list).
   void reset() {
+    p_.validate();
+    r_max_ = *std::max_element(p_.radius.begin(), p_.radius.end());
+    require(real(2) * r_max_ <= neighbours_.cutoff(), "max radius", r_max_,
+            "must not exceed the largest radius at construction (" +
+                detail::to_text(neighbours_.cutoff() / 2) + ")");
+    m_min_ = *std::min_element(p_.mass.begin(), p_.mass.end());
     integrator_.reset();
     neighbours_.invalidate();
     forces_ready_ = false;
@@ -187,7 +201,11 @@ class dem_system {
   /// params.characteristic_overlap and the largest overlap of the last force evaluation.
   [[nodiscard]] real critical_time_step() const {
     const real ratio = std::max(prm_.characteristic_overlap, stats_.max_overlap_ratio);
-    return mrfluid::critical_time_step(pair_law_, walls_.empty() ? nullptr : &wall_law_, p_, ratio * r_max_);
+    const real overlap = ratio * r_max_;
+    // critical_time_step.hpp's polydisperse bound, with R_max and m_min cached
+    real dt = mrfluid::critical_time_step(pair_law_, real(0.5) * r_max_, real(0.5) * m_min_, overlap);
+    if (!walls_.empty()) dt = std::min(dt, mrfluid::critical_time_step(wall_law_, r_max_, m_min_, overlap));
+    return dt;
   }
   /// default_safety_factor (0.1, the seed's) times the critical step.
   [[nodiscard]] real recommended_time_step() const {
@@ -273,6 +291,7 @@ class dem_system {
   [[no_unique_address]] Integ integrator_;
   params prm_;
   real r_max_;
+  real m_min_{};
   verlet_list<Dim, real> neighbours_;
   contact_statistics<real> stats_{};
   real reference_energy_ = 0;

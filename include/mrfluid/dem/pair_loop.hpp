@@ -27,6 +27,7 @@
 #include "mrfluid/config.hpp"
 #include "mrfluid/core/box.hpp"
 #include "mrfluid/core/index_pair.hpp"
+#include "mrfluid/dem/minimum_image.hpp"
 #include "mrfluid/dem/particles.hpp"
 
 namespace mrfluid {
@@ -73,8 +74,9 @@ void pair_loop(std::span<const index_pair> pairs, Particles& particles,
 
   const Real cut2 = cutoff * cutoff;  // inf * inf = inf: every pair
   const auto& x = particles.position;
+  const detail::image_folder<Dim, Real> fold(box);
   for (const index_pair& pr : pairs) {
-    const vector d = box.minimum_image(x[pr.i], x[pr.j]);
+    const vector d = fold.minimum_image(x[pr.i], x[pr.j]);
     const Real r2 = d.squaredNorm();
     if (!(r2 < cut2) || r2 == Real(0)) continue;
     const Real r = std::sqrt(r2);

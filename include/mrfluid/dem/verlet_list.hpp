@@ -18,6 +18,7 @@
 #include "mrfluid/core/errors.hpp"
 #include "mrfluid/core/index_pair.hpp"
 #include "mrfluid/dem/cell_list.hpp"
+#include "mrfluid/dem/minimum_image.hpp"
 
 namespace mrfluid {
 
@@ -51,9 +52,9 @@ class verlet_list {
   [[nodiscard]] bool needs_rebuild(std::span<const vector> x) const {
     if (!valid_ || x.size() != reference_.size() || skin_ == Real(0)) return true;
     const Real limit2 = Real(0.25) * skin_ * skin_;
-    const box_type& box = cells_.box();
+    const detail::image_folder<Dim, Real> fold(cells_.box());
     for (std::size_t i = 0; i < x.size(); ++i) {
-      const Real d2 = box.minimum_image(reference_[i], x[i]).squaredNorm();
+      const Real d2 = fold.minimum_image(reference_[i], x[i]).squaredNorm();
       if (!(d2 <= limit2)) return true;  // also NaN: rebuild (the driver reports the NaN)
     }
     return false;
