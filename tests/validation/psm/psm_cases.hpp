@@ -109,4 +109,70 @@ drag_result cylinder_array_drag(double phi, double r0, double tau, double tolera
   return res;
 }
 
+/// Steady Stokes flow through a simple cubic array of fixed spheres at solid fraction phi (D3Q19):
+/// one sphere in a periodic L^3 cell driven by a body force g along x; L = round(r0 (4 pi / 3
+/// phi)^(1/3)) and R chosen so that phi is exact. K = F / (6 pi mu R U) with F = g L^3 (the driving
+/// force over the whole cell) and U the flux through the plane farthest from the sphere over L^2.
+template <class Weighting, class Solid>
+drag_result sphere_array_drag(double phi, double r0, double tau, double tolerance = 1e-6,
+                              std::size_t max_steps = 200000) {
+  using policy = mrfluid::psm<Weighting, Solid, 3, double>;
+  using fluid_t = mrfluid::lattice_fluid<mrfluid::D3Q19, policy>;
+  const auto start = std::chrono::steady_clock::now();
+  drag_result res;
+  const double pi = std::numbers::pi;
+  const auto L = static_cast<std::size_t>(std::lround(r0 * std::cbrt(4.0 * pi / (3.0 * phi))));
+  const double R = double(L) * std::cbrt(3.0 * phi / (4.0 * pi));
+  res.radius = R, res.length = L, res.reference = zick_homsy(phi);
+  const int n = static_cast<int>(L);
+  mrfluid::solid_coverage<3> cov(mrfluid::lattice_extent<3>{{n, n, n}, {true, true, true}});
+  const Eigen::Vector3d centre(0.5 * double(L), 0.5 * double(L), 0.5 * double(L));
+  cov.build(std::vector<Eigen::Vector3d>{centre}, std::vector<double>{R},
+            std::vector<Eigen::Vector3d>{Eigen::Vector3d::Zero()},
+            std::vector<Eigen::Vector3d>{Eigen::Vector3d::Zero()});
+  const double nu = (tau - 0.5) / 3.0, cell = double(L * L * L);
+  // Target U ~ 2e-4: U = g L^3 / (6 pi mu R K).
+  const double g = 2e-4 * 6.0 * pi * nu * R * res.reference / cell;
+  typename fluid_t::params p;
+  p.extent = {L, L, L};
+  p.tau = tau;
+  p.body_force = {g, 0.0, 0.0};
+  p.check_interval = 1000;
+  fluid_t fluid(p, policy(cov));
+  double b_sum = 0;
+  for (std::size_t node = 0; node < L * L * L; ++node) b_sum += Weighting::weight(cov.gamma(node), tau);
+  const double input = g * (cell - b_sum);
+  auto superficial = [&] {
+    double q = 0;
+    for (std::size_t z = 0; z < L; ++z) {
+      for (std::size_t y = 0; y < L; ++y) {
+        const auto s = fluid.at({0, y, z});
+        q += s.rho * s.u[0];
+      }
+    }
+    return q / double(L * L);
+  };
+  // Mean-flow relaxation time L^3 / (6 pi nu R K); check every quarter of it.
+  const double tm = cell / (6.0 * pi * nu * R * res.reference);
+  const auto chunk = std::max<std::size_t>(20, static_cast<std::size_t>(tm / 4));
+  double last = 0;
+  std::size_t steps = 0;
+  while (steps < max_steps) {
+    fluid.run(chunk);
+    steps += chunk;
+    const double u = superficial();
+    if (std::abs(u - last) < tolerance * std::abs(u)) break;
+    last = u;
+  }
+  const double U = superficial();
+  const auto loads = mrfluid::sum_hydrodynamic_loads(cov, 1);
+  res.drag = g * cell / (6.0 * pi * nu * R * U);
+  res.error = res.drag / res.reference - 1.0;
+  res.balance = loads.force[0][0] / input - 1.0;
+  res.steps = steps;
+  res.reynolds = U * 2 * R / nu;
+  res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return res;
+}
+
 }  // namespace psm_cases
