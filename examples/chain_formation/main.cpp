@@ -1,0 +1,305 @@
+// Chain formation in a 2D MR-fluid monolayer without a fluid lattice (seed Sec. 6.1).
+//
+// Scene (seed Sec. 6): periodic 0.237 x 0.1 mm, R = 1.5 um, rho_p = 7000 kg/m^3, eta = 0.1 Pa s,
+// mu_f = 4 pi 1e-7, mu_p = 2000 mu_f, H0 = 1.33e4 A/m upwards; 170/341/682/1024 particles for
+// 5/10/20/30 % area fraction; random non-overlapping start from a seed; mutual dipole model
+// (Gauss-Seidel), Hertz contact with iron's nu and a softened modulus, free-draining Stokes drag
+// with the overdamped integrator (the inertial relaxation time m / 6 pi eta R is 35 ns).
+// Spheres with in-plane moments (3D dipole field evaluated in the plane).
+//
+// Contact softening: E is chosen so that a contact pressed by F_max = force_factor x (the
+// mutual-dipole attraction of two touching spheres along the field) overlaps by
+// overlap_fraction x R; the largest overlap during the run is measured and reported.
+// Time step: 0.4 x 2 gamma / k, k = dF/d(delta) of that contact (explicit Euler limit 2 gamma/k).
+//
+// Output in --out DIR: kinetic_energy.csv (t, KE, iterations, residual, max overlap / R),
+// particles_*.vtp (ParaView), particles_final.csv (x, y, R, chain), summary.csv, and
+// chains.png when python3 and scripts/plot_chains.py are found.
+//
+//   chain_formation --fraction 10 --seed 1 --out out/chains_10
+//   chain_formation --table out/chains_5 out/chains_10 ...   (the table vs the seed's times)
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "mrfluid/core/box.hpp"
+#include "mrfluid/dem/contact/hertz.hpp"
+#include "mrfluid/dem/dem_system.hpp"
+#include "mrfluid/dem/verlet_list.hpp"
+#include "mrfluid/integrate/overdamped.hpp"
+#include "mrfluid/io/vtk.hpp"
+#include "mrfluid/magnetic/mutual_dipole.hpp"
+#include "mrfluid/observe/chains.hpp"
+#include "mrfluid/observe/steady_state.hpp"
+
+namespace fs = std::filesystem;
+using namespace mrfluid;
+using V2 = Eigen::Vector2d;
+constexpr double pi = std::numbers::pi;
+
+struct options {
+  int fraction = 10;
+  unsigned seed = 1;
+  std::string out = "chain_formation_out";
+  double max_time = 1.0;           // [s] hard stop
+  double overlap_fraction = 0.03;  // target largest overlap / R
+  double force_factor = 12.0;      // F_max / (mutual touching-pair attraction)
+  double threshold = 1e-3;         // steady: KE <= threshold * KE_max ...
+  double window = 5e-3;            // ... for at least this long [s] and 25 % of t_s
+  double snapshot_every = 0.01;    // [s]
+  std::string plot_script = "scripts/plot_chains.py";
+};
+
+const std::map<int, std::pair<int, double>> seed_scene = {
+    {5, {170, 103e-3}}, {10, {341, 73e-3}}, {20, {682, 36e-3}}, {30, {1024, 27e-3}}};
+
+int print_table(const std::vector<std::string>& dirs) {
+  std::printf(
+      "| area fraction | particles | response time (here) | seed | ratio | chains | mean length | "
+      "mean angle to field | max overlap / R | t90 contacts | wall time "
+      "|\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto& d : dirs) {
+    std::ifstream in(fs::path(d) / "summary.csv");
+    std::string header, line;
+    if (!std::getline(in, header) || !std::getline(in, line)) {
+      std::fprintf(stderr, "no summary in %s\n", d.c_str());
+      continue;
+    }
+    std::stringstream ss(line);
+    std::vector<double> v;
+    for (std::string c; std::getline(ss, c, ',');) v.push_back(std::stod(c));
+    // fraction,particles,response_time,seed_time,chains,mean_length,mean_angle,weighted_angle,longest,spanning,max_overlap,wall_s,steady
+    std::printf(
+        "| %.0f %% | %.0f | %.1f ms%s | %.0f ms | %.2f | %.0f | %.1f | %.1f deg | %.4f | %.1f ms | %.0f s "
+        "|\n",
+        v[0], v[1], 1e3 * v[2], v[12] > 0 ? "" : " (not steady)", 1e3 * v[3], v[2] / v[3], v[4], v[5], v[6],
+        v[10], 1e3 * v[21], v[11]);
+  }
+  return 0;
+}
+
+int main(int argc, char** argv) {
+  options o;
+  std::vector<std::string> table;
+  for (int a = 1; a < argc; ++a) {
+    const std::string k = argv[a];
+    auto next = [&]() -> std::string {
+      if (a + 1 >= argc) throw std::runtime_error("missing value after " + k);
+      return argv[++a];
+    };
+    if (k == "--fraction")
+      o.fraction = std::stoi(next());
+    else if (k == "--seed")
+      o.seed = static_cast<unsigned>(std::stoul(next()));
+    else if (k == "--out")
+      o.out = next();
+    else if (k == "--max-time")
+      o.max_time = std::stod(next());
+    else if (k == "--overlap")
+      o.overlap_fraction = std::stod(next());
+    else if (k == "--force-factor")
+      o.force_factor = std::stod(next());
+    else if (k == "--threshold")
+      o.threshold = std::stod(next());
+    else if (k == "--window")
+      o.window = std::stod(next());
+    else if (k == "--snapshot-every")
+      o.snapshot_every = std::stod(next());
+    else if (k == "--plot-script")
+      o.plot_script = next();
+    else if (k == "--table") {
+      while (a + 1 < argc) table.push_back(argv[++a]);
+    } else {
+      std::fprintf(stderr, "unknown option %s\n", k.c_str());
+      return 2;
+    }
+  }
+  if (!table.empty()) return print_table(table);
+  if (!seed_scene.count(o.fraction)) {
+    std::fprintf(stderr, "--fraction must be 5, 10, 20 or 30\n");
+    return 2;
+  }
+  const auto [n, seed_time] = seed_scene.at(o.fraction);
+  fs::create_directories(o.out);
+
+  // ---- the scene -------------------------------------------------------------------------
+  const double R = 1.5e-6, rho = 7000, eta = 0.1, H0 = 1.33e4;
+  const double mu_f = 4e-7 * pi;
+  const periodic_box<2> box(V2(0, 0), V2(0.237e-3, 0.1e-3), {true, true});
+  particle_set<2> p;
+  std::mt19937_64 rng(o.seed);
+  std::uniform_real_distribution<double> ux(0, box.length().x()), uy(0, box.length().y());
+  {
+    cell_list<2> cells(box, 2 * R);
+    while (p.size() < static_cast<std::size_t>(n)) {
+      const V2 x(ux(rng), uy(rng));
+      bool ok = true;
+      for (std::size_t k = 0; k < p.size() && ok; ++k)
+        ok = box.minimum_image(p.position[k], x).norm() >= 2 * R;
+      if (ok) p.add(x, R, rho);
+    }
+  }
+  magnetic_properties<2> mp;
+  mp.mu_f = mu_f;
+  mp.mu_p = 2000 * mu_f;
+  mp.H0 = V2(0, H0);
+  mutual_dipole<2> magnet({mp, 4.0, 0.0, on_failure::fall_back}, gauss_seidel{{1e-6, 200}});
+  const double rc = magnet.cutoff(p);
+
+  // ---- contact softening and time step -------------------------------------------------------
+  const double m0 = mp.C_p(R) * H0, x = mp.beta() / 8;
+  const double f_fixed = 6 * mu_f * m0 * m0 / (4 * pi * std::pow(2 * R, 4));  // touching, fixed dipoles
+  const double f_pair = f_fixed / ((1 - 2 * x) * (1 - 2 * x));                // mutual (16/9 at chi -> inf)
+  const double f_max = o.force_factor * f_pair;
+  const double delta = o.overlap_fraction * R, r_star = R / 2;
+  const double e_star = f_max / (4.0 / 3.0 * std::sqrt(r_star) * std::pow(delta, 1.5));
+  const double nu = 0.29, E_iron = 200e9;  // iron
+  const double E = 2 * e_star * (1 - nu * nu);
+  const double k_contact = 1.5 * f_max / delta;  // dF/d(delta) at delta
+  stokes_drag<> drag({eta});
+  const double gamma = drag.translational_coefficient(R);
+  const double dt = 0.4 * 2 * gamma / k_contact;  // 0.8 gamma / k: below the non-oscillatory limit gamma / k
+  const double t_relax = drag.relaxation_time(p, 0);
+
+  dem_system<2, hertz<double>, overdamped<>>::params dp;
+  dp.allow_above_critical_time_step =
+      true;  // Eq. 2.10 is an inertial limit; the overdamped one is 2 gamma / k
+  dp.max_overlap = 0.2;
+  dp.skin_fraction = 0.5;
+  dem_system<2, hertz<double>, overdamped<>> sys(p, box, hertz<double>({E, nu}), overdamped<>(drag), dp);
+  verlet_list<2> mag_pairs(box, rc, 0.5 * R);
+
+  std::printf("chain formation: %d %% area fraction, %d particles, seed %u\n", o.fraction, n, o.seed);
+  std::printf("  m0 = %.4e A m^2, touching attraction: fixed %.4e N, mutual %.4e N; F_max = %.4e N\n", m0,
+              f_fixed, f_pair, f_max);
+  std::printf("  contact: E = %.4e Pa (iron %.3g Pa, softened %.3g x), nu = %.2f, target overlap %.3g R\n", E,
+              E_iron, E_iron / E, nu, o.overlap_fraction);
+  std::printf("  drag gamma = %.4e kg/s, m/gamma = %.3g s; dt = %.4e s; r_c = %.3g R\n", gamma, t_relax, dt,
+              rc / R);
+
+  // ---- run -----------------------------------------------------------------------------------
+  steady_state_detector<> detect({o.threshold, o.window, 0.25});
+  std::ofstream ke(fs::path(o.out) / "kinetic_energy.csv");
+  ke << "time_s,kinetic_energy_J,gs_iterations,residual,max_overlap_over_R,max_magnetic_force_N,contacts\n";
+  std::vector<std::pair<double, std::size_t>> contact_history;
+  magnetic_report rep;
+  double max_overlap = 0, max_fmag = 0, step_fmag = 0;
+  long iters_total = 0;
+  int iters_max = 0;
+  std::vector<V2> before;
+  auto magnetic = [&](particle_set<2>& q) {
+    mag_pairs.update(q.position);
+    rep = magnet.update_moments(q, sys.box(), mag_pairs.pairs());
+    before.assign(q.force.begin(), q.force.end());
+    magnet.accumulate_forces(q, sys.box(), mag_pairs.pairs());
+    step_fmag = 0;
+    for (std::size_t i = 0; i < q.size(); ++i)
+      step_fmag = std::max(step_fmag, (q.force[i] - before[i]).norm());
+    iters_total += rep.iterations;
+    iters_max = std::max(iters_max, rep.iterations);
+  };
+  const auto wall0 = std::chrono::steady_clock::now();
+  const std::size_t sample = 20;
+  double next_snapshot = 0;
+  int snap = 0;
+  bool steady = false;
+  std::size_t steps = 0;
+  auto snapshot = [&]() {
+    char name[64];
+    std::snprintf(name, sizeof name, "particles_%04d.vtp", snap++);
+    write_vtk_particles(fs::path(o.out) / name, sys.particles());
+  };
+  while (sys.time() < o.max_time) {
+    sys.step(dt, magnetic);
+    ++steps;
+    max_overlap = std::max(max_overlap, sys.contact_stats().max_overlap_ratio);
+    max_fmag = std::max(max_fmag, step_fmag);
+    if (steps % sample == 0) {
+      const double e = sys.kinetic_energy();
+      ke << sys.time() << ',' << e << ',' << rep.iterations << ',' << rep.residual << ','
+         << sys.contact_stats().max_overlap_ratio << ',' << step_fmag << ',' << sys.contacts() << '\n';
+      contact_history.emplace_back(sys.time(), sys.contacts());
+      if (detect.add(sys.time(), e)) {
+        steady = true;
+        break;
+      }
+    }
+    if (sys.time() >= next_snapshot) {
+      snapshot();
+      next_snapshot += o.snapshot_every;
+    }
+  }
+  snapshot();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+
+  // ---- chains --------------------------------------------------------------------------------
+  const auto& q = sys.particles();
+  cell_list<2> cl(box, 2 * R * 1.05);
+  const auto pairs = cl.find_pairs(q.position);
+  const auto cs = find_chains(q, box, std::span<const index_pair>(pairs), mp.H0, 0.05);
+  {
+    std::ofstream f(fs::path(o.out) / "particles_final.csv");
+    f << "x_m,y_m,radius_m,chain\n";
+    f.precision(10);
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      const V2 w = box.wrap(q.position[i]);
+      f << w.x() << ',' << w.y() << ',' << q.radius[i] << ',' << cs.label[i] << '\n';
+    }
+  }
+  const double tr = steady ? detect.response_time() : sys.time();
+  // secondary measure: the time at which the number of contacts first reaches 90 % of its final value
+  double t90 = 0;
+  const std::size_t final_contacts = contact_history.empty() ? 0 : contact_history.back().second;
+  for (const auto& [t, c] : contact_history) {
+    if (10 * c >= 9 * final_contacts) {
+      t90 = t;
+      break;
+    }
+  }
+  {
+    std::ofstream f(fs::path(o.out) / "summary.csv");
+    f << "fraction,particles,response_time_s,seed_response_time_s,chains,mean_length,mean_angle_deg,"
+         "weighted_angle_deg,longest,spanning,max_overlap_over_R,wall_s,steady,steps,dt_s,E_Pa,mean_"
+         "iterations,"
+         "max_iterations,fall_backs,max_magnetic_force_N,F_max_N,t90_contacts_s\n";
+    f << o.fraction << ',' << n << ',' << tr << ',' << seed_time << ',' << cs.chains << ',' << cs.mean_length
+      << ',' << cs.mean_orientation_deg << ',' << cs.weighted_orientation_deg << ',' << cs.longest << ','
+      << cs.spanning << ',' << max_overlap << ',' << wall << ',' << (steady ? 1 : 0) << ',' << steps << ','
+      << dt << ',' << E << ',' << static_cast<double>(iters_total) / static_cast<double>(steps) << ','
+      << iters_max << ',' << magnet.fall_backs() << ',' << max_fmag << ',' << f_max << ',' << t90 << '\n';
+  }
+  std::printf("  %s after %zu steps, t = %.4f s (wall %.1f s)\n", steady ? "steady" : "NOT steady (max time)",
+              steps, sys.time(), wall);
+  std::printf(
+      "  response time %.1f ms (seed %.0f ms); criterion: KE <= %.3g KE_max from t_s on, held >= %.3g s and "
+      ">= 25 %% of t_s\n",
+      1e3 * tr, 1e3 * seed_time, o.threshold, o.window);
+  std::printf("  contacts reach 90 %% of their final number (%zu) at %.1f ms\n", final_contacts, 1e3 * t90);
+  std::printf(
+      "  chains %zu (isolated %zu), mean length %.2f, longest %zu, spanning %zu, mean angle to field %.1f "
+      "deg "
+      "(length-weighted %.1f)\n",
+      cs.chains, cs.isolated, cs.mean_length, cs.longest, cs.spanning, cs.mean_orientation_deg,
+      cs.weighted_orientation_deg);
+  std::printf("  Gauss-Seidel: %.2f iterations per step on average, max %d, fall-backs %zu\n",
+              static_cast<double>(iters_total) / static_cast<double>(steps), iters_max, magnet.fall_backs());
+  std::printf("  largest overlap %.4f R (target %.3g R); largest net magnetic force %.3e N (F_max %.3e N)\n",
+              max_overlap, o.overlap_fraction, max_fmag, f_max);
+
+  if (fs::exists(o.plot_script) && std::system("command -v python3 > /dev/null 2>&1") == 0) {
+    const std::string cmd = "python3 " + o.plot_script + " " + o.out;
+    if (std::system(cmd.c_str()) != 0)
+      std::fprintf(stderr, "  (plot script failed; the data files are written)\n");
+  }
+  return 0;
+}
