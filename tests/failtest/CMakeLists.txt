@@ -5,3 +5,7 @@ mrfluid_add_failtest(NAME failtest_lbm_wrong_weight SOURCE lbm_wrong_weight.cpp
   REGEX "the lattice breaks a moment invariant")
 mrfluid_add_failtest(NAME failtest_lbm_not_a_collision SOURCE lbm_not_a_collision.cpp
   REGEX "does not satisfy mrfluid::CollisionModel")
+mrfluid_add_failtest(NAME failtest_dem_not_a_contact_law SOURCE dem_not_a_contact_law.cpp
+  REGEX "satisfaction of [^ ]*ContactLaw|does not satisfy [^ ]*ContactLaw")
+mrfluid_add_failtest(NAME failtest_dem_not_an_integrator SOURCE dem_not_an_integrator.cpp
+  REGEX "satisfaction of [^ ]*Integrator|does not satisfy [^ ]*Integrator")

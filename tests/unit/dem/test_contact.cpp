@@ -151,3 +151,19 @@ TEST_CASE("verlet list: every pair within the cutoff is listed while particles m
   CHECK(list.rebuilds() > 1);
   CHECK_THROWS_AS(mrfluid::verlet_list<2>(box, 14.0, 2.0), mrfluid::invalid_parameter);  // > L_y / 2
 }
+
+TEST_CASE("dem_system: float, 3D, walls, both integrators compile and step") {
+  using v3f = Eigen::Vector3f;
+  mrfluid::particle_set<3, float> p;
+  p.add_with_mass(v3f(1, 1, 1), 0.5f, 1.0f, v3f(0.1f, 0, 0));
+  p.add_with_mass(v3f(2.005f, 1, 1), 0.5f, 1.0f);
+  const mrfluid::periodic_box<3, float> box(v3f(0, 0, 0), v3f(5, 5, 5), {true, true, false});
+  std::vector<mrfluid::flat_wall<3, float>> walls{
+      mrfluid::flat_wall<3, float>::make(v3f(0, 0, 0), v3f(0, 0, 1))};
+  const mrfluid::hertz<float> law({.youngs_modulus = 1e4f, .poisson_ratio = 0.3f});
+  mrfluid::dem_system<3, mrfluid::hertz<float>, mrfluid::velocity_verlet> a(p, box, law, law, walls);
+  mrfluid::dem_system<3, mrfluid::hertz<float>, mrfluid::central_difference> b(p, box, law, law, walls);
+  for (int s = 0; s < 10; ++s) a.step(a.recommended_time_step()), b.step(b.recommended_time_step());
+  CHECK(a.particles().position[0].allFinite());
+  CHECK(b.particles().position[0].allFinite());
+}

@@ -1,0 +1,52 @@
+// dem_system::step allocates nothing once the neighbour list has reached its capacity: the
+// global operator new of this test program counts allocations during the measured steps.
+#include <doctest/doctest.h>
+
+// g++ 12 flags the free() in the replaced operator delete as mismatched with operator new (it
+// cannot see that operator new is replaced by malloc here).
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <random>
+
+#include <mrfluid/dem/contact/hertz.hpp>
+#include <mrfluid/dem/dem_system.hpp>
+#include <mrfluid/integrate/velocity_verlet.hpp>
+
+namespace {
+std::atomic<long> allocations{0};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  ++allocations;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+TEST_CASE("dem_system: no allocation inside step() after warm-up") {
+  using v2 = Eigen::Vector2d;
+  mrfluid::particle_set<2> p;
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int a = 0; a < 20; ++a)
+    for (int b = 0; b < 20; ++b)
+      p.add_with_mass(v2(2.5 * a + 1.5, 2.5 * b + 1.5), 1.0, 1.0, v2(u(rng), u(rng)));
+  const mrfluid::periodic_box<2> box(v2(0, 0), v2(50, 50), {true, false});
+  std::vector<mrfluid::flat_wall<2>> walls{mrfluid::flat_wall<2>::make(v2(0, 0), v2(0, 1)),
+                                           mrfluid::flat_wall<2>::make(v2(0, 50), v2(0, -1), v2(1, 0))};
+  const mrfluid::hertz<> law({.youngs_modulus = 1e5, .poisson_ratio = 0.3});
+  mrfluid::dem_system<2, mrfluid::hertz<>, mrfluid::velocity_verlet> sys(p, box, law, law, walls);
+  const double dt = sys.recommended_time_step();
+  for (int s = 0; s < 3000; ++s) sys.step(dt);  // warm-up: lists grow to their working size
+  const std::size_t rebuilds = sys.neighbours().rebuilds();
+  const long before = allocations.load();
+  for (int s = 0; s < 3000; ++s) sys.step(dt);
+  const long during = allocations.load() - before;
+  MESSAGE("rebuilds during the measured steps: " << sys.neighbours().rebuilds() - rebuilds);
+  CHECK(sys.neighbours().rebuilds() > rebuilds);  // rebuilds happened and did not allocate
+  CHECK(during == 0);
+}
