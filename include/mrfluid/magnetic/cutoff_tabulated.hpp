@@ -377,17 +377,19 @@ class cutoff_tabulated {
         [&c, m, &tab](std::uint32_t i, std::uint32_t j, const vector& d, Real r) -> vector {
           // every vector below is the force on j (d points from i to j); i receives its opposite
           if (!(r < c.r_t)) return -dipole::force(c.mu_f, m[i], m[j], d);
+          // closer than 2a + delta_min (overlap included): the force at delta_min along the same line
+          const Real rr = r < c.r_min ? c.r_min : r;
           const vector de = r < c.r_min ? vector(d * (c.r_min / r)) : d;
-          const Real s = (r < c.r_min ? c.r_min : r) * c.inv_a;
           Real fp, fq, fg;
-          tab.forces(s, fp, fq, fg);
+          tab.forces(rr * c.inv_a, fp, fq, fg);
           if constexpr (std::is_same_v<Moments, fixed_moments>) {
-            return -two_sphere_force(fp, fq, fg, c.k, c.mu_f, c.H0, de);
+            return -two_sphere_force(fp, fq, fg, c.k, c.mu_f, c.H0, de, Real(1) / rr);
           } else {
-            const Real x = c.beta / (s * s * s);
+            const Real s = rr * c.inv_a, x = c.beta / (s * s * s);
             const Real p2 = Real(1) / (Real(1) - Real(2) * x), q2 = Real(1) / (Real(1) + x);
-            return -(dipole::force(c.mu_f, m[i], m[j], d) +
-                     two_sphere_force(fp - p2 * p2, fq - q2 * q2, fg - p2 * q2, c.k, c.mu_f, c.H0, de));
+            return -(dipole::force(c.mu_f, m[i], m[j], d) + two_sphere_force(fp - p2 * p2, fq - q2 * q2,
+                                                                             fg - p2 * q2, c.k, c.mu_f, c.H0,
+                                                                             de, Real(1) / rr));
           }
         },
         cutoff(p));
@@ -461,9 +463,10 @@ class cutoff_tabulated {
     if (p.empty()) return;
     const Real a = p.radius[0];
     for (std::size_t i = 1; i < p.size(); ++i) {
-      require(std::abs(p.radius[i] - a) <= Real(1e-9) * a,
-              "cutoff_tabulated.radius[" + std::to_string(i) + "]", p.radius[i],
-              "must equal radius[0] = " + detail::to_text(a) + " (the table is for identical spheres)");
+      if (!(std::abs(p.radius[i] - a) <= Real(1e-9) * a))  // the message is built only on failure
+        throw_invalid(
+            "cutoff_tabulated.radius[" + std::to_string(i) + "]", p.radius[i],
+            "must equal radius[0] = " + detail::to_text(a) + " (the table is for identical spheres)");
     }
   }
 

@@ -229,16 +229,23 @@ class two_sphere_solver {
 template <class Vec>
 [[nodiscard]] inline Vec two_sphere_force(typename Vec::Scalar f_par, typename Vec::Scalar f_perp,
                                           typename Vec::Scalar f_gamma, typename Vec::Scalar k,
-                                          typename Vec::Scalar mu_f, const Vec& h, const Vec& r) {
+                                          typename Vec::Scalar mu_f, const Vec& h, const Vec& r,
+                                          typename Vec::Scalar inv_d) {
   using Real = typename Vec::Scalar;
-  const Real d2 = r.squaredNorm();
-  const Real inv_d = Real(1) / std::sqrt(d2);
   const Vec e = r * inv_d;
   const Real c = h.dot(e);
-  const Real pref =
-      Real(3) * mu_f * k * k / (Real(4) * std::numbers::pi_v<Real>)*inv_d * inv_d * inv_d * inv_d;
+  const Real inv_d2 = inv_d * inv_d;
+  const Real pref = Real(3) * mu_f * k * k / (Real(4) * std::numbers::pi_v<Real>)*inv_d2 * inv_d2;
   return pref * ((-Real(2) * f_par * c * c + f_perp * (h.squaredNorm() - c * c)) * e +
                  Real(2) * f_gamma * c * (h - c * e));
+}
+
+/// The same, computing 1/|r|.
+template <class Vec>
+[[nodiscard]] inline Vec two_sphere_force(typename Vec::Scalar f_par, typename Vec::Scalar f_perp,
+                                          typename Vec::Scalar f_gamma, typename Vec::Scalar k,
+                                          typename Vec::Scalar mu_f, const Vec& h, const Vec& r) {
+  return two_sphere_force(f_par, f_perp, f_gamma, k, mu_f, h, r, typename Vec::Scalar(1) / r.norm());
 }
 
 /// The moment [A m^2] of either sphere of the pair: k (m_par (h.e) e + m_perp (h - (h.e) e)),
