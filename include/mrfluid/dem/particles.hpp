@@ -98,32 +98,22 @@ class particle_set {
         check_size(damping.size(), "damping");
     check_size(angular_damping.size(), "angular_damping");
     for (std::size_t i = 0; i < n; ++i) {
-      const auto name = [i](const char* q) { return std::string(q) + "[" + std::to_string(i) + "]"; };
-      require(radius[i] > Real(0) && std::isfinite(radius[i]), name("radius"), radius[i],
-              "must be positive and finite");
-      require(mass[i] > Real(0) && std::isfinite(mass[i]), name("mass"), mass[i],
-              "must be positive and finite");
-      require(inertia[i] > Real(0) && std::isfinite(inertia[i]), name("inertia"), inertia[i],
-              "must be positive and finite");
-      require(damping[i] >= Real(0) && std::isfinite(damping[i]), name("damping"), damping[i],
-              "must be non-negative and finite");
-      require(angular_damping[i] >= Real(0) && std::isfinite(angular_damping[i]), name("angular_damping"),
-              angular_damping[i], "must be non-negative and finite");
-      require(position[i].allFinite(), name("position"), position[i].transpose(), "must be finite");
-      require(velocity[i].allFinite(), name("velocity"), velocity[i].transpose(), "must be finite");
+      // the message is built only on failure (this runs over every particle at set-up)
+      const auto check = [i](bool ok, const char* q, const auto& value, const char* requirement) {
+        if (!ok) throw_invalid(std::string(q) + "[" + std::to_string(i) + "]", value, requirement);
+      };
+      check(radius[i] > Real(0) && std::isfinite(radius[i]), "radius", radius[i],
+            "must be positive and finite");
+      check(mass[i] > Real(0) && std::isfinite(mass[i]), "mass", mass[i], "must be positive and finite");
+      check(inertia[i] > Real(0) && std::isfinite(inertia[i]), "inertia", inertia[i],
+            "must be positive and finite");
+      check(damping[i] >= Real(0) && std::isfinite(damping[i]), "damping", damping[i],
+            "must be non-negative and finite");
+      check(angular_damping[i] >= Real(0) && std::isfinite(angular_damping[i]), "angular_damping",
+            angular_damping[i], "must be non-negative and finite");
+      if (!position[i].allFinite()) check(false, "position", position[i].transpose(), "must be finite");
+      if (!velocity[i].allFinite()) check(false, "velocity", velocity[i].transpose(), "must be finite");
     }
-  }
-
-  void reserve(std::size_t n) {
-    position.reserve(n), velocity.reserve(n), omega.reserve(n), force.reserve(n), torque.reserve(n);
-    moment.reserve(n), radius.reserve(n), mass.reserve(n), inertia.reserve(n);
-    damping.reserve(n), angular_damping.reserve(n);
-  }
-
-  /// Zeroes forces and torques before the force evaluation of a step.
-  void clear_forces() noexcept {
-    for (auto& f : force) f.setZero();
-    for (auto& t : torque) t = zero_angular();
   }
 
   /// Translational plus rotational kinetic energy, sum of m v^2 / 2 + I ω^2 / 2 [J].
