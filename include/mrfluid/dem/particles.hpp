@@ -49,8 +49,9 @@ class particle_set {
   /// Adds a solid sphere of the given radius and density at rest; returns its index.
   std::size_t add(const vector& x, Real r, Real density) {
     const std::size_t index = size();
-    require(r > Real(0), "radius[" + std::to_string(index) + "]", r, "must be positive");
-    require(density > Real(0), "density[" + std::to_string(index) + "]", density, "must be positive");
+    if (!(r > Real(0))) throw_invalid("radius[" + std::to_string(index) + "]", r, "must be positive");
+    if (!(density > Real(0)))
+      throw_invalid("density[" + std::to_string(index) + "]", density, "must be positive");
     const Real m = density * Real(4) / Real(3) * std::numbers::pi_v<Real> * r * r * r;
     position.push_back(x);
     velocity.push_back(vector::Zero());
@@ -69,10 +70,12 @@ class particle_set {
   /// Adds a solid sphere of the given radius and mass with velocity v; returns its index.
   std::size_t add_with_mass(const vector& x, Real r, Real m, const vector& v = vector::Zero()) {
     const std::size_t index = size();
-    require(r > Real(0) && std::isfinite(r), "radius[" + std::to_string(index) + "]", r,
-            "must be positive and finite");
-    require(m > Real(0) && std::isfinite(m), "mass[" + std::to_string(index) + "]", m,
-            "must be positive and finite");
+    if (!(r > Real(0) && std::isfinite(r))) {
+      throw_invalid("radius[" + std::to_string(index) + "]", r, "must be positive and finite");
+    }
+    if (!(m > Real(0) && std::isfinite(m))) {
+      throw_invalid("mass[" + std::to_string(index) + "]", m, "must be positive and finite");
+    }
     const Real density = m / (Real(4) / Real(3) * std::numbers::pi_v<Real> * r * r * r);
     add(x, r, density);
     mass[index] = m;
@@ -114,6 +117,18 @@ class particle_set {
       if (!position[i].allFinite()) check(false, "position", position[i].transpose(), "must be finite");
       if (!velocity[i].allFinite()) check(false, "velocity", velocity[i].transpose(), "must be finite");
     }
+  }
+
+  void reserve(std::size_t n) {
+    position.reserve(n), velocity.reserve(n), omega.reserve(n), force.reserve(n), torque.reserve(n);
+    moment.reserve(n), radius.reserve(n), mass.reserve(n), inertia.reserve(n);
+    damping.reserve(n), angular_damping.reserve(n);
+  }
+
+  /// Zeroes forces and torques before the force evaluation of a step.
+  void clear_forces() noexcept {
+    for (auto& f : force) f.setZero();
+    for (auto& t : torque) t = zero_angular();
   }
 
   /// Translational plus rotational kinetic energy, sum of m v^2 / 2 + I ω^2 / 2 [J].
