@@ -18,6 +18,10 @@
 // Layout: structure of arrays, population i of node (x, y) at f[i * stride + x + nx * y], with
 // stride >= nx * ny (padding the stride by a few cache lines keeps the nine streams of a
 // power-of-two grid out of the same cache sets). nx, ny >= 3.
+//
+// Vectorisation: the x loops carry `#pragma GCC ivdep`. GCC does not use __restrict__ on local
+// pointers derived from one buffer, and the nine-array loops exceed its limit of run-time alias
+// checks, so without the pragma the loops stay scalar (about 2x slower in cache, float 4x).
 #pragma once
 
 #include <cstddef>
@@ -150,7 +154,9 @@ void d2q9_bgk_pull(const d2q9_populations<Real>& src, d2q9_populations<Real>& ds
       d5[x] = f5, d6[x] = f6, d7[x] = f7, d8[x] = f8;
     };
     node(0, nx - 1, 1);
-#pragma GCC ivdep
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC ivdep  // the nine rows are distinct arrays: no dependence between nodes
+#endif
     for (std::size_t x = 1; x + 1 < nx; ++x) node(x, x - 1, x + 1);
     node(nx - 1, nx - 2, 0);
   }
@@ -169,7 +175,9 @@ void d2q9_bgk_aa_even(d2q9_populations<Real>& lattice, Real omega) {
   Real* __restrict__ p6 = p0 + 6 * s;
   Real* __restrict__ p7 = p0 + 7 * s;
   Real* __restrict__ p8 = p0 + 8 * s;
-#pragma GCC ivdep
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC ivdep  // the nine rows are distinct arrays: no dependence between nodes
+#endif
   for (std::size_t k = 0; k < n; ++k) {
     Real f0 = p0[k], f1 = p1[k], f2 = p2[k], f3 = p3[k], f4 = p4[k], f5 = p5[k], f6 = p6[k], f7 = p7[k],
          f8 = p8[k];
@@ -205,7 +213,9 @@ void d2q9_bgk_aa_odd(d2q9_populations<Real>& lattice, Real omega) {
       r5[xp] = f5, r6[xm] = f6, r7[xm] = f7, r8[xp] = f8;
     };
     node(0, nx - 1, 1);
-#pragma GCC ivdep
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC ivdep  // the nine rows are distinct arrays: no dependence between nodes
+#endif
     for (std::size_t x = 1; x + 1 < nx; ++x) node(x, x - 1, x + 1);
     node(nx - 1, nx - 2, 0);
   }
