@@ -157,8 +157,8 @@ class psm {
 
  private:
   template <Lattice L>
-  void solid_collide(const collision_context<L, Real>& ctx, population_array<L, Real>& f,
-                     typename coverage_type::index first) const noexcept {
+  [[gnu::noinline]] void solid_collide(const collision_context<L, Real>& ctx, population_array<L, Real>& f,
+                                       typename coverage_type::index first) const noexcept {
     constexpr auto q = static_cast<std::size_t>(L::q);
     constexpr auto d = static_cast<std::size_t>(L::d);
     auto& entries = coverage_->entries();
