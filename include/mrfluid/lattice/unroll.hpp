@@ -13,10 +13,16 @@
 
 namespace mrfluid {
 
+namespace detail_unroll {
+template <class F, std::size_t... I>
+MRFLUID_ALWAYS_INLINE constexpr void apply(F& f, std::index_sequence<I...>) {
+  (f(std::integral_constant<std::size_t, I>{}), ...);
+}
+}  // namespace detail_unroll
+
 template <std::size_t N, class F>
 MRFLUID_ALWAYS_INLINE constexpr void unroll(F&& f) {
-  [&]<std::size_t... I>(std::index_sequence<I...>) { (f(std::integral_constant<std::size_t, I>{}), ...); }
-  (std::make_index_sequence<N>{});
+  detail_unroll::apply(f, std::make_index_sequence<N>{});
 }
 
 }  // namespace mrfluid

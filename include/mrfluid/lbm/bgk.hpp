@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <utility>
 
 #include "mrfluid/concepts/collision.hpp"
 #include "mrfluid/config.hpp"
@@ -29,20 +30,37 @@ struct bgk {
       uF += ctx.u[a] * ctx.force[a];
     });
     const Real usq15 = Real(1.5) * usq;
-    const Real omega = ctx.omega;
-    const Real source_factor = Real(1) - Real(0.5) * omega;
     // The rest equilibrium is rho minus the others, so sum_i f_i^eq = rho holds to the rounding of
     // one sum: weights such as 1/9 are inexact in binary, and w_0 rho (...) would leave a biased
     // mass error of ~1e-16 per node update that accumulates linearly over a long run.
     Real feq_rest = ctx.rho;
-    unroll<static_cast<std::size_t>(L::q)>([&](auto i) {
-      if constexpr (i != 0) {
-        const Real feq = equilibrium<L, i>(ctx.rho, ctx.u, usq15);
-        feq_rest -= feq;
-        f[i] += omega * (feq - f[i]) + source_factor * guo_source<L, i>(ctx.u, ctx.force, uF);
-      }
-    });
-    f[0] += omega * (feq_rest - f[0]) + source_factor * guo_source<L, 0>(ctx.u, ctx.force, uF);
+    relax_moving(ctx, f, usq15, uF, feq_rest, std::make_index_sequence<static_cast<std::size_t>(L::q) - 1>{});
+    relax<L, 0>(ctx, f, feq_rest, uF);
+  }
+
+ private:
+  // Direction loops as fold expressions over always-inline function templates (not lambdas):
+  // gcc does not always inline a generic lambda called 19 times, and one call per direction and
+  // node costs a factor of 3 in the D3Q19 kernel.
+  template <Lattice L, std::size_t I, class Real>
+  MRFLUID_ALWAYS_INLINE static void relax(const collision_context<L, Real>& ctx, population_array<L, Real>& f,
+                                          Real feq, Real uF) noexcept {
+    const Real omega = ctx.omega;
+    f[I] += omega * (feq - f[I]) + (Real(1) - Real(0.5) * omega) * guo_source<L, I>(ctx.u, ctx.force, uF);
+  }
+  template <Lattice L, class Real, std::size_t... J>
+  MRFLUID_ALWAYS_INLINE static void relax_moving(const collision_context<L, Real>& ctx,
+                                                 population_array<L, Real>& f, Real usq15, Real uF,
+                                                 Real& feq_rest, std::index_sequence<J...>) noexcept {
+    (relax_one<L, J + 1>(ctx, f, usq15, uF, feq_rest), ...);
+  }
+  template <Lattice L, std::size_t I, class Real>
+  MRFLUID_ALWAYS_INLINE static void relax_one(const collision_context<L, Real>& ctx,
+                                              population_array<L, Real>& f, Real usq15, Real uF,
+                                              Real& feq_rest) noexcept {
+    const Real feq = equilibrium<L, I>(ctx.rho, ctx.u, usq15);
+    feq_rest -= feq;
+    relax<L, I>(ctx, f, feq, uF);
   }
 };
 

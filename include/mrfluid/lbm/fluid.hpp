@@ -378,8 +378,10 @@ class lattice_fluid {
     std::array<bool, Q> rbounce, wbounce;
   };
 
+  // flatten: everything the kernel calls (moments, the collision policy, the unrolled direction
+  // lambdas) is inlined into the loop, which then vectorises across x.
   template <bool ReadShift, bool WriteShift, bool Wall, bool Force>
-  void run_row(const row_plan& plan, std::size_t offset, std::size_t length) {
+  [[gnu::flatten]] void run_row(const row_plan& plan, std::size_t offset, std::size_t length) {
     const std::array<const Real*, Q> src = plan.src;
     const std::array<Real*, Q> dst = plan.dst;
     const std::array<Real, Q> radd = plan.radd, wadd = plan.wadd;
