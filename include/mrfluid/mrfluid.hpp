@@ -30,3 +30,5 @@
 #include "mrfluid/coupling/solid_fraction.hpp"
 #include "mrfluid/coupling/subcycling.hpp"
 #include "mrfluid/coupling/coupling_units.hpp"
+#include "mrfluid/coupling/hydrodynamic_force.hpp"
+#include "mrfluid/lbm/psm.hpp"
