@@ -16,9 +16,9 @@ TEST_CASE_TEMPLATE("psm D3Q19: simple cubic sphere array at R = 8 vs Zick-Homsy 
   for (const double phi : {0.064, 0.125}) {
     const auto r =
         psm_cases::sphere_array_drag<typename P::weighting, typename P::solid_operator>(phi, 8.0, 0.75);
-    MESSAGE(std::string(P::weighting::name) + " / " + P::solid_operator::name
-            << ": phi = " << phi << ", R = " << r.radius << ", K = " << r.drag << " vs " << r.reference
-            << " (" << 100 * r.error << " %), balance " << r.balance);
+    const std::string name = std::string(P::weighting::name) + " / " + P::solid_operator::name;
+    MESSAGE(name << ": phi = " << phi << ", R = " << r.radius << ", K = " << r.drag << " vs " << r.reference
+                 << " (" << 100 * r.error << " %), balance " << r.balance);
     // Measured (docs/coupling.md): all within 2.4 %; 3 % bound as for the 2D seed's pair at R = 8.
     CHECK(std::abs(r.error) < 0.03);
     CHECK(std::abs(r.balance) < 1e-4);
