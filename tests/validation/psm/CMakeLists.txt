@@ -3,3 +3,4 @@ mrfluid_add_test(NAME validation_psm_moving SOURCES test_psm_moving.cpp LABELS v
 mrfluid_add_test(NAME validation_psm_drag_sweep SOURCES test_psm_drag_sweep.cpp LABELS long TIMEOUT 1800)
 mrfluid_add_test(NAME validation_psm_sphere_array SOURCES test_psm_sphere_array.cpp LABELS validation TIMEOUT 300)
 mrfluid_add_test(NAME validation_psm_sphere_array_long SOURCES test_psm_sphere_array_long.cpp LABELS long TIMEOUT 3600)
+mrfluid_add_test(NAME validation_psm_schemes SOURCES test_psm_schemes.cpp LABELS validation TIMEOUT 120)
