@@ -10,8 +10,9 @@
 // 1e-3 R apart, so the mutual solve is warm-started from a nearby state as in a run.
 //
 // With --accuracy=FILE the program instead writes the two-body force error of each model against
-// the exact two-sphere solution over the gap (CSV, for scripts/plot_magnetic_accuracy.py) and
-// exits. Reproduce the charts (docs/two_sphere.md):
+// the exact two-sphere solution over the gap (FILE) and the many-body error on 3- and 5-sphere
+// chains against the exact collinear solution (FILE.chains.csv), for
+// scripts/plot_magnetic_accuracy.py, and exits. Reproduce the charts (docs/two_sphere.md):
 //   cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release
 //   cmake --build build-bench --target mrfluid_bench_tabulated
 //   python3 scripts/plot_magnetic_accuracy.py build-bench
@@ -28,6 +29,7 @@
 #include <vector>
 
 #include <mrfluid/dem/cell_list.hpp>
+#include <mrfluid/magnetic/collinear_spheres.hpp>
 #include <mrfluid/magnetic/cutoff_tabulated.hpp>
 #include <mrfluid/magnetic/fixed_dipole.hpp>
 #include <mrfluid/magnetic/mutual_dipole.hpp>
@@ -155,6 +157,76 @@ BENCHMARK_TEMPLATE(BM_mutual, 3)->Name("magnetic/3D/mutual_gs")->Apply(args);
 BENCHMARK_TEMPLATE(BM_tabulated, 3)->Name("magnetic/3D/tabulated")->Apply(args);
 BENCHMARK_TEMPLATE(BM_tabulated_mutual, 3)->Name("magnetic/3D/tabulated_mutual")->Apply(args);
 
+// ---- many-body error on short chains (the table of tests/validation/two_sphere) ------------------
+template <class Model>
+std::vector<Eigen::Vector3d> chain_forces(Model& m, const std::vector<double>& z) {
+  mrfluid::particle_set<3> p;
+  for (double zi : z) p.add(Eigen::Vector3d(0, 0, zi), 1.0, 1.0);
+  const mrfluid::periodic_box<3> box(Eigen::Vector3d::Constant(-100), Eigen::Vector3d::Constant(100), {});
+  std::vector<mrfluid::index_pair> pairs;
+  for (std::uint32_t i = 0; i < z.size(); ++i)
+    for (std::uint32_t j = i + 1; j < z.size(); ++j) pairs.push_back({i, j});
+  m.update_moments(p, box, pairs);
+  m.accumulate_forces(p, box, pairs);
+  return p.force;
+}
+
+double chain_error(const std::vector<Eigen::Vector3d>& f, const std::vector<Eigen::Vector3d>& exact) {
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    num = std::max(num, (f[i] - exact[i]).norm());
+    den = std::max(den, exact[i].norm());
+  }
+  return num / den;
+}
+
+int write_chain_accuracy(const std::string& path) {
+  std::ofstream out(path);
+  if (!out) {
+    std::fprintf(stderr, "cannot write %s\n", path.c_str());
+    return 1;
+  }
+  out << "mu_r,spheres,gap_over_a,psi_deg,err_fixed,err_mutual,err_tabulated,err_tabulated_mutual\n";
+  constexpr double rc = 12.0;  // every pair of the chain interacts
+  for (double mu_r : {5.0, 100.0, 2000.0}) {
+    for (int n : {3, 5}) {
+      for (double gap : {0.01, 0.1, 0.5}) {
+        std::vector<double> z;
+        for (int i = 0; i < n; ++i) z.push_back(i * (2 + gap));
+        const mrfluid::collinear_result ex = mrfluid::collinear_sphere_solver(mu_r).solve(z);
+        for (double psi_deg : {0.0, 45.0, 90.0}) {
+          const double psi = psi_deg * pi / 180;
+          std::vector<Eigen::Vector3d> exact(z.size());
+          for (std::size_t i = 0; i < z.size(); ++i) exact[i] = mu0 * ex.force(i, psi);
+          mrfluid::magnetic_properties<3> mp;
+          mp.mu_f = mu0;
+          mp.mu_p = mu_r * mu0;
+          mp.H0 = Eigen::Vector3d(std::sin(psi), 0, std::cos(psi));
+          mrfluid::fixed_dipole<3> fd({mp, 4.0, rc});
+          typename mrfluid::mutual_dipole<3>::params mpp;
+          mpp.magnetic = mp;
+          mpp.cutoff = rc;
+          mrfluid::mutual_dipole<3> md(mpp, mrfluid::gauss_seidel{{1e-12, 500}});
+          typename mrfluid::cutoff_tabulated<3>::params tp;
+          tp.magnetic = mp;
+          tp.cutoff = rc;
+          mrfluid::cutoff_tabulated<3> tf(tp, table(mu_r));
+          using tm_model = mrfluid::cutoff_tabulated<3, double, mrfluid::mutual_moments<>>;
+          typename tm_model::params tmp;
+          tmp.magnetic = mp;
+          tmp.cutoff = rc;
+          tm_model tm(tmp, table(mu_r));
+          out << mu_r << ',' << n << ',' << gap << ',' << psi_deg << ','
+              << chain_error(chain_forces(fd, z), exact) << ',' << chain_error(chain_forces(md, z), exact)
+              << ',' << chain_error(chain_forces(tf, z), exact) << ','
+              << chain_error(chain_forces(tm, z), exact) << '\n';
+        }
+      }
+    }
+  }
+  return 0;
+}
+
 // ---- accuracy of an isolated pair -------------------------------------------------------------
 // For each mu_r and gap: the largest force error over the field angle theta in [0, 90] deg,
 // |F_model(theta) - F_exact(theta)| / max_theta |F_exact(theta)|, of the fixed dipole
@@ -166,8 +238,9 @@ int write_accuracy(const std::string& path) {
     std::fprintf(stderr, "cannot write %s\n", path.c_str());
     return 1;
   }
-  out << "mu_r,gap_over_a,multipoles,f_par,f_perp,f_gamma,err_fixed,err_mutual,err_tabulated,err_table_"
-         "interp\n";
+  out << "mu_r,gap_over_a,multipoles,f_par,f_perp,f_gamma,err_fixed,err_mutual,err_tabulated,err_tabulated_"
+         "mutual,"
+         "err_table_interp\n";
   out.precision(10);
   for (double mu_r : {5.0, 100.0, 2000.0}) {
     const mrfluid::two_sphere_solver solver(mu_r);
@@ -184,7 +257,7 @@ int write_accuracy(const std::string& path) {
       // beyond the table the tabulated model is the point dipole (f = 1)
       const double tp = in_table ? tf.f_par : 1, tq = in_table ? tf.f_perp : 1,
                    tg = in_table ? tf.f_gamma : 1;
-      double emax = 0, ef = 0, em = 0, et = 0;
+      double emax = 0, ef = 0, em = 0, et = 0, etm = 0;
       for (int k = 0; k <= 90; ++k) {
         const double th = k * pi / 180, c = std::cos(th), s = std::sin(th);
         const auto F = [&](double fp, double fq, double fg) {
@@ -198,16 +271,19 @@ int write_accuracy(const std::string& path) {
         ef = std::max(ef, dF(1, 1, 1));
         em = std::max(em, dF(p * p, q * q, p * q));
         et = std::max(et, dF(tp, tq, tg));
+        // tabulated + mutual moments: exact pair inside the table, mutual dipoles beyond
+        etm = std::max(etm, in_table ? dF(tf.f_par, tf.f_perp, tf.f_gamma) : dF(p * p, q * q, p * q));
       }
       const double interp =
           in_table ? std::max({std::abs(tf.f_par / e.f_par - 1), std::abs(tf.f_perp / e.f_perp - 1),
                                std::abs(tf.f_gamma / e.f_gamma - 1)})
                    : 0.0;
       out << mu_r << ',' << gap << ',' << e.multipoles << ',' << e.f_par << ',' << e.f_perp << ','
-          << e.f_gamma << ',' << ef / emax << ',' << em / emax << ',' << et / emax << ',' << interp << '\n';
+          << e.f_gamma << ',' << ef / emax << ',' << em / emax << ',' << et / emax << ',' << etm / emax << ','
+          << interp << '\n';
     }
   }
-  return 0;
+  return write_chain_accuracy(path + ".chains.csv");
 }
 
 }  // namespace
