@@ -99,6 +99,36 @@ void BM_reference_D2Q9_aa(benchmark::State& state) {
   set_counters(state, 2.0 * double(state.iterations()) * double(nx * ny), lbm_bytes_per_node<Real>(9));
 }
 
+// ---- hand-written reference: D3Q19 BGK periodic, both schemes (AA: an even and an odd step per iteration)
+template <class Real, bool AA>
+void BM_reference_D3Q19(benchmark::State& state) {
+  const auto nx = static_cast<std::size_t>(state.range(0)), ny = static_cast<std::size_t>(state.range(1)),
+             nz = static_cast<std::size_t>(state.range(2));
+  ref::d3q19_populations<Real> a(nx, ny, nz);
+  const double kx = 6.283185307179586 / double(nx), ky = 6.283185307179586 / double(ny);
+  for (std::size_t z = 0; z < nz; ++z)
+    for (std::size_t y = 0; y < ny; ++y)
+      for (std::size_t x = 0; x < nx; ++x)
+        for (int i = 0; i < 19; ++i)
+          a(i, x, y, z) =
+              ref::d3q19_populations<Real>::equilibrium(i, Real(1), Real(0.05 * std::sin(ky * double(y))),
+                                                        Real(0.05 * std::sin(kx * double(x))), Real(0));
+  auto b = a;
+  if constexpr (AA) b = ref::d3q19_populations<Real>(1, 1, 1);  // one lattice only
+  const Real omega = Real(1) / Real(tau);
+  for (auto _ : state) {
+    if constexpr (AA) {
+      ref::d3q19_bgk_aa_even(a, omega);
+      ref::d3q19_bgk_aa_odd(a, omega);
+    } else {
+      ref::d3q19_bgk_pull(a, b, omega);
+      ref::d3q19_bgk_pull(b, a, omega);
+    }
+    benchmark::ClobberMemory();
+  }
+  set_counters(state, 2.0 * double(state.iterations()) * double(nx * ny * nz), lbm_bytes_per_node<Real>(19));
+}
+
 // ---- the library: mrfluid::lattice_fluid<L, bgk, Real, Streaming>, periodic, no body force.
 // The density check is switched off (check_interval = 0) so that the kernel alone is timed; with
 // the default (every 100 steps) it adds one read of the populations per 100 steps (~1 %).
@@ -144,7 +174,9 @@ void register_cases(const char* real) {
     add("D2Q9_aa_reference", BM_reference_D2Q9_aa<Real>, {nx, ny});
     add("D2Q9_aa_library", BM_library<mrfluid::D2Q9, Real, mrfluid::aa_pattern>, {nx, ny});
   }
+  add("D3Q19_pull_reference", BM_reference_D3Q19<Real, false>, {128, 128, 128});
   add("D3Q19_pull_library", BM_library<mrfluid::D3Q19, Real, mrfluid::two_lattice>, {128, 128, 128});
+  add("D3Q19_aa_reference", BM_reference_D3Q19<Real, true>, {128, 128, 128});
   add("D3Q19_aa_library", BM_library<mrfluid::D3Q19, Real, mrfluid::aa_pattern>, {128, 128, 128});
 }
 

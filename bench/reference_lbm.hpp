@@ -221,4 +221,164 @@ void d2q9_bgk_aa_odd(d2q9_populations<Real>& lattice, Real omega) {
   }
 }
 
+// ---- D3Q19: the same two schemes, written with the direction table and unrolled loops ---------
+
+/// The direction order of mrfluid::D3Q19: rest; the six axis directions in opposite pairs; the
+/// twelve face diagonals in opposite pairs.
+inline constexpr int d3q19_c[19][3] = {{0, 0, 0},  {1, 0, 0},   {-1, 0, 0},  {0, 1, 0},   {0, -1, 0},
+                                       {0, 0, 1},  {0, 0, -1},  {1, 1, 0},   {-1, -1, 0}, {1, -1, 0},
+                                       {-1, 1, 0}, {1, 0, 1},   {-1, 0, -1}, {1, 0, -1},  {-1, 0, 1},
+                                       {0, 1, 1},  {0, -1, -1}, {0, 1, -1},  {0, -1, 1}};
+inline constexpr int d3q19_opposite[19] = {0, 2, 1, 4, 3, 6, 5, 8, 7, 10, 9, 12, 11, 14, 13, 16, 15, 18, 17};
+
+/// Structure-of-arrays D3Q19 populations, node (x, y, z) at x + nx (y + ny z), padded stride.
+template <class Real>
+struct d3q19_populations {
+  std::size_t nx, ny, nz, stride;
+  std::vector<Real, cache_aligned_allocator<Real>> f;
+
+  /// stride = nodes rounded up to whole cache lines plus pad_lines cache lines (as the library).
+  d3q19_populations(std::size_t nx_, std::size_t ny_, std::size_t nz_, std::size_t pad_lines = 3)
+      : nx(nx_), ny(ny_), nz(nz_), stride(padded(nx_ * ny_ * nz_, pad_lines)), f(19 * stride, Real(0)) {}
+
+  static std::size_t padded(std::size_t nodes, std::size_t pad_lines) {
+    constexpr std::size_t per_line = 64 / sizeof(Real);
+    return (nodes + per_line - 1) / per_line * per_line + pad_lines * per_line;
+  }
+  Real& operator()(int i, std::size_t x, std::size_t y, std::size_t z) {
+    return f[static_cast<std::size_t>(i) * stride + x + nx * (y + ny * z)];
+  }
+  const Real& operator()(int i, std::size_t x, std::size_t y, std::size_t z) const {
+    return f[static_cast<std::size_t>(i) * stride + x + nx * (y + ny * z)];
+  }
+  static Real weight(int i) {
+    return i == 0 ? Real(1) / Real(3) : (i < 7 ? Real(1) / Real(18) : Real(1) / Real(36));
+  }
+  static Real equilibrium(int i, Real rho, Real ux, Real uy, Real uz) {
+    const Real cu = Real(d3q19_c[i][0]) * ux + Real(d3q19_c[i][1]) * uy + Real(d3q19_c[i][2]) * uz;
+    return weight(i) * rho *
+           (Real(1) + Real(3) * cu + Real(4.5) * cu * cu - Real(1.5) * (ux * ux + uy * uy + uz * uz));
+  }
+};
+
+/// BGK collision of one D3Q19 node (the loops over the 19 directions unroll; c_i folds).
+template <class Real>
+__attribute__((always_inline)) inline void d3q19_bgk(Real (&f)[19], Real omega) {
+  Real rho(0), jx(0), jy(0), jz(0);
+#pragma GCC unroll 19
+  for (int i = 0; i < 19; ++i) {
+    rho += f[i];
+    jx += Real(d3q19_c[i][0]) * f[i];
+    jy += Real(d3q19_c[i][1]) * f[i];
+    jz += Real(d3q19_c[i][2]) * f[i];
+  }
+  const Real inv = Real(1) / rho;
+  const Real ux = jx * inv, uy = jy * inv, uz = jz * inv;
+  const Real one = Real(1) - Real(1.5) * (ux * ux + uy * uy + uz * uz);
+#pragma GCC unroll 19
+  for (int i = 0; i < 19; ++i) {
+    const Real w = i == 0 ? Real(1) / Real(3) : (i < 7 ? Real(1) / Real(18) : Real(1) / Real(36));
+    const Real cu =
+        Real(3) * (Real(d3q19_c[i][0]) * ux + Real(d3q19_c[i][1]) * uy + Real(d3q19_c[i][2]) * uz);
+    f[i] += omega * (w * rho * (one + cu + Real(0.5) * cu * cu) - f[i]);
+  }
+}
+
+namespace detail {
+/// The row (y, z) shifted by (dy, dz) on the periodic grid, as a node offset.
+inline std::size_t row_offset(std::size_t y, std::size_t z, int dy, int dz, std::size_t nx, std::size_t ny,
+                              std::size_t nz) {
+  const std::size_t ys = (y + ny + static_cast<std::size_t>(dy + 1) - 1) % ny;
+  const std::size_t zs = (z + nz + static_cast<std::size_t>(dz + 1) - 1) % nz;
+  return nx * (ys + ny * zs);
+}
+inline std::size_t wrap_x(std::size_t x, int dx, std::size_t nx) {
+  return (x + nx + static_cast<std::size_t>(dx + 1) - 1) % nx;
+}
+}  // namespace detail
+
+/// One fused stream (pull) + collide step, D3Q19, from src to dst.
+template <class Real>
+void d3q19_bgk_pull(const d3q19_populations<Real>& src, d3q19_populations<Real>& dst, Real omega) {
+  const std::size_t nx = src.nx, ny = src.ny, nz = src.nz, s = src.stride;
+  for (std::size_t z = 0; z < nz; ++z)
+    for (std::size_t y = 0; y < ny; ++y) {
+      const Real* in[19];
+      Real* out[19];
+      for (int i = 0; i < 19; ++i) {
+        in[i] = src.f.data() + std::size_t(i) * s +
+                detail::row_offset(y, z, -d3q19_c[i][1], -d3q19_c[i][2], nx, ny, nz);
+        out[i] = dst.f.data() + std::size_t(i) * s + nx * (y + ny * z);
+      }
+      const auto node = [&](std::size_t x, bool wrap) __attribute__((always_inline)) {
+        Real f[19];
+#pragma GCC unroll 19
+        for (int i = 0; i < 19; ++i)
+          f[i] = in[i][wrap ? detail::wrap_x(x, -d3q19_c[i][0], nx) : x - std::size_t(d3q19_c[i][0])];
+        d3q19_bgk(f, omega);
+#pragma GCC unroll 19
+        for (int i = 0; i < 19; ++i) out[i][x] = f[i];
+      };
+      node(0, true);
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC ivdep  // the 38 rows are distinct arrays: no dependence between nodes
+#endif
+      for (std::size_t x = 1; x + 1 < nx; ++x) node(x, false);
+      node(nx - 1, true);
+    }
+}
+
+/// AA pattern, D3Q19, even step: collide in place, population i stored in slot opposite(i).
+template <class Real>
+void d3q19_bgk_aa_even(d3q19_populations<Real>& lattice, Real omega) {
+  const std::size_t n = lattice.nx * lattice.ny * lattice.nz, s = lattice.stride;
+  Real* p[19];
+  for (int i = 0; i < 19; ++i) p[i] = lattice.f.data() + std::size_t(i) * s;
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC ivdep  // the 19 arrays are distinct: no dependence between nodes
+#endif
+  for (std::size_t k = 0; k < n; ++k) {
+    Real f[19];
+#pragma GCC unroll 19
+    for (int i = 0; i < 19; ++i) f[i] = p[i][k];
+    d3q19_bgk(f, omega);
+#pragma GCC unroll 19
+    for (int i = 0; i < 19; ++i) p[d3q19_opposite[i]][k] = f[i];
+  }
+}
+
+/// AA pattern, D3Q19, odd step: population i read from slot opposite(i) of x - c_i, collided,
+/// written to slot i of x + c_i.
+template <class Real>
+void d3q19_bgk_aa_odd(d3q19_populations<Real>& lattice, Real omega) {
+  const std::size_t nx = lattice.nx, ny = lattice.ny, nz = lattice.nz, s = lattice.stride;
+  for (std::size_t z = 0; z < nz; ++z)
+    for (std::size_t y = 0; y < ny; ++y) {
+      Real* in[19];
+      Real* out[19];
+      for (int i = 0; i < 19; ++i) {
+        in[i] = lattice.f.data() + std::size_t(d3q19_opposite[i]) * s +
+                detail::row_offset(y, z, -d3q19_c[i][1], -d3q19_c[i][2], nx, ny, nz);
+        out[i] = lattice.f.data() + std::size_t(i) * s +
+                 detail::row_offset(y, z, d3q19_c[i][1], d3q19_c[i][2], nx, ny, nz);
+      }
+      const auto node = [&](std::size_t x, bool wrap) __attribute__((always_inline)) {
+        Real f[19];
+#pragma GCC unroll 19
+        for (int i = 0; i < 19; ++i)
+          f[i] = in[i][wrap ? detail::wrap_x(x, -d3q19_c[i][0], nx) : x - std::size_t(d3q19_c[i][0])];
+        d3q19_bgk(f, omega);
+#pragma GCC unroll 19
+        for (int i = 0; i < 19; ++i)
+          out[i][wrap ? detail::wrap_x(x, d3q19_c[i][0], nx) : x + std::size_t(d3q19_c[i][0])] = f[i];
+      };
+      node(0, true);
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC ivdep  // each node reads and writes only its own 19 locations
+#endif
+      for (std::size_t x = 1; x + 1 < nx; ++x) node(x, false);
+      node(nx - 1, true);
+    }
+}
+
 }  // namespace mrfluid::bench::reference

@@ -140,3 +140,94 @@ TEST_CASE("reference kernels conserve mass and momentum; float agrees with doubl
   for (std::size_t k = 0; k < 9 * nx * ny; ++k) diff = std::max(diff, std::abs(double(s.f[k]) - d.f[k]));
   CHECK(diff < 1e-5);
 }
+
+namespace {
+// A naive D3Q19 BGK from the direction table: f[n][i], n = x + nx (y + ny z).
+using naive19 = std::vector<std::array<double, 19>>;
+
+void naive19_collide(naive19& f, double omega) {
+  for (auto& node : f) {
+    double rho = 0, j[3] = {0, 0, 0};
+    for (int i = 0; i < 19; ++i) {
+      rho += node[i];
+      for (int a = 0; a < 3; ++a) j[a] += node[i] * ref::d3q19_c[i][a];
+    }
+    const double u[3] = {j[0] / rho, j[1] / rho, j[2] / rho};
+    for (int i = 0; i < 19; ++i)
+      node[i] -= omega * (node[i] - ref::d3q19_populations<double>::equilibrium(i, rho, u[0], u[1], u[2]));
+  }
+}
+
+void naive19_stream(naive19& f, int nx, int ny, int nz) {
+  naive19 g(f.size());
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x)
+        for (int i = 0; i < 19; ++i) {
+          const int xs = (x + ref::d3q19_c[i][0] + nx) % nx, ys = (y + ref::d3q19_c[i][1] + ny) % ny,
+                    zs = (z + ref::d3q19_c[i][2] + nz) % nz;
+          g[static_cast<std::size_t>(xs + nx * (ys + ny * zs))][i] =
+              f[static_cast<std::size_t>(x + nx * (y + ny * z))][i];
+        }
+  f = g;
+}
+
+ref::d3q19_populations<double> initial19(std::size_t nx, std::size_t ny, std::size_t nz) {
+  ref::d3q19_populations<double> p(nx, ny, nz);
+  for (std::size_t z = 0; z < nz; ++z)
+    for (std::size_t y = 0; y < ny; ++y)
+      for (std::size_t x = 0; x < nx; ++x)
+        for (int i = 0; i < 19; ++i)
+          p(i, x, y, z) = ref::d3q19_populations<double>::equilibrium(
+                              i, 1.0 + 0.01 * std::sin(double(x + 2 * z)), 0.04 * std::sin(double(y)),
+                              0.03 * std::cos(double(x)), -0.02 * std::sin(double(z + y))) +
+                          1e-3 * std::sin(double(i + 3 * x + 5 * y + 7 * z));
+  return p;
+}
+
+naive19 to_naive19(const ref::d3q19_populations<double>& p) {
+  naive19 f(p.nx * p.ny * p.nz);
+  for (std::size_t z = 0; z < p.nz; ++z)
+    for (std::size_t y = 0; y < p.ny; ++y)
+      for (std::size_t x = 0; x < p.nx; ++x)
+        for (int i = 0; i < 19; ++i)
+          f[x + p.nx * (y + p.ny * z)][static_cast<std::size_t>(i)] = p(i, x, y, z);
+  return f;
+}
+
+double max_difference19(const naive19& a, const naive19& b) {
+  double d = 0;
+  for (std::size_t n = 0; n < a.size(); ++n)
+    for (int i = 0; i < 19; ++i) d = std::max(d, std::abs(a[n][i] - b[n][i]));
+  return d;
+}
+}  // namespace
+
+TEST_CASE("reference D3Q19 BGK: opposite table, pull and AA pattern equal the naive implementation") {
+  for (int i = 0; i < 19; ++i)
+    for (int a = 0; a < 3; ++a) CHECK(ref::d3q19_c[ref::d3q19_opposite[i]][a] == -ref::d3q19_c[i][a]);
+  const int nx = 6, ny = 4, nz = 3;
+  const double omega = 1.0 / 0.7;
+  {
+    auto a = initial19(nx, ny, nz);
+    auto b = a;
+    naive19 f = to_naive19(a);
+    for (int step = 0; step < 6; ++step) {
+      ref::d3q19_bgk_pull(a, b, omega);
+      std::swap(a, b);
+      naive19_stream(f, nx, ny, nz);
+      naive19_collide(f, omega);
+    }
+    CHECK(max_difference19(to_naive19(a), f) < 1e-14);
+  }
+  {
+    auto a = initial19(nx, ny, nz);
+    naive19 f = to_naive19(a);
+    for (int pair = 0; pair < 3; ++pair) {
+      ref::d3q19_bgk_aa_even(a, omega);
+      ref::d3q19_bgk_aa_odd(a, omega);
+      for (int k = 0; k < 2; ++k) naive19_collide(f, omega), naive19_stream(f, nx, ny, nz);
+      CHECK(max_difference19(to_naive19(a), f) < 1e-14);
+    }
+  }
+}
