@@ -35,6 +35,7 @@ def main(path):
           f"in-place update {float(ctx.get('bandwidth_update_GBps', 'nan')):.1f} GB/s "
           f"(arrays of {ctx.get('bandwidth_array_MiB', '?')} MiB); medians over the run: "
           + ", ".join(f"{k[len('bandwidth_'):]} {v:.1f} GB/s" for k, v in sorted(bandwidth.items()) if v))
+    print(f"Library revision: {ctx.get('mrfluid_revision', '?')}")
     print(f"Roofline: D2Q9 double {float(ctx.get('roofline_D2Q9_double_MLUPS', 'nan')):.0f} MLUPS, "
           f"D3Q19 double {float(ctx.get('roofline_D3Q19_double_MLUPS', 'nan')):.0f} MLUPS "
           "(float: twice these). Load average at start: " + str(ctx.get("load_avg", "?")))
@@ -43,7 +44,8 @@ def main(path):
           "| reference roofline_pct | library / reference |")
     print("|---|---|---|---|---:|---:|---:|---:|---:|")
     order = {"D2Q9": 0, "D3Q19": 1}
-    for key in sorted(rows, key=lambda k: (order[k[0]], int(k[1].split("x")[0]), k[2], k[3])):
+    schemes = {"pull": 0, "aa": 1}
+    for key in sorted(rows, key=lambda k: (order[k[0]], int(k[1].split("x")[0]), k[2], schemes[k[3]])):
         lattice, size, real, scheme = key
         lib = rows[key].get("library")
         ref = rows[key].get("reference")
