@@ -32,3 +32,6 @@
 #include "mrfluid/coupling/coupling_units.hpp"
 #include "mrfluid/coupling/hydrodynamic_force.hpp"
 #include "mrfluid/lbm/psm.hpp"
+#include "mrfluid/magnetic/two_sphere.hpp"
+#include "mrfluid/magnetic/collinear_spheres.hpp"
+#include "mrfluid/magnetic/cutoff_tabulated.hpp"
