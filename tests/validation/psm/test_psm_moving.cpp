@@ -187,7 +187,11 @@ TEST_CASE("psm: fluid + free particles in a periodic box conserve momentum to ro
   MESSAGE("initial momentum " << p0.transpose() << ", worst drift " << worst << ", fluid y-momentum now "
                               << fluid_share);
   CHECK(std::abs(fluid_share) > 0.1 * std::abs(p0[1]));  // momentum really was exchanged
-  // Round-off: ~2300 nodes x 9 populations of O(1) summed per step in double (eps ~ 1e-16) and
-  // 10^4 steps: a random walk of ~1e-16 * sqrt(2e4 * 1e4) ~ 1e-12 at most.
-  CHECK(worst < 1e-11);
+  // Round-off only. Each step rounds every population update f + delta (|f| <= 0.45, eps = 1.1e-16),
+  // so fluid momentum is conserved per step to at most N Q eps f_max ~ 2304 * 9 * 5e-17 ~ 1e-12,
+  // i.e. 1e-8 over 10^4 steps if the roundings were all biased alike. Measured: 7e-13 to 1.6e-11
+  // depending on how the compiler schedules the kernel, growing linearly (rounding of f + delta is
+  // slightly biased when delta keeps its sign). A real leak is far larger: the particles hand over
+  // momentum ~1e-4 per step, so a force error of 1e-6 relative would leak ~1e-6 over the run.
+  CHECK(worst < 1e-9);
 }
