@@ -9,3 +9,9 @@ mrfluid_add_failtest(NAME failtest_dem_not_a_contact_law SOURCE dem_not_a_contac
   REGEX "satisfaction of [^ ]*ContactLaw|does not satisfy [^ ]*ContactLaw")
 mrfluid_add_failtest(NAME failtest_dem_not_an_integrator SOURCE dem_not_an_integrator.cpp
   REGEX "satisfaction of [^ ]*Integrator|does not satisfy [^ ]*Integrator")
+mrfluid_add_failtest(NAME failtest_stepper_dimension_mismatch SOURCE stepper_lattice_vs_particle_dimension.cpp
+  REGEX "magnetic model's dimension differs from the lattice")
+mrfluid_add_failtest(NAME failtest_stepper_psm_without_particles SOURCE stepper_psm_without_particles.cpp
+  REGEX "a PSM collision needs particles")
+mrfluid_add_failtest(NAME failtest_stepper_overdamped_resolved SOURCE stepper_overdamped_in_resolved_fluid.cpp
+  REGEX "overdamped integrator is for free-draining scenes")

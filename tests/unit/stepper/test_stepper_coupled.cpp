@@ -1,0 +1,91 @@
+// The resolved coupling through the stepper: subcycling count, unit consistency, and the momentum
+// balance of fluid + particles.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <mrfluid/coupling/coupled_stepper.hpp>
+#include <mrfluid/dem/contact/hertz.hpp>
+#include <mrfluid/integrate/central_difference.hpp>
+#include <mrfluid/lattice/D2Q9.hpp>
+
+using namespace mrfluid;
+using V2 = Eigen::Vector2d;
+
+namespace {
+// The seed's fluid (Section 6): h = 0.5 um, tau = 0.75, nu = 1e-4 m^2/s (eta = 0.1 Pa s), and R = 3 h.
+constexpr double h = 0.5e-6, tau = 0.75, nu = 1e-4, rho_f = 1000.0, R = 3 * h;
+using psm_t = psm<psm_weighting::noble_torczynski, psm_solid::noble_torczynski, 2, double>;
+using fluid_t = lattice_fluid<D2Q9, psm_t, double>;
+using dem_t = dem_system<2, hertz<double>, central_difference>;
+using stepper_t =
+    coupled_stepper<D2Q9, psm_t, hertz<double>, no_magnetism, central_difference, resolved_lattice>;
+
+fluid_params<2, double> periodic_fluid(std::size_t n) {
+  fluid_params<2, double> p;
+  p.extent = {n, n};
+  p.tau = tau;
+  return p;
+}
+}  // namespace
+
+TEST_CASE("stepper: the seed's time steps give two DEM sub-steps per fluid step") {
+  const unit_converter units(h, tau, nu, rho_f);
+  CHECK(units.time_step() == doctest::Approx(2.0833e-10).epsilon(1e-4));
+  particle_set<2> p;
+  p.add(V2(10 * h, 10 * h), R, 7000.0);
+  const periodic_box<2> box(V2(0, 0), V2(20 * h, 20 * h), {true, true});
+  dem_t::params dp;
+  dp.allow_above_critical_time_step = true;
+  stepper_t s(fluid_t(periodic_fluid(20)), units, dem_t(p, box, hertz<double>({2e6, 0.29}), {}, dp), {},
+              1.67e-10);     // the seed's DEM step
+  CHECK(s.substeps() == 2);  // smallest n with 2.08e-10 / n <= 1.67e-10 (seed Eq. 4.1 discussed in docs)
+  CHECK(s.dem_time_step() == doctest::Approx(units.time_step() / 2));
+}
+
+TEST_CASE("stepper: a box whose size differs from the lattice is refused naming the parameter") {
+  const unit_converter units(h, tau, nu, rho_f);
+  particle_set<2> p;
+  p.add(V2(10 * h, 10 * h), R, 7000.0);
+  const periodic_box<2> box(V2(0, 0), V2(21 * h, 20 * h), {true, true});
+  CHECK_THROWS_WITH_AS(
+      stepper_t(fluid_t(periodic_fluid(20)), units, dem_t(p, box, hertz<double>({2e6, 0.29})), {}, 1e-10),
+      doctest::Contains("box.length"), invalid_parameter);
+}
+
+TEST_CASE("stepper: a moving particle in a periodic fluid slows down and total momentum is kept") {
+  // A free sphere (R = 3 h) moving through fluid at rest in a periodic box. The fluid's momentum
+  // (per unit depth, times the quasi-3D depth 2R of seed Eq. 3.13) plus the particle's momentum
+  // must stay constant: PSM moves momentum between them and creates none. The particle's
+  // density is lowered to 1.5 rho_f so the exchange is large in a short run.
+  const unit_converter units(h, tau, nu, rho_f);
+  const std::size_t n = 24;
+  particle_set<2> p;
+  p.add(V2(12.3 * h, 11.7 * h), R, 1500.0);
+  p.velocity[0] = V2(0.02, 0.01) * units.lattice_speed() / 100;  // lattice Mach well below 0.01
+  const periodic_box<2> box(V2(0, 0), V2(n * h, n * h), {true, true});
+  dem_t::params dp;
+  dp.allow_above_critical_time_step = true;
+  // Two DEM sub-steps per fluid step, so the held-load bookkeeping of subcycling is exercised.
+  stepper_t s(fluid_t(periodic_fluid(n)), units, dem_t(p, box, hertz<double>({2e6, 0.29}), {}, dp), {},
+              0.6 * units.time_step());
+  REQUIRE(s.substeps() == 2);
+  // Momentum in lattice units per unit depth: fluid sum rho u; particle M V / (2R) converted; and
+  // the impulse still pending (the last held load, applied over the next sub-step).
+  const double momentum_unit = rho_f * h * h * h * units.lattice_speed() / h;  // per unit depth
+  auto total = [&]() {
+    const auto j = s.fluid().total_momentum();
+    V2 t(j[0], j[1]);
+    t += s.particles().mass[0] * s.particles().velocity[0] / (2 * R) / momentum_unit;
+    if (s.steps() > 0) t += s.hydrodynamic_loads_lattice().force[0] / double(s.substeps());
+    return t;
+  };
+  const V2 start = total();
+  const double v0 = s.particles().velocity[0].norm();
+  for (int k = 0; k < 400; ++k) s.step();
+  const V2 end = total();
+  CHECK(s.particles().velocity[0].norm() < 0.9 * v0);  // the fluid drags it
+  // Round-off: 400 steps of sums over 576 nodes in double; 1e-10 of the initial momentum is far
+  // above accumulated rounding (~1e-13) and far below any exchange error (the particle lost
+  // more than 10 % of its momentum to the fluid).
+  CHECK((end - start).norm() <= 1e-10 * start.norm());
+}

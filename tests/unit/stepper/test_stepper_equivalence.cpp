@@ -1,0 +1,126 @@
+// The coupled stepper adds nothing to a scene's components: with no particles it is the plain
+// fluid solver, with no fluid lattice the DEM core (plus the magnetic model it is given), bit for
+// bit (exact equality, no tolerance: the same operations in the same order).
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <mrfluid/coupling/coupled_stepper.hpp>
+#include <mrfluid/dem/contact/hertz.hpp>
+#include <mrfluid/integrate/central_difference.hpp>
+#include <mrfluid/lattice/D2Q9.hpp>
+#include <mrfluid/magnetic/fixed_dipole.hpp>
+#include <mrfluid/magnetic/mutual_dipole.hpp>
+#include <random>
+
+using namespace mrfluid;
+using V2 = Eigen::Vector2d;
+
+namespace {
+
+fluid_params<2, double> couette_params() {
+  fluid_params<2, double> p;
+  p.extent = {24, 12};
+  p.tau = 0.8;
+  p.boundary[1].walls = true;
+  p.boundary[1].upper_velocity = {0.02, 0.0};
+  p.body_force = {1e-6, 0.0};
+  return p;
+}
+
+particle_set<2> random_particles(std::size_t n, double L, double R, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, L);
+  particle_set<2> p;
+  const periodic_box<2> box(V2(0, 0), V2(L, L), {true, true});
+  while (p.size() < n) {
+    const V2 x(u(rng), u(rng));
+    bool ok = true;
+    for (std::size_t k = 0; k < p.size() && ok; ++k)
+      ok = box.minimum_image(p.position[k], x).norm() > 2.2 * R;
+    if (ok) p.add(x, R, 7000.0);
+  }
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("stepper without particles equals lattice_fluid bit for bit") {
+  using fluid = lattice_fluid<D2Q9, bgk, double>;
+  fluid plain(couette_params());
+  coupled_stepper<D2Q9, bgk, no_particles, no_magnetism, no_integrator, no_hydrodynamics> stepper{
+      fluid(couette_params())};
+  for (int s = 0; s < 300; ++s) {
+    plain.step();
+    stepper.step();
+  }
+  for (std::size_t y = 0; y < 12; ++y)
+    for (std::size_t x = 0; x < 24; ++x) {
+      const auto a = plain.at({x, y});
+      const auto b = stepper.fluid().at({x, y});
+      REQUIRE(a.rho == b.rho);
+      REQUIRE(a.u[0] == b.u[0]);
+      REQUIRE(a.u[1] == b.u[1]);
+    }
+  CHECK(stepper.steps() == 300);
+}
+
+TEST_CASE("stepper without a fluid lattice equals dem_system + the magnetic model bit for bit") {
+  const double R = 1.5e-6, L = 60e-6;
+  const periodic_box<2> box(V2(0, 0), V2(L, L), {true, true});
+  const auto particles = random_particles(40, L, R, 7);
+  magnetic_properties<2> mp;
+  mp.mu_f = 4e-7 * std::numbers::pi;
+  mp.mu_p = 2000 * mp.mu_f;
+  mp.H0 = V2(0, 1.33e4);
+  using magnet_t = mutual_dipole<2>;
+  const magnet_t magnet({mp, 4.0, 0.0, on_failure::fall_back}, gauss_seidel{{1e-8, 200}});
+  const hertz<double> law({2e6, 0.29});
+  using dem_t = dem_system<2, hertz<double>, central_difference>;
+  dem_t::params dp;
+  dp.allow_above_critical_time_step = true;  // the comparison needs the same steps, not accuracy
+  const double dt = 2e-9;
+
+  // The reference: dem_system driven by hand, as the chain-formation example does.
+  dem_t reference(particles, box, law, central_difference{}, dp);
+  magnet_t model = magnet;
+  verlet_list<2> pairs(box, model.cutoff(particles), 0.25 * R);
+  auto magnetic = [&](particle_set<2>& q) {
+    pairs.update(q.position);
+    (void)model.update_moments(q, reference.box(), pairs.pairs());
+    model.accumulate_forces(q, reference.box(), pairs.pairs());
+  };
+
+  coupled_stepper<no_lattice<2>, no_collision, hertz<double>, magnet_t, central_difference, no_hydrodynamics>
+      stepper(dem_t(particles, box, law, central_difference{}, dp), magnet, {}, dt);
+  for (int s = 0; s < 200; ++s) {
+    reference.step(dt, magnetic);
+    stepper.step();
+  }
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    REQUIRE(reference.particles().position[i] == stepper.particles().position[i]);
+    REQUIRE(reference.particles().velocity[i] == stepper.particles().velocity[i]);
+    REQUIRE(reference.particles().moment[i] == stepper.particles().moment[i]);
+  }
+  CHECK(stepper.magnetic_iterations() > 0);
+  CHECK(stepper.time() == doctest::Approx(200 * dt));
+}
+
+TEST_CASE("observers are called every interval steps and record what they observe") {
+  const double R = 1.5e-6, L = 40e-6;
+  const periodic_box<2> box(V2(0, 0), V2(L, L), {true, true});
+  auto particles = random_particles(20, L, R, 3);
+  for (auto& v : particles.velocity) v = V2(1e-3, -2e-3);
+  using dem_t = dem_system<2, hertz<double>, central_difference>;
+  dem_t::params dp;
+  dp.allow_above_critical_time_step = true;
+  coupled_stepper<no_lattice<2>, no_collision, hertz<double>, no_magnetism, central_difference,
+                  no_hydrodynamics>
+      stepper(dem_t(particles, box, hertz<double>({2e6, 0.29}), central_difference{}, dp), {}, {}, 1e-9);
+  kinetic_energy_observer ke{10, {}, {}};
+  contact_count_observer contacts{25, {}, {}};
+  stepper.run(100, ke, contacts);
+  CHECK(ke.energy.size() == 11);  // step 0 and every 10th of 100
+  CHECK(contacts.contacts.size() == 5);
+  // Free particles without contacts keep their kinetic energy.
+  CHECK(ke.energy.back() == doctest::Approx(ke.energy.front()).epsilon(1e-12));
+}
