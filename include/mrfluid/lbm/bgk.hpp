@@ -54,13 +54,30 @@ struct bgk {
                                                  Real& feq_rest, std::index_sequence<J...>) noexcept {
     (relax_one<L, J + 1>(ctx, f, usq15, uF, feq_rest), ...);
   }
+  // Directions come in opposite pairs (c_o = -c_i): the even part w rho (1 + 4.5 (c.u)^2 - 1.5 u.u)
+  // and the odd part 3 w rho c.u of the equilibrium (and of the Guo source) are computed once per
+  // pair, which saves about a third of the arithmetic (D3Q19 is compute-bound).
   template <Lattice L, std::size_t I, class Real>
   MRFLUID_ALWAYS_INLINE static void relax_one(const collision_context<L, Real>& ctx,
                                               population_array<L, Real>& f, Real usq15, Real uF,
                                               Real& feq_rest) noexcept {
-    const Real feq = equilibrium<L, I>(ctx.rho, ctx.u, usq15);
-    feq_rest -= feq;
-    relax<L, I>(ctx, f, feq, uF);
+    constexpr auto O = static_cast<std::size_t>(L::opposite[I]);
+    if constexpr (I < O) {
+      constexpr Real w = L::template w<Real>[I];
+      static_assert(L::template w<Real>[O] == w, "opposite directions must have equal weights");
+      const Real cu = dot_c<L, I>(ctx.u);
+      const Real cF = dot_c<L, I>(ctx.force);
+      const Real wrho = w * ctx.rho;
+      const Real even = wrho * (Real(1) + Real(4.5) * cu * cu - usq15);
+      const Real odd = wrho * Real(3) * cu;
+      const Real s_even = w * (Real(9) * cu * cF - Real(3) * uF);
+      const Real s_odd = w * Real(3) * cF;
+      const Real omega = ctx.omega, sf = Real(1) - Real(0.5) * omega;
+      const Real feq_i = even + odd, feq_o = even - odd;
+      feq_rest -= feq_i + feq_o;
+      f[I] += omega * (feq_i - f[I]) + sf * (s_even + s_odd);
+      f[O] += omega * (feq_o - f[O]) + sf * (s_even - s_odd);
+    }
   }
 };
 

@@ -35,7 +35,7 @@ F perturbed_box(double force_x) {
 // 1e-12 relative over 1e4 steps (issue 2). Streaming moves values unchanged; BGK conserves mass
 // exactly in exact arithmetic, so only round-off of the collision (~1e-16 relative per node update,
 // unbiased, because bgk takes f_0^eq = rho - sum_{i>0} f_i^eq) accumulates: ~1e-16 sqrt(1e4 x 192)
-// ~ 1e-13 at worst; observed 2.6e-14 (D2Q9), 5e-16 (D3Q19).
+// ~ 1e-13 at worst; observed 7.8e-15 (D2Q9), 5e-16 (D3Q19).
 TEST_CASE_TEMPLATE("mass is conserved to 1e-12 over 1e4 steps on a periodic box", F, d2_double_pull,
                    d2_double_aa, d3_double_aa) {
   F f = perturbed_box<F>(0.0);
@@ -47,7 +47,7 @@ TEST_CASE_TEMPLATE("mass is conserved to 1e-12 over 1e4 steps on a periodic box"
 }
 
 // Float: the total is summed in double, but each collision rounds Q float populations
-// (~3e-8 relative each), not quite unbiased for a smooth field: observed 7.4e-7 after 1e4 steps.
+// (~3e-8 relative each), not quite unbiased for a smooth field: observed 2.3e-6 after 1e4 steps.
 // 1e-5 bounds it with margin; a real mass leak would show up far above that.
 TEST_CASE_TEMPLATE("mass conservation in float", F, d2_float_pull, d2_float_aa) {
   F f = perturbed_box<F>(0.0);

@@ -32,11 +32,11 @@ F make_couette(std::size_t n, double tau, double u_top, double u_bottom, std::si
 // Tolerances. Profile 1e-10 relative (double): the linear profile is an exact steady solution of
 // the discrete scheme, so only the transient (run to a 1e-13 change per 200 steps, see the
 // Poiseuille test) and round-off remain. Float: the round-off floor of unshifted float populations
-// (see the Poiseuille test): observed 2e-4, 1e-3 accepted.
+// (see the Poiseuille test): observed 2e-5 at most, 2e-4 accepted.
 // Wall force 1 % (issue 2); it is in fact exact to round-off at steady state.
 TEST_CASE_TEMPLATE("Couette: linear profile and wall shear stress by momentum exchange", F, d2_double_pull,
                    d2_double_aa, d2_float_pull, d2_float_aa, d3_double_pull, d3_double_aa, d3_float_aa) {
-  const double profile_tol = is_double<F> ? 1e-10 : 1e-3;
+  const double profile_tol = is_double<F> ? 1e-10 : 2e-4;
   const std::size_t n = 16;
   const double U = 0.05;
   for (double tau : {0.7, 1.0, 1.3}) {

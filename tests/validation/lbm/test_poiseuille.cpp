@@ -65,11 +65,11 @@ double relative_error_to_exact(std::size_t n, double tau, std::size_t wall_axis)
 // Float: the populations (~w_i ~ 0.03-0.44) are stored with a quantum of ~3e-8, while the Guo
 // source adds only ~w_i 3 F ~ 1e-6 per step at tau = 0.6 (F = 2e-5): each step quantises the
 // forcing by a few per cent, and the steady state carries the accumulated bias. Observed (this
-// machine): 5e-4 at tau = 0.6 falling to 3e-5 at tau = 1.5, both schemes. 1e-3 accepted: the float
+// machine, both schemes): 6.2e-5 at tau = 0.6 down to 5e-6 at tau = 1.5. 3e-4 accepted: the float
 // round-off floor of unshifted populations (storing f_i - w_i rho0 would lower it; not done).
 TEST_CASE_TEMPLATE("Poiseuille D2Q9: steady profile equals the exact discrete solution", F, d2_double_pull,
                    d2_double_aa, d2_float_pull, d2_float_aa) {
-  const double tol = is_double<F> ? 1e-10 : 1e-3;
+  const double tol = is_double<F> ? 1e-10 : 3e-4;
   for (double tau : {0.6, 0.75, 1.0, 1.5}) {
     CAPTURE(tau);
     const double err = relative_error_to_exact<F>(16, tau, 1);
@@ -130,7 +130,7 @@ TEST_CASE("Poiseuille D2Q9: L2 error against the parabola is second order in res
 // for D2Q9.
 TEST_CASE_TEMPLATE("Poiseuille D3Q19: planar channel equals the exact discrete solution", F, d3_double_pull,
                    d3_double_aa, d3_float_aa) {
-  const double tol = is_double<F> ? 1e-10 : 1e-3;
+  const double tol = is_double<F> ? 1e-10 : 3e-4;
   for (std::size_t axis : {std::size_t(1), std::size_t(2)}) {
     for (double tau : {0.6, 1.0}) {
       CAPTURE(axis);
