@@ -245,3 +245,28 @@ TEST_CASE("hydrodynamic loads: force and torque sums per particle, and the quasi
   CHECK(ps.torque[0] ==
         doctest::Approx(u.torque_to_physical(loads.torque[0]) / 0.5e-6 * 2e-6).epsilon(1e-13));
 }
+
+TEST_CASE("hydrodynamic loads in 3D: torque r x F and the SI conversion without the 2R factor") {
+  mrfluid::solid_coverage<3> cov(mrfluid::lattice_extent<3>{{12, 12, 12}, {true, true, true}});
+  cov.build(std::vector<vec3>{vec3(6.0, 6.0, 6.0)}, std::vector<double>{2.2}, std::vector<vec3>{vec3::Zero()},
+            std::vector<vec3>{vec3::Zero()});
+  vec3 expected_torque = vec3::Zero(), expected_force = vec3::Zero();
+  for (auto& e : cov.entries()) {
+    e.force = vec3(0.3, -0.1, 0.2) + 0.05 * vec3(0.0, 0.0, 1.0).cross(e.offset);
+    expected_force += e.force;
+    expected_torque += e.offset.cross(e.force);
+  }
+  const auto loads = mrfluid::sum_hydrodynamic_loads(cov, 1);
+  CHECK((loads.force[0] - expected_force).norm() < 1e-12);
+  CHECK((loads.torque[0] - expected_torque).norm() < 1e-12);
+  CHECK(loads.torque[0][2] > 0);  // the swirl about z gives a positive z torque
+  const mrfluid::unit_converter u(0.5e-6, 0.75, 1e-4, 1000.0);
+  const mrfluid::coupling_units<3> cu(u);
+  mrfluid::particle_set<3> ps;
+  ps.add(vec3(3e-6, 3e-6, 3e-6), 1.1e-6, 7000.0);
+  mrfluid::add_hydrodynamic_loads(loads, cu, ps);
+  for (int a = 0; a < 3; ++a) {
+    CHECK(ps.force[0][a] == doctest::Approx(u.force_to_physical(loads.force[0][a])).epsilon(1e-13));
+    CHECK(ps.torque[0][a] == doctest::Approx(u.torque_to_physical(loads.torque[0][a])).epsilon(1e-13));
+  }
+}
