@@ -1,0 +1,165 @@
+// Benchmarks of the coupled stepper on the seed's shear scene (Section 6.2): a 475 x 201 D2Q9
+// lattice (h = 0.5 um) between a fixed bottom and a moving top wall, 341 particles (10 % area
+// fraction, R = 3 h), PSM coupling, Hertz contact with iron's E and nu, dipole forces.
+//
+//   BM_coupled_seed_shear/mutual   the full scene with mutual dipoles (Gauss-Seidel): steps_per_s
+//   BM_stepper/fixed               the stepper with fixed dipoles
+//   BM_hand_composed/fixed         the same work written out by hand from the same components, in
+//                                  the same order (map particles, PSM fluid step, sum loads, DEM
+//                                  sub-steps with contacts + dipoles + held loads): the ratio
+//                                  BM_stepper / BM_hand_composed is the cost of the policy machinery.
+// Run: build/bench/mrfluid_bench_coupled --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <mrfluid/coupling/coupled_stepper.hpp>
+#include <mrfluid/dem/contact/hertz.hpp>
+#include <mrfluid/integrate/central_difference.hpp>
+#include <mrfluid/lattice/D2Q9.hpp>
+#include <mrfluid/magnetic/fixed_dipole.hpp>
+#include <mrfluid/magnetic/mutual_dipole.hpp>
+#include <numbers>
+#include <random>
+
+namespace {
+
+using namespace mrfluid;
+using V2 = Eigen::Vector2d;
+
+constexpr double h = 0.5e-6, tau = 0.75, nu = 1e-4, rho_f = 1000.0;
+constexpr double R = 1.5e-6, rho_p = 7000.0, E_iron = 200e9, nu_iron = 0.29;
+constexpr std::size_t nx = 475, ny = 201, n_particles = 341;
+constexpr double u_wall_lattice = 0.01;  // lattice Mach 0.017
+
+using psm_t = psm<psm_weighting::noble_torczynski, psm_solid::noble_torczynski, 2, double>;
+using fluid_t = lattice_fluid<D2Q9, psm_t, double>;
+using dem_t = dem_system<2, hertz<double>, central_difference>;
+
+const unit_converter& units() {
+  static const unit_converter u(h, tau, nu, rho_f);
+  return u;
+}
+
+fluid_t make_fluid() {
+  fluid_params<2, double> p;
+  p.extent = {nx, ny};
+  p.tau = tau;
+  p.boundary[1].walls = true;
+  p.boundary[1].upper_velocity = {u_wall_lattice, 0.0};
+  return fluid_t(p);
+}
+
+dem_t make_dem() {
+  const double L = double(nx) * h, H = double(ny) * h;
+  const periodic_box<2> box(V2(0, 0), V2(L, H), {true, false});
+  std::mt19937 rng(2010);
+  std::uniform_real_distribution<double> ux(0.0, L), uy(R * 1.05, H - R * 1.05);
+  particle_set<2> p;
+  p.reserve(n_particles);
+  while (p.size() < n_particles) {
+    const V2 x(ux(rng), uy(rng));
+    bool ok = true;
+    for (std::size_t k = 0; k < p.size() && ok; ++k)
+      ok = box.minimum_image(p.position[k], x).norm() > 2.1 * R;
+    if (ok) p.add(x, R, rho_p);
+  }
+  const double u_wall = u_wall_lattice * units().lattice_speed();
+  std::vector<flat_wall<2>> walls{flat_wall<2>::make(V2(0, 0), V2(0, 1)),
+                                  flat_wall<2>::make(V2(0, H), V2(0, -1), V2(u_wall, 0))};
+  const hertz<double> pair_law({E_iron, nu_iron});
+  const hertz<double> wall_law({E_iron, nu_iron}, {std::numeric_limits<double>::infinity(), nu_iron});
+  return dem_t(p, box, pair_law, wall_law, walls);
+}
+
+magnetic_properties<2> seed_magnetism() {
+  magnetic_properties<2> mp;
+  mp.mu_f = 4e-7 * std::numbers::pi;
+  mp.mu_p = 2000 * mp.mu_f;
+  mp.H0 = V2(0, 1.33e4);
+  return mp;
+}
+
+template <class Magnet>
+using stepper_t = coupled_stepper<D2Q9, psm_t, hertz<double>, Magnet, central_difference, resolved_lattice>;
+
+void set_counters(benchmark::State& state, int substeps) {
+  state.counters["steps_per_s"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["MLUPS"] =
+      benchmark::Counter(double(state.iterations()) * double(nx * ny) * 1e-6, benchmark::Counter::kIsRate);
+  state.counters["substeps"] = substeps;
+}
+
+void BM_coupled_seed_shear(benchmark::State& state) {
+  using magnet = mutual_dipole<2>;
+  auto dem = make_dem();
+  const double dt_dem = dem.recommended_time_step();
+  stepper_t<magnet> s(make_fluid(), units(), std::move(dem),
+                      magnet({seed_magnetism(), 4.0, 0.0, on_failure::fall_back}, gauss_seidel{{1e-5, 100}}),
+                      dt_dem);
+  for (int k = 0; k < 5; ++k) s.step();  // warm: neighbour lists and coverage at capacity
+  for (auto _ : state) s.step();
+  set_counters(state, s.substeps());
+  state.counters["gs_iterations"] = s.last_magnetic_report().iterations;
+}
+BENCHMARK(BM_coupled_seed_shear)->Name("BM_coupled_seed_shear/mutual")->Unit(benchmark::kMillisecond);
+
+void BM_stepper(benchmark::State& state) {
+  using magnet = fixed_dipole<2>;
+  auto dem = make_dem();
+  const double dt_dem = dem.recommended_time_step();
+  stepper_t<magnet> s(make_fluid(), units(), std::move(dem), magnet({seed_magnetism()}), dt_dem);
+  for (int k = 0; k < 5; ++k) s.step();
+  for (auto _ : state) s.step();
+  set_counters(state, s.substeps());
+}
+BENCHMARK(BM_stepper)->Name("BM_stepper/fixed")->Unit(benchmark::kMillisecond);
+
+// The same work as BM_stepper/fixed, composed by hand from the same components.
+void BM_hand_composed(benchmark::State& state) {
+  fluid_t fluid = make_fluid();
+  dem_t dem = make_dem();
+  fixed_dipole<2> magnet({seed_magnetism()});
+  const coupling_units<2> cu(units());
+  solid_coverage<2> coverage(lattice_extent<2>{{int(nx), int(ny)}, {true, false}});
+  fluid.collision().bind(coverage);
+  verlet_list<2> pairs(dem.box(), magnet.cutoff(dem.particles()), 0.25 * R);
+  const double dt = units().time_step();
+  const int ns = subcycle_count(dt, dem.recommended_time_step());
+  const double dts = dt / ns;
+  std::vector<V2> x(n_particles), v(n_particles);
+  std::vector<double> r(n_particles), w(n_particles);
+  hydrodynamic_loads<2> loads;
+  loads.resize(n_particles);
+  bool initial = true, pending = false;
+  auto forces = [&](particle_set<2>& p) {
+    if (pending && !initial) {
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        x[i] = p.position[i] / h;
+        r[i] = p.radius[i] / h;
+        v[i] = p.velocity[i] * (dt / h);
+        w[i] = p.omega[i] * dt;
+      }
+      coverage.build(x, r, v, w);
+      fluid.step();
+      sum_hydrodynamic_loads(coverage, p.size(), loads);
+      pending = false;
+    }
+    pairs.update(p.position);
+    (void)magnet.update_moments(p, dem.box(), pairs.pairs());
+    magnet.accumulate_forces(p, dem.box(), pairs.pairs());
+    if (!initial) add_hydrodynamic_loads(loads, cu, p);
+    initial = false;
+  };
+  auto one_step = [&] {
+    pending = true;
+    for (int k = 0; k < ns; ++k) dem.step(dts, forces);
+  };
+  for (int k = 0; k < 5; ++k) one_step();
+  for (auto _ : state) one_step();
+  set_counters(state, ns);
+}
+BENCHMARK(BM_hand_composed)->Name("BM_hand_composed/fixed")->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
