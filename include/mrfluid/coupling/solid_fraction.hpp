@@ -225,6 +225,9 @@ void for_each_covered_cell(const lattice_extent<Dim>& lat, const Eigen::Matrix<R
       require(Real(2) * r + Real(2) <= Real(lat.n[kk]), "particle radius", r,
               "a particle must fit in the periodic lattice (2 r + 2 <= n along each periodic axis)");
     }
+    // A non-finite or absurd position (a run that blew up) must not reach the integer conversion.
+    require(std::isfinite(x[k]) && std::abs(x[k]) < Real(1e9), "particle position (lattice units)", x[k],
+            "must be finite and within 1e9 lattice units of the origin");
     lo[kk] = static_cast<int>(std::floor(x[k] - r));
     hi[kk] = static_cast<int>(std::floor(x[k] + r));
     if (!lat.periodic[kk]) lo[kk] = std::max(lo[kk], 0), hi[kk] = std::min(hi[kk], lat.n[kk] - 1);
@@ -330,6 +333,8 @@ class solid_coverage {
                                          entries_.push_back(e);
                                        });
     }
+    require(entries_.size() < std::size_t(INT32_MAX), "coverage entries", entries_.size(),
+            "at most 2^31 - 1 (node, particle) overlaps");
     // The multi-particle rule: scale a cell's fractions down to a total of one.
     for (entry& e : entries_) {
       const index first = head_[e.node];

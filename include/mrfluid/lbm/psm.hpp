@@ -26,7 +26,13 @@
 //     Eq. 3.12) psm_solid::holdych           f_i^eq(rho, u_s) - f_i + (1 - 1/tau)(f_i - f_i^eq(rho, u))
 //     psm_solid::superposition     f_ibar - f_ibar^eq(rho, u_s) + f_i^eq(rho, u_s) - f_i
 // The default is the seed's pair. Which pair is most accurate at coarse resolution is measured in
-// tests/validation/psm and reported in docs/coupling.md.
+// tests/validation/psm and reported in docs/coupling.md: at the seed's R = 3 lattice units the
+// seed's pair is 4-11 % low on the Sangani-Acrivos drag (tau = 0.75), while
+// psm<psm_weighting::noble_torczynski, psm_solid::superposition> is within 1 % (also in 3D): use it
+// at low resolution, and keep tau <= 1 (every pair degrades as tau grows).
+//
+// Cost: the branch on the coverage map at every node keeps lattice_fluid's row loop from
+// vectorising, so even uncovered nodes run at about half the BGK rate (docs/performance.md).
 #pragma once
 
 #include <algorithm>

@@ -202,6 +202,12 @@ TEST_CASE("for_each_covered_cell: periodic wrapping, walls and offsets") {
     mrfluid::for_each_covered_cell<2, double>(lat, vec2(10, 6), 9.5, [](auto, const vec2&, double) {});
   };
   CHECK_THROWS_AS(too_large(), mrfluid::invalid_parameter);
+  // A non-finite position (a blown-up run) is rejected, not converted to an integer.
+  const auto not_finite = [&] {
+    mrfluid::for_each_covered_cell<2, double>(lat, vec2(std::nan(""), 6), 1.0,
+                                              [](auto, const vec2&, double) {});
+  };
+  CHECK_THROWS_WITH_AS(not_finite(), doctest::Contains("particle position"), mrfluid::invalid_parameter);
 }
 
 TEST_CASE("solid_coverage: particles sharing cells (contact) have fractions capped at one, shared") {
