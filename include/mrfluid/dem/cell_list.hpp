@@ -203,7 +203,7 @@ class cell_list {
       for (int v = 0; v < e1.count; ++v)
         for (int u = 0; u < e0.count; ++u) g(e0.idx[u] + n_[0] * e1.idx[v]);
     } else {
-      const auto& e2 = axis_nbr_[2][static_cast<std::size_t>(c[2])];
+      const auto& e2 = axis_nbr_[Dim - 1][static_cast<std::size_t>(c[Dim - 1])];  // Dim - 1 == 2 here
       for (int w = 0; w < e2.count; ++w)
         for (int v = 0; v < e1.count; ++v)
           for (int u = 0; u < e0.count; ++u) g(e0.idx[u] + n_[0] * (e1.idx[v] + n_[1] * e2.idx[w]));
