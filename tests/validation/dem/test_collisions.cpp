@@ -123,6 +123,31 @@ TEST_CASE_TEMPLATE("linear spring-dashpot: restitution and contact time within 1
   }
 }
 
+TEST_CASE("Hertz with Tsuji damping: restitution independent of the impact speed, close to the target") {
+  // The documented model's property: c = 2 sqrt(5/6) ζ sqrt(m* S_n(δ)) makes the problem
+  // scale-free, so e does not depend on v0 (Tsuji et al. 1992), and the ζ(e) formula of the linear
+  // law with the factor sqrt(5/6) lands close to the target e. Measured (dt = 0.01 dt_cr, see the
+  // linear case for the O(dt) dashpot error): within 0.5 % of e for e = 0.9, 0.5, 0.2; tolerance
+  // 2 % on the value (the relation is not exact for Hertz), 0.5 % across speeds.
+  for (double target : {0.9, 0.5, 0.2}) {
+    const double zeta = mrfluid::hertz<>::damping_ratio_for_restitution(target);
+    const mrfluid::hertz<> law({.youngs_modulus = 2e8, .poisson_ratio = 0.3, .damping_ratio = zeta});
+    std::vector<double> es;
+    for (double v0 : {0.05, 0.5, 2.0}) {
+      const double dmax = law.max_overlap(v0, R / 2, m / 2), tc = law.contact_time(v0, R / 2, m / 2);
+      const double dt = 0.01 * mrfluid::critical_time_step(law, R / 2, m / 2, dmax);
+      const auto res =
+          collide<3, mrfluid::hertz<>, mrfluid::velocity_verlet>(law, R, m, v0, 0.3 * dmax, dt, tc);
+      es.push_back(res.separation_speed / v0);
+    }
+    MESSAGE("Hertz + Tsuji damping, target e = " << target << ": e = " << es[0] << ", " << es[1] << ", "
+                                                 << es[2]);
+    CHECK(es[1] == doctest::Approx(es[0]).epsilon(0.005));
+    CHECK(es[2] == doctest::Approx(es[0]).epsilon(0.005));
+    CHECK(es[1] == doctest::Approx(target).epsilon(0.02));
+  }
+}
+
 TEST_CASE("linear law: the analytic relations e(ζ) and t_c = π/ω_d") {
   const mrfluid::linear_spring_dashpot<> law({.stiffness = 2.0, .restitution = 0.3});
   const double z = law.damping_ratio();
