@@ -10,8 +10,8 @@
 // with ζ = -ln e / sqrt(π² + ln² e) for a target restitution e. This makes the restitution
 // coefficient independent of the impact velocity (the damped Hertz problem is scale-free); it is
 // not an exact identity for Hertz (it is for the linear law), but the measured e is within 0.4 %
-// of the target for e = 0.2-0.9 (tests/validation/dem/test_collisions.cpp). The total normal force F_el + F_d
-// is not clipped: the contact ends when the overlap returns to zero (see docs/dem.md).
+// of the target for e = 0.2-0.9 (tests/validation/dem/test_collisions.cpp). The total normal
+// force F_el + F_d is not clipped: the contact ends when the overlap returns to zero (docs/dem.md).
 #pragma once
 
 #include <cmath>
