@@ -10,7 +10,11 @@
 // Contact softening: E is chosen so that a contact pressed by F_max = force_factor x (the
 // mutual-dipole attraction of two touching spheres along the field) overlaps by
 // overlap_fraction x R; the largest overlap during the run is measured and reported.
-// Time step: 0.4 x 2 gamma / k, k = dF/d(delta) of that contact (explicit Euler limit 2 gamma/k).
+// Time step: 0.075 x 2 gamma / k, k = dF/d(delta) of that contact. Explicit Euler is stable for
+// dt < 2 gamma / lambda_max, lambda_max the largest eigenvalue of the contact stiffness matrix: 4 k
+// along a chain, up to ~9 k in a close-packed 2D cluster; with a larger step the velocities of
+// chains flip-flop (a bounded limit cycle of the nonlinear Hertz springs) and the kinetic energy
+// never settles.
 //
 // Output in --out DIR: kinetic_energy.csv (t, KE, iterations, residual, max overlap / R),
 // particles_*.vtp (ParaView), particles_final.csv (x, y, R, chain), summary.csv, and
@@ -52,9 +56,9 @@ struct options {
   unsigned seed = 1;
   std::string out = "chain_formation_out";
   double max_time = 1.0;           // [s] hard stop
-  double overlap_fraction = 0.03;  // target largest overlap / R
-  double force_factor = 12.0;      // F_max / (mutual touching-pair attraction)
-  double threshold = 1e-3;         // steady: KE <= threshold * KE_max ...
+  double overlap_fraction = 0.02;  // target largest overlap / R
+  double force_factor = 4.0;       // F_max / (mutual touching-pair attraction)
+  double threshold = 0.01;         // steady: KE <= threshold * KE_max ...
   double window = 5e-3;            // ... for at least this long [s] and 25 % of t_s
   double snapshot_every = 0.01;    // [s]
   std::string plot_script = "scripts/plot_chains.py";
@@ -153,7 +157,7 @@ int main(int argc, char** argv) {
   mp.mu_f = mu_f;
   mp.mu_p = 2000 * mu_f;
   mp.H0 = V2(0, H0);
-  mutual_dipole<2> magnet({mp, 4.0, 0.0, on_failure::fall_back}, gauss_seidel{{1e-6, 200}});
+  mutual_dipole<2> magnet({mp, 4.0, 0.0, on_failure::fall_back}, gauss_seidel{{1e-5, 200}});
   const double rc = magnet.cutoff(p);
 
   // ---- contact softening and time step -------------------------------------------------------
@@ -168,7 +172,7 @@ int main(int argc, char** argv) {
   const double k_contact = 1.5 * f_max / delta;  // dF/d(delta) at delta
   stokes_drag<> drag({eta});
   const double gamma = drag.translational_coefficient(R);
-  const double dt = 0.4 * 2 * gamma / k_contact;  // 0.8 gamma / k: below the non-oscillatory limit gamma / k
+  const double dt = 0.075 * 2 * gamma / k_contact;  // 0.15 gamma / k, see the header
   const double t_relax = drag.relaxation_time(p, 0);
 
   dem_system<2, hertz<double>, overdamped<>>::params dp;
@@ -296,8 +300,10 @@ int main(int argc, char** argv) {
   std::printf("  largest overlap %.4f R (target %.3g R); largest net magnetic force %.3e N (F_max %.3e N)\n",
               max_overlap, o.overlap_fraction, max_fmag, f_max);
 
-  if (fs::exists(o.plot_script) && std::system("command -v python3 > /dev/null 2>&1") == 0) {
-    const std::string cmd = "python3 " + o.plot_script + " " + o.out;
+  // the system python first (Debian's python3-matplotlib), then whatever python3 is on the PATH
+  const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  if (fs::exists(o.plot_script) && std::system(("command -v " + python + " > /dev/null 2>&1").c_str()) == 0) {
+    const std::string cmd = python + " " + o.plot_script + " " + o.out + " > /dev/null";
     if (std::system(cmd.c_str()) != 0)
       std::fprintf(stderr, "  (plot script failed; the data files are written)\n");
   }

@@ -20,12 +20,14 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <numbers>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "mrfluid/config.hpp"
@@ -96,12 +98,20 @@ class dipole_system {
     // pass 1: distances once, count per particle
     kept_.clear();
     kept_.reserve(pairs.size());
+    // minimum image as periodic_box::minimum_image, with the reciprocal lengths and an inline
+    // round-to-nearest (the libm call of std::nearbyint dominates this loop otherwise)
+    vector L = box.length(), inv_L;
+    std::array<bool, Dim> per = box.periodic_axes();
+    for (int a = 0; a < Dim; ++a) inv_L[a] = Real(1) / L[a];
     for (const index_pair& pr : pairs) {
-      const vector d = box.minimum_image(x[pr.i], x[pr.j]);
+      vector d = x[pr.j] - x[pr.i];
+      for (int a = 0; a < Dim; ++a) {
+        if (per[static_cast<std::size_t>(a)]) d[a] -= L[a] * round_nearest(d[a] * inv_L[a]);
+      }
       const Real r2 = d.squaredNorm();
       if (!(r2 < cut2) || r2 == Real(0)) continue;
       const Real inv_r = Real(1) / std::sqrt(r2);
-      kept_.push_back({pr, d * inv_r, inv_four_pi * inv_r * inv_r * inv_r});
+      kept_.push_back({pr, d * inv_r, inv_four_pi * inv_r * inv_r * inv_r, inv_r});
       ++offset_[pr.i + 1];
       ++offset_[pr.j + 1];
     }
@@ -113,6 +123,16 @@ class dipole_system {
       table_[fill_[k.pr.j]++] = {k.pr.i, k.s, k.e};
     }
   }
+
+  /// A pair kept within the cutoff, with its geometry: e = (x_j - x_i) / r (minimum image).
+  struct kept_pair {
+    index_pair pr;
+    vector e;
+    Real s;      ///< 1 / (4 pi r^3)
+    Real inv_r;  ///< 1 / r
+  };
+  /// The pairs within the cutoff, each once, with their geometry (reused by the force pass).
+  [[nodiscard]] std::span<const kept_pair> kept_pairs() const noexcept { return kept_; }
 
   [[nodiscard]] std::size_t size() const noexcept { return inv_cp_.size(); }
   [[nodiscard]] std::size_t pairs() const noexcept { return kept_.size(); }
@@ -153,13 +173,20 @@ class dipole_system {
     return bn > Real(0) ? std::sqrt(sum) / bn : std::sqrt(sum);
   }
 
+  /// Round to nearest (ties to even) for |v| < 2^51 without a library call: adding and
+  /// subtracting 1.5 * 2^52 leaves the rounded value in the default rounding mode (the volatile-free
+  /// form is kept by the compiler because -ffast-math is not used).
+  static MRFLUID_ALWAYS_INLINE Real round_nearest(Real v) noexcept {
+    if constexpr (std::is_same_v<Real, double>) {
+      constexpr double magic = 6755399441055744.0;  // 1.5 * 2^52
+      return (v + magic) - magic;
+    } else {
+      return std::nearbyint(v);
+    }
+  }
+
  private:
   static constexpr Real inv_four_pi = Real(1) / (Real(4) * std::numbers::pi_v<Real>);
-  struct kept_pair {
-    index_pair pr;
-    vector e;
-    Real s;
-  };
   vector H0_ = vector::Zero();
   std::vector<Real> inv_cp_, cp_;
   std::vector<std::uint32_t> offset_, fill_;

@@ -85,6 +85,9 @@ class mutual_dipole {
       if (p.moment[i].squaredNorm() == Real(0)) p.moment[i] = cp_[i] * prm_.magnetic.H0;
     }
     start_.assign(p.moment.begin(), p.moment.end());
+    geometry_positions_.assign(p.position.begin(), p.position.end());
+    geometry_pairs_ = pairs.data();
+    geometry_pair_count_ = pairs.size();
     const solve_result res = solver_.solve(sys_, std::span<vector>(p.moment));
     report_ = {};
     report_.iterations = res.iterations;
@@ -112,8 +115,26 @@ class mutual_dipole {
     return report_;
   }
 
+  /// Adds the pair forces to p.force. Right after update_moments with the same pairs and
+  /// unchanged positions (the normal sequence of a step) the pair geometry of the moment solve is
+  /// reused (no second minimum-image pass); otherwise the generic pair loop runs.
   void accumulate_forces(particles_type& p, const box_type& box, std::span<const index_pair> pairs) const {
-    detail::accumulate_dipole_forces(prm_.magnetic.mu_f, p, box, pairs, cutoff(p));
+    if (!geometry_current(p, pairs)) {
+      detail::accumulate_dipole_forces(prm_.magnetic.mu_f, p, box, pairs, cutoff(p));
+      return;
+    }
+    const Real three_mu = Real(3) * prm_.magnetic.mu_f;
+    const vector* MRFLUID_RESTRICT m = p.moment.data();
+    vector* MRFLUID_RESTRICT f = p.force.data();
+    for (const auto& k : sys_.kept_pairs()) {
+      // force on j from i (dipole.hpp) with e from i to j; 3 mu / (4 pi r^4) = 3 mu s / r
+      const vector& mi = m[k.pr.i];
+      const vector& mj = m[k.pr.j];
+      const Real a = mi.dot(k.e), b = mj.dot(k.e);
+      const vector fj = (three_mu * k.s * k.inv_r) * (a * mj + b * mi + (mi.dot(mj) - Real(5) * a * b) * k.e);
+      f[k.pr.j] += fj;
+      f[k.pr.i] -= fj;
+    }
   }
 
   /// Sum over pairs within r_c of -mu_f m_j . H_i(r_ij) [J] with the current moments.
@@ -154,8 +175,17 @@ class mutual_dipole {
     return static_cast<double>(sys_.relative_residual(p.moment));
   }
 
+  [[nodiscard]] bool geometry_current(const particles_type& p, std::span<const index_pair> pairs) const {
+    return pairs.data() == geometry_pairs_ && pairs.size() == geometry_pair_count_ &&
+           p.size() == geometry_positions_.size() && sys_.size() == p.size() &&
+           std::equal(p.position.begin(), p.position.end(), geometry_positions_.begin());
+  }
+
   params prm_{};
   Solver solver_{};
+  std::vector<vector> geometry_positions_;
+  const index_pair* geometry_pairs_ = nullptr;
+  std::size_t geometry_pair_count_ = 0;
   dipole_system<Dim, Real> sys_;
   std::vector<Real> cp_;
   std::vector<vector> start_;
