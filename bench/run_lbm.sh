@@ -8,7 +8,7 @@ build=${BUILD_DIR:-build-bench}
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DMRFLUID_NATIVE=ON > /dev/null
 cmake --build "$build" --target mrfluid_bench_lbm -j"$(nproc)"
 revision=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
-git diff --quiet HEAD -- include bench 2>/dev/null || revision="$revision+uncommitted"
+git diff --quiet HEAD -- include/mrfluid/lbm include/mrfluid/lattice bench/lbm.cpp bench/reference_lbm.hpp bench/roofline.hpp 2>/dev/null || revision="$revision+uncommitted"
 out=${OUT:-$build/lbm.json}
 echo "load before: $(uptime)"
 "$build/bench/mrfluid_bench_lbm" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
