@@ -17,6 +17,9 @@
 //     several at a time in SIMD lanes, so a policy must carry no other state from node to node;
 //   - must not allocate, throw or call anything virtual (it runs once per node per step);
 //   - adds the body force itself (it knows its own relaxation), e.g. through lbm/forcing.hpp.
+// Optional: a policy may also provide collide(ctx, f, std::false_type{}); the solver calls it
+// instead when the body force is zero (ctx.force == 0), so the force terms can be dropped at
+// compile time (mrfluid::bgk does). Without it, collide(ctx, f) is called with a zero force.
 // ctx.u is the velocity of the Guo scheme, u = (sum_i f_i c_i + F/2) / rho, the physical fluid
 // velocity at the node; ctx.node = x + nx (y + ny z).
 #pragma once

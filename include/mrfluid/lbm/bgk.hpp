@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <type_traits>
 #include <utility>
 
 #include "mrfluid/concepts/collision.hpp"
@@ -20,63 +21,75 @@
 namespace mrfluid {
 
 struct bgk {
+  /// The CollisionModel entry point (body force ctx.force applied).
   template <Lattice L, class Real>
   MRFLUID_ALWAYS_INLINE void collide(const collision_context<L, Real>& ctx,
                                      population_array<L, Real>& f) const noexcept {
+    collide(ctx, f, std::true_type{});
+  }
+
+  /// The optional entry point of the CollisionModel contract: with std::false_type the solver
+  /// promises ctx.force == 0, and the force terms vanish at compile time (x * 0.0 cannot be folded
+  /// away by the compiler under IEEE rules, so this saves real arithmetic in the unforced kernel).
+  template <Lattice L, class Real, bool Forced>
+  MRFLUID_ALWAYS_INLINE void collide(const collision_context<L, Real>& ctx, population_array<L, Real>& f,
+                                     std::bool_constant<Forced>) const noexcept {
     constexpr auto d = static_cast<std::size_t>(L::d);
     Real usq(0), uF(0);
     unroll<d>([&](auto a) {
       usq += ctx.u[a] * ctx.u[a];
-      uF += ctx.u[a] * ctx.force[a];
+      if constexpr (Forced) uF += ctx.u[a] * ctx.force[a];
     });
     const Real usq15 = Real(1.5) * usq;
     // The rest equilibrium is rho minus the others, so sum_i f_i^eq = rho holds to the rounding of
     // one sum: weights such as 1/9 are inexact in binary, and w_0 rho (...) would leave a biased
     // mass error of ~1e-16 per node update that accumulates linearly over a long run.
     Real feq_rest = ctx.rho;
-    relax_moving(ctx, f, usq15, uF, feq_rest, std::make_index_sequence<static_cast<std::size_t>(L::q) - 1>{});
-    relax<L, 0>(ctx, f, feq_rest, uF);
+    relax_moving<Forced>(ctx, f, usq15, uF, feq_rest,
+                         std::make_index_sequence<static_cast<std::size_t>(L::q) - 1>{});
+    const Real omega = ctx.omega;
+    f[0] += omega * (feq_rest - f[0]);
+    if constexpr (Forced) f[0] += (Real(1) - Real(0.5) * omega) * guo_source<L, 0>(ctx.u, ctx.force, uF);
   }
 
  private:
   // Direction loops as fold expressions over always-inline function templates (not lambdas):
   // gcc does not always inline a generic lambda called 19 times, and one call per direction and
   // node costs a factor of 3 in the D3Q19 kernel.
-  template <Lattice L, std::size_t I, class Real>
-  MRFLUID_ALWAYS_INLINE static void relax(const collision_context<L, Real>& ctx, population_array<L, Real>& f,
-                                          Real feq, Real uF) noexcept {
-    const Real omega = ctx.omega;
-    f[I] += omega * (feq - f[I]) + (Real(1) - Real(0.5) * omega) * guo_source<L, I>(ctx.u, ctx.force, uF);
-  }
-  template <Lattice L, class Real, std::size_t... J>
+  template <bool Forced, Lattice L, class Real, std::size_t... J>
   MRFLUID_ALWAYS_INLINE static void relax_moving(const collision_context<L, Real>& ctx,
                                                  population_array<L, Real>& f, Real usq15, Real uF,
                                                  Real& feq_rest, std::index_sequence<J...>) noexcept {
-    (relax_one<L, J + 1>(ctx, f, usq15, uF, feq_rest), ...);
+    (relax_pair<Forced, L, J + 1>(ctx, f, usq15, uF, feq_rest), ...);
   }
   // Directions come in opposite pairs (c_o = -c_i): the even part w rho (1 + 4.5 (c.u)^2 - 1.5 u.u)
   // and the odd part 3 w rho c.u of the equilibrium (and of the Guo source) are computed once per
   // pair, which saves about a third of the arithmetic (D3Q19 is compute-bound).
-  template <Lattice L, std::size_t I, class Real>
-  MRFLUID_ALWAYS_INLINE static void relax_one(const collision_context<L, Real>& ctx,
-                                              population_array<L, Real>& f, Real usq15, Real uF,
-                                              Real& feq_rest) noexcept {
+  template <bool Forced, Lattice L, std::size_t I, class Real>
+  MRFLUID_ALWAYS_INLINE static void relax_pair(const collision_context<L, Real>& ctx,
+                                               population_array<L, Real>& f, Real usq15, Real uF,
+                                               Real& feq_rest) noexcept {
     constexpr auto O = static_cast<std::size_t>(L::opposite[I]);
     if constexpr (I < O) {
       constexpr Real w = L::template w<Real>[I];
       static_assert(L::template w<Real>[O] == w, "opposite directions must have equal weights");
       const Real cu = dot_c<L, I>(ctx.u);
-      const Real cF = dot_c<L, I>(ctx.force);
       const Real wrho = w * ctx.rho;
       const Real even = wrho * (Real(1) + Real(4.5) * cu * cu - usq15);
       const Real odd = wrho * Real(3) * cu;
-      const Real s_even = w * (Real(9) * cu * cF - Real(3) * uF);
-      const Real s_odd = w * Real(3) * cF;
-      const Real omega = ctx.omega, sf = Real(1) - Real(0.5) * omega;
+      const Real omega = ctx.omega;
       const Real feq_i = even + odd, feq_o = even - odd;
       feq_rest -= feq_i + feq_o;
-      f[I] += omega * (feq_i - f[I]) + sf * (s_even + s_odd);
-      f[O] += omega * (feq_o - f[O]) + sf * (s_even - s_odd);
+      f[I] += omega * (feq_i - f[I]);
+      f[O] += omega * (feq_o - f[O]);
+      if constexpr (Forced) {
+        const Real cF = dot_c<L, I>(ctx.force);
+        const Real sf = Real(1) - Real(0.5) * omega;
+        const Real s_even = w * (Real(9) * cu * cF - Real(3) * uF);
+        const Real s_odd = w * Real(3) * cF;
+        f[I] += sf * (s_even + s_odd);
+        f[O] += sf * (s_even - s_odd);
+      }
     }
   }
 };

@@ -28,11 +28,13 @@
 
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <cmath>
 #include <concepts>
 #include <cstddef>
 #include <sstream>
 #include <string>
+#include <type_traits>
 
 #include "mrfluid/concepts/collision.hpp"
 #include "mrfluid/concepts/lattice.hpp"
@@ -365,14 +367,18 @@ class lattice_fluid {
     } else {
       unroll<D>([&](auto a) { ctx.u[a] = j[a] * inv; });
     }
-    collision_.collide(ctx, f);
+    if constexpr (!Force && requires { collision_.collide(ctx, f, std::false_type{}); }) {
+      collision_.collide(ctx, f, std::false_type{});  // optional unforced entry point
+    } else {
+      collision_.collide(ctx, f);
+    }
   }
 
   /// Per-row addressing: f_i = src_i[x - cx_i] (+ radd_i), dst_i[x + cx_i] = f_i* (+ wadd_i), with
   /// the shifts applied only where the scheme streams. A bounced link points src/dst at the node's
   /// own slot of the opposite direction, pre-shifted by cx_i so the same index expression works.
   struct row_plan {
-    std::array<const Real*, Q> src;
+    std::array<Real*, Q> src;
     std::array<Real*, Q> dst;
     std::array<Real, Q> radd, wadd;
     std::array<bool, Q> rbounce, wbounce;
@@ -382,8 +388,17 @@ class lattice_fluid {
   // lambdas) is inlined into the loop, which then vectorises across x.
   template <bool ReadShift, bool WriteShift, bool Wall, bool Force>
   [[gnu::flatten]] void run_row(const row_plan& plan, std::size_t offset, std::size_t length) {
-    const std::array<const Real*, Q> src = plan.src;
-    const std::array<Real*, Q> dst = plan.dst;
+    // In place (AA), direction i is written where direction opp(i) is read: dst_i == src_opp(i).
+    // Using that identity halves the pointers the loop keeps live (9 instead of 18 for D2Q9).
+    const std::array<Real*, Q> src = plan.src;
+    const std::array<Real*, Q> dst = in_place ? std::array<Real*, Q>{} : plan.dst;
+    auto out = [&](auto i) -> Real* {
+      if constexpr (in_place) {
+        return src[std::size_t(L::opposite[i])];
+      } else {
+        return dst[i];
+      }
+    };
     const std::array<Real, Q> radd = plan.radd, wadd = plan.wadd;
     const vector force = p_.body_force;
     const Real omega = omega_;
@@ -404,9 +419,9 @@ class lattice_fluid {
       unroll<Q>([&](auto i) {
         constexpr int cx = WriteShift ? L::c[i][0] : 0;
         if constexpr (Wall && WriteShift) {
-          dst[i][x + cx] = f[i] + wadd[i];
+          out(i)[x + cx] = f[i] + wadd[i];
         } else {
-          dst[i][x + cx] = f[i];
+          out(i)[x + cx] = f[i];
         }
       });
     }
@@ -428,9 +443,9 @@ class lattice_fluid {
           const std::ptrdiff_t xd =
               (!WriteShift || plan.wbounce[i]) ? x + (WriteShift ? cx : 0) : std::ptrdiff_t(wrap(x + cx));
           if constexpr (Wall && WriteShift) {
-            dst[i][xd] = f[i] + wadd[i];
+            out(i)[xd] = f[i] + wadd[i];
           } else {
-            dst[i][xd] = f[i];
+            out(i)[xd] = f[i];
           }
         });
       }
@@ -482,6 +497,9 @@ class lattice_fluid {
             plan.dst[i] = out.face >= 0 ? a_[o] + off - cx : a_[i] + out.row * nx_;
             wall = wall || out.face >= 0;
           }
+        }
+        if constexpr (in_place) {
+          for (std::size_t i = 0; i < Q; ++i) assert(plan.dst[i] == plan.src[std::size_t(L::opposite[i])]);
         }
         if constexpr (Kind == stream_kind::pull) {
           dispatch_row<true, false>(plan, wall, off, nx_);
