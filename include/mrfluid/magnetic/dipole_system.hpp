@@ -98,16 +98,18 @@ class dipole_system {
     // pass 1: distances once, count per particle
     kept_.clear();
     kept_.reserve(pairs.size());
-    // minimum image as periodic_box::minimum_image, with the reciprocal lengths and an inline
-    // round-to-nearest (the libm call of std::nearbyint dominates this loop otherwise)
-    vector L = box.length(), inv_L;
-    std::array<bool, Dim> per = box.periodic_axes();
-    for (int a = 0; a < Dim; ++a) inv_L[a] = Real(1) / L[a];
+    // minimum image as periodic_box::minimum_image, with the reciprocal lengths (0 along
+    // non-periodic axes) and an inline round-to-nearest, all as whole-vector operations (element
+    // writes into d cost a store-forwarding stall; std::nearbyint is a library call here)
+    vector Lp, inv_Lp;
+    for (int a = 0; a < Dim; ++a) {
+      const bool per = box.periodic(a);
+      Lp[a] = per ? box.length()[a] : Real(0);
+      inv_Lp[a] = per ? Real(1) / box.length()[a] : Real(0);
+    }
     for (const index_pair& pr : pairs) {
       vector d = x[pr.j] - x[pr.i];
-      for (int a = 0; a < Dim; ++a) {
-        if (per[static_cast<std::size_t>(a)]) d[a] -= L[a] * round_nearest(d[a] * inv_L[a]);
-      }
+      d -= Lp.cwiseProduct(round_nearest(d.cwiseProduct(inv_Lp)));
       const Real r2 = d.squaredNorm();
       if (!(r2 < cut2) || r2 == Real(0)) continue;
       const Real inv_r = Real(1) / std::sqrt(r2);
@@ -176,12 +178,13 @@ class dipole_system {
   /// Round to nearest (ties to even) for |v| < 2^51 without a library call: adding and
   /// subtracting 1.5 * 2^52 leaves the rounded value in the default rounding mode (the volatile-free
   /// form is kept by the compiler because -ffast-math is not used).
-  static MRFLUID_ALWAYS_INLINE Real round_nearest(Real v) noexcept {
+  static MRFLUID_ALWAYS_INLINE vector round_nearest(const vector& v) noexcept {
     if constexpr (std::is_same_v<Real, double>) {
       constexpr double magic = 6755399441055744.0;  // 1.5 * 2^52
-      return (v + magic) - magic;
+      const vector c = vector::Constant(magic);
+      return (v + c) - c;
     } else {
-      return std::nearbyint(v);
+      return v.unaryExpr([](Real t) { return std::nearbyint(t); });
     }
   }
 
