@@ -57,7 +57,7 @@ struct options {
   std::string out = "chain_formation_out";
   double max_time = 1.0;           // [s] hard stop
   double overlap_fraction = 0.02;  // target largest overlap / R
-  double force_factor = 4.0;       // F_max / (mutual touching-pair attraction)
+  double force_factor = 6.0;       // F_max / (mutual touching-pair attraction)
   double threshold = 0.01;         // steady: KE <= threshold * KE_max ...
   double window = 5e-3;            // ... for at least this long [s] and 25 % of t_s
   double snapshot_every = 0.01;    // [s]
