@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <mrfluid/dem/particles.hpp>
 #include <mrfluid/io/vtk.hpp>
 #include <string>
 #include <vector>
@@ -246,4 +247,29 @@ TEST_CASE("a failed write throws io_error naming the path and leaves the old fil
   CHECK_THROWS_WITH_AS(img.write(dir_target), doctest::Contains(dir_target.string().c_str()),
                        mrfluid::io_error);
   CHECK_FALSE(fs::exists(dir_target.string() + ".tmp"));
+}
+
+TEST_CASE("write_vtk_particles takes mrfluid::particle_set (2D double, 3D float)") {
+  mrfluid::particle_set<2> p2;
+  p2.add(Eigen::Vector2d(1.0, 2.0), 1.5e-6, 7000.0);
+  p2.add(Eigen::Vector2d(4.0, 2.0), 1.5e-6, 7000.0);
+  p2.omega[1] = 3.0;
+  const fs::path path2 = scratch("particle_set_2d.vtp");
+  mrfluid::write_vtk_particles(path2, p2);
+  const auto f2 = vtk_test::parse(path2.string());
+  CHECK(f2.find("Piece").attributes.at("NumberOfPoints") == "2");
+  CHECK(f2.get("Points").values[3] == 4.0);
+  CHECK(f2.get("radius").values[0] == 1.5e-6);
+  CHECK(f2.get("omega").values[3 * 1 + 2] == 3.0);
+
+  mrfluid::particle_set<3, float> p3;
+  p3.add(Eigen::Vector3f(1.0f, 2.0f, 3.0f), 0.5f, 1000.0f);
+  p3.moment[0] = Eigen::Vector3f(0.0f, 0.0f, 2.0f);
+  const fs::path path3 = scratch("particle_set_3d.vtp");
+  mrfluid::write_vtk_particles(path3, p3, mrfluid::vtk_encoding::ascii);
+  const auto f3 = vtk_test::parse(path3.string());
+  CHECK(f3.get("Points").type == "Float32");
+  CHECK(f3.get("Points").values[2] == 3.0);
+  CHECK(f3.get("moment").values[2] == 2.0);
+  CHECK(f3.get("torque").components == 3);
 }
