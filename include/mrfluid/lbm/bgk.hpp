@@ -71,8 +71,8 @@ struct bgk {
                                                Real& feq_rest) noexcept {
     constexpr auto O = static_cast<std::size_t>(L::opposite[I]);
     if constexpr (I < O) {
-      constexpr Real w = L::template w<Real>[I];
-      static_assert(L::template w<Real>[O] == w, "opposite directions must have equal weights");
+      constexpr Real w = (L::template w<Real>)[I];
+      static_assert((L::template w<Real>)[O] == w, "opposite directions must have equal weights");
       const Real cu = dot_c<L, I>(ctx.u);
       const Real wrho = w * ctx.rho;
       const Real even = wrho * (Real(1) + Real(4.5) * cu * cu - usq15);

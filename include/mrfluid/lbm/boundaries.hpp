@@ -38,7 +38,7 @@ constexpr Real bounce_back_correction(
     const std::array<Real, static_cast<std::size_t>(L::d)>& wall_velocity) noexcept {
   Real cu(0);
   for (std::size_t a = 0; a < static_cast<std::size_t>(L::d); ++a) cu += Real(L::c[i][a]) * wall_velocity[a];
-  return Real(2) * L::template w<Real>[i] * rho0 * cu / L::template cs2<Real>;
+  return Real(2) * (L::template w<Real>)[i] * rho0 * cu / L::template cs2<Real>;
 }
 
 }  // namespace mrfluid

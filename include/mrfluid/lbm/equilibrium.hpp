@@ -31,7 +31,7 @@ MRFLUID_ALWAYS_INLINE constexpr Real equilibrium(Real rho,
                                                  const std::array<Real, static_cast<std::size_t>(L::d)>& u,
                                                  Real usq15) noexcept {
   const Real cu = dot_c<L, I>(u);
-  return L::template w<Real>[I] * rho * (Real(1) + Real(3) * cu + Real(4.5) * cu * cu - usq15);
+  return (L::template w<Real>)[I] * rho * (Real(1) + Real(3) * cu + Real(4.5) * cu * cu - usq15);
 }
 
 /// All Q equilibria.

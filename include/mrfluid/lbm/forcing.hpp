@@ -25,7 +25,7 @@ MRFLUID_ALWAYS_INLINE constexpr Real guo_source(const std::array<Real, static_ca
                                                 Real uF) noexcept {
   const Real cF = dot_c<L, I>(force);
   const Real cu = dot_c<L, I>(u);
-  return L::template w<Real>[I] * (Real(3) * (cF - uF) + Real(9) * cu * cF);
+  return (L::template w<Real>)[I] * (Real(3) * (cF - uF) + Real(9) * cu * cF);
 }
 
 /// The Guo velocity u = (j + F/2) / rho from the momentum j = sum_i f_i c_i.
