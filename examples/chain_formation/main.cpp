@@ -61,6 +61,7 @@ struct options {
   double threshold = 0.01;         // steady: KE <= threshold * KE_max ...
   double window = 5e-3;            // ... for at least this long [s] and 25 % of t_s
   double snapshot_every = 0.01;    // [s]
+  double cutoff_radii = 4.0;       // magnetic cutoff r_c / R (seed Eq. 2.21: 4)
   std::string plot_script = "scripts/plot_chains.py";
 };
 
@@ -119,6 +120,8 @@ int main(int argc, char** argv) {
       o.window = std::stod(next());
     else if (k == "--snapshot-every")
       o.snapshot_every = std::stod(next());
+    else if (k == "--cutoff")
+      o.cutoff_radii = std::stod(next());
     else if (k == "--plot-script")
       o.plot_script = next();
     else if (k == "--table") {
@@ -157,7 +160,7 @@ int main(int argc, char** argv) {
   mp.mu_f = mu_f;
   mp.mu_p = 2000 * mu_f;
   mp.H0 = V2(0, H0);
-  mutual_dipole<2> magnet({mp, 4.0, 0.0, on_failure::fall_back}, gauss_seidel{{1e-5, 200}});
+  mutual_dipole<2> magnet({mp, o.cutoff_radii, 0.0, on_failure::fall_back}, gauss_seidel{{1e-5, 200}});
   const double rc = magnet.cutoff(p);
 
   // ---- contact softening and time step -------------------------------------------------------
