@@ -115,6 +115,28 @@ TEST_CASE("collinear_spheres: two spheres reproduce the two-sphere solver") {
   CHECK(q.fz_par[0] + q.fz_par[1] + q.fz_par[2] == doctest::Approx(0.0).scale(q.fz_par[0]).epsilon(1e-10));
 }
 
+TEST_CASE("two_sphere_table: interpolation error below 0.1 % for mu_r = 5, 100, 2000") {
+  // The goal (0.1 % everywhere in range) at the three permeabilities of the charts, on
+  // the midpoint (in ln gap) of every interval, all five columns. Measured 9.4e-7, 1.4e-6, 1.4e-6;
+  // asserted 1e-5 (two orders inside the goal, one above the measurement).
+  for (double mu_r : {5.0, 100.0, 2000.0}) {
+    const two_sphere_table t = two_sphere_table::build(mu_r, two_sphere_table_params{});
+    const two_sphere_solver s(mu_r);
+    double worst = 0;
+    for (int i = 0; i + 1 < t.nodes(); ++i) {
+      const double d = 2 + std::sqrt((t.node_d(i) - 2) * (t.node_d(i + 1) - 2));
+      const two_sphere_result r = s.solve(d);
+      const two_sphere_factors f = t(d);
+      for (double e : {f.f_par / r.f_par, f.f_perp / r.f_perp, f.f_gamma / r.f_gamma, f.m_par / r.m_par,
+                       f.m_perp / r.m_perp})
+        worst = std::max(worst, std::abs(e - 1));
+    }
+    MESSAGE("mu_r = " << mu_r << ": largest interpolation error " << worst << ", L at delta_min "
+                      << t.node_multipoles(0));
+    CHECK(worst < 1e-5);
+  }
+}
+
 TEST_CASE("many-body error of the pairwise models on short chains") {
   std::printf("\n| mu_r | chain | gap/a | field | fixed | mutual | tabulated | tabulated+mutual |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
