@@ -32,9 +32,11 @@
 #include <cmath>
 #include <concepts>
 #include <cstddef>
+#include <cstdint>
 #include <sstream>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include "mrfluid/concepts/collision.hpp"
 #include "mrfluid/concepts/lattice.hpp"
@@ -234,6 +236,53 @@ class lattice_fluid {
           for (std::size_t a = 0; a < D; ++a) j[a] += double(s.rho) * double(s.u[a]);
         }
     return j;
+  }
+
+  /// Checkpoint: writes the state (populations, step count, AA parity, last wall forces) as
+  /// sections "<prefix>extent", "<prefix>real_bytes", "<prefix>steps", "<prefix>swapped",
+  /// "<prefix>populations" (Q x nodes, direction-major, no padding) and "<prefix>wall_force" into a
+  /// writer with add(name, std::vector<T>) (io/checkpoint.hpp). The parameters are not written: a
+  /// restart rebuilds the fluid from the same params, then load()s; the run continues bit for bit.
+  template <class Writer>
+  void save(Writer& w, const std::string& prefix) const {
+    std::vector<std::uint64_t> ext(D);
+    for (std::size_t a = 0; a < D; ++a) ext[a] = p_.extent[a];
+    w.add(prefix + "extent", ext);
+    w.add_scalar(prefix + "real_bytes", static_cast<std::uint64_t>(sizeof(Real)));
+    w.add_scalar(prefix + "steps", static_cast<std::uint64_t>(t_));
+    w.add_scalar(prefix + "swapped", static_cast<std::uint8_t>(swapped_ ? 1 : 0));
+    std::vector<Real> pop(Q * n_);
+    for (std::size_t i = 0; i < Q; ++i) std::copy(a_[i], a_[i] + n_, pop.begin() + std::ptrdiff_t(i * n_));
+    w.add(prefix + "populations", pop);
+    std::vector<double> wf;
+    for (const auto& face : wall_force_) wf.insert(wf.end(), face.begin(), face.end());
+    w.add(prefix + "wall_force", wf);
+  }
+  /// Restores a state written by save() from a reader with scalar<T>(name) and read(name, vector&).
+  /// A checkpoint of another extent or floating-point type is refused (invalid_parameter) before
+  /// anything is changed.
+  template <class Reader>
+  void load(const Reader& r, const std::string& prefix) {
+    std::vector<std::uint64_t> ext(D);
+    r.read(prefix + "extent", ext);
+    for (std::size_t a = 0; a < D; ++a)
+      require(ext[a] == p_.extent[a], prefix + "extent", ext[a],
+              "the checkpoint was written for another extent");
+    const auto bytes = r.template scalar<std::uint64_t>(prefix + "real_bytes");
+    require(bytes == sizeof(Real), prefix + "real_bytes", bytes,
+            "the checkpoint was written with another floating-point type");
+    std::vector<Real> pop(Q * n_);
+    r.read(prefix + "populations", pop);
+    std::vector<double> wf(2 * D * D);
+    r.read(prefix + "wall_force", wf);
+    const auto steps = r.template scalar<std::uint64_t>(prefix + "steps");
+    const auto swapped = r.template scalar<std::uint8_t>(prefix + "swapped");
+    for (std::size_t i = 0; i < Q; ++i)
+      std::copy(pop.begin() + std::ptrdiff_t(i * n_), pop.begin() + std::ptrdiff_t((i + 1) * n_), a_[i]);
+    for (std::size_t f = 0; f < 2 * D; ++f)
+      for (std::size_t a = 0; a < D; ++a) wall_force_[f][a] = wf[f * D + a];
+    t_ = static_cast<std::size_t>(steps);
+    swapped_ = swapped != 0;
   }
 
   /// Force the fluid exerted on the wall at the low (side 0) or high (side 1) end of `axis`

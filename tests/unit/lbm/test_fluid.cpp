@@ -3,6 +3,8 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <mrfluid/io/checkpoint.hpp>
 #include <mrfluid/lattice/D2Q9.hpp>
 #include <mrfluid/lattice/D3Q19.hpp>
 #include <mrfluid/lbm/fluid.hpp>
@@ -204,4 +206,34 @@ TEST_CASE("float and double fluids, node count and storage") {
   mrfluid::lattice_fluid<mrfluid::D2Q9, mrfluid::bgk, float, mrfluid::aa_pattern> g(p);
   CHECK(g.population_bytes() < f.population_bytes());
   static_assert(sizeof(mrfluid::lattice_fluid<mrfluid::D2Q9>) < 1024, "no per-node state in the object");
+}
+
+TEST_CASE_TEMPLATE("checkpoint: save, load into a fresh fluid, continue bit for bit", F, pull2, aa2) {
+  auto p = channel();
+  p.boundary[1].upper_velocity = {0.03, 0.0};
+  p.body_force = {1e-5, 0.0};
+  F a(p);
+  a.run(7);  // odd: the AA fluid is mid-pair
+  const auto path = std::filesystem::temp_directory_path() / "mrfluid_lbm_checkpoint_test.chk";
+  {
+    mrfluid::checkpoint_writer w;
+    a.save(w, "fluid.");
+    w.write(path);
+  }
+  F b(p);
+  b.load(mrfluid::checkpoint_reader(path), "fluid.");
+  CHECK(b.steps_done() == 7);
+  a.run(5);
+  b.run(5);
+  const auto ma = a.macroscopic(), mb = b.macroscopic();
+  CHECK(ma.rho == mb.rho);
+  CHECK(ma.u[0] == mb.u[0]);
+  CHECK(a.wall_force(1, 1)[0] == b.wall_force(1, 1)[0]);
+
+  auto q = p;
+  q.extent = {9, 6};
+  F c(q);
+  CHECK_THROWS_WITH_AS(c.load(mrfluid::checkpoint_reader(path), "fluid."),
+                       doctest::Contains("fluid.extent = 8"), mrfluid::invalid_parameter);
+  std::filesystem::remove(path);
 }
