@@ -3,12 +3,14 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <mrfluid/lattice/D2Q9.hpp>
 #include <mrfluid/lattice/D3Q19.hpp>
 #include <mrfluid/lbm/bgk.hpp>
 #include <mrfluid/lbm/equilibrium.hpp>
 #include <mrfluid/lbm/forcing.hpp>
 #include <mrfluid/lbm/macroscopic.hpp>
+#include <mrfluid/lbm/populations.hpp>
 
 namespace {
 template <class L>
@@ -100,4 +102,19 @@ TEST_CASE("relaxation time from physical units (seed Eq. 3.10) and its input che
                        mrfluid::invalid_parameter);
   CHECK_THROWS_WITH_AS((void)mrfluid::lattice_viscosity(0.5), doctest::Contains("tau = 0.5"),
                        mrfluid::invalid_parameter);
+}
+
+TEST_CASE("population storage: aligned, padded so power-of-two arrays do not alias in 4 KiB") {
+  const mrfluid::population_storage<double> s(19, 128 * 128 * 128);
+  CHECK(s.stride() >= 128 * 128 * 128 + 8);  // at least one cache line of padding per array
+  for (std::size_t i = 0; i < 19; ++i) {
+    CHECK(reinterpret_cast<std::uintptr_t>(s[i]) % 64 == 0);
+    for (std::size_t j = 0; j < i; ++j) {
+      const auto di = reinterpret_cast<std::uintptr_t>(s[i]) % 4096,
+                 dj = reinterpret_cast<std::uintptr_t>(s[j]) % 4096;
+      CHECK(di != dj);
+    }
+  }
+  CHECK(s[3][0] == 0.0);
+  CHECK_THROWS_AS(mrfluid::population_storage<float>(9, 0), mrfluid::invalid_parameter);
 }
