@@ -1,6 +1,6 @@
 // Cutoff-tabulated magnetic model: the exact two-sphere forces (two_sphere.hpp), solved once for
 // the scene's mu_r, tabulated over the centre distance and interpolated, so that a pair costs
-// little more than a fixed point-dipole pair (measured 2-2.7x, docs/performance.md). Method, measured errors
+// little more than a fixed point-dipole pair (measured 2-3x, docs/performance.md). Method, measured errors
 // and advice: docs/two_sphere.md.
 //
 // The table (two_sphere_table). Nodes uniform in the stretched coordinate u = ln((d - 2a)/a)
@@ -16,10 +16,10 @@
 // The model (cutoff_tabulated<Dim, Real, Moments>, a MagneticModel). Identical spheres only (the
 // table is for two equal radii; a mixed-radius particle_set is refused). For a pair at distance
 // d with d = x_j - x_i:
-//   Moments = fixed_moments (default; 2-2.7x the cost of fixed_dipole, 2-3x less than mutual):
+//   Moments = fixed_moments (default; 2-3x the cost of fixed_dipole, 1.1-1.8x less than mutual):
 //     moments m_i = C_p H0; d < r_t: the exact two-body force from the table; r_t <= d < r_c:
 //     the point-dipole force of m_0 (fixed_dipole). Pure pairwise superposition.
-//   Moments = mutual_moments<Solver> (the cost of mutual_dipole plus ~30 %):
+//   Moments = mutual_moments<Solver> (the cost of mutual_dipole plus 40-70 %):
 //     moments from the mutual dipole system (mutual_dipole with Solver, warm-started);
 //     every pair within r_c gets the point-dipole force of those moments, and pairs with d < r_t
 //     add the two-body near-field correction F_exact2(d) - F_mutual2(d), both for an isolated
