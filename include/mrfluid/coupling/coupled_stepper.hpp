@@ -32,6 +32,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <type_traits>
@@ -50,6 +52,7 @@
 #include "mrfluid/dem/dem_system.hpp"
 #include "mrfluid/dem/verlet_list.hpp"
 #include "mrfluid/integrate/overdamped.hpp"
+#include "mrfluid/io/checkpoint.hpp"
 #include "mrfluid/lbm/fluid.hpp"
 #include "mrfluid/observe/observers.hpp"
 
@@ -205,6 +208,44 @@ class coupled_stepper {
     }
   }
 
+  // ---- checkpoint and restart -----------------------------------------------------------------------
+  /// Writes the whole state (fluid populations, particles with their moments and forces, walls,
+  /// neighbour lists, integrator history, step counts) to `path` in the checkpoint format of
+  /// io/checkpoint.hpp (versioned, checksummed, written atomically). docs/coupling.md lists the
+  /// sections.
+  void save_checkpoint(const std::filesystem::path& path) const {
+    checkpoint_writer w;
+    w.add_scalar("stepper.signature", signature());
+    w.add_scalar("stepper.steps", static_cast<std::uint64_t>(steps_));
+    w.add_scalar("stepper.magnetic_iterations", static_cast<std::int64_t>(iterations_));
+    w.add_scalar("stepper.last_iterations", static_cast<std::int64_t>(report_.iterations));
+    w.add_scalar("stepper.last_residual", report_.residual);
+    w.add_scalar("stepper.initial_forces_done", std::uint8_t{initial_forces_done_});
+    if constexpr (has_fluid) fluid_.save(w, "fluid.");
+    if constexpr (has_particles) dem_.save(w, "dem.");
+    if constexpr (has_magnetism) mag_pairs_->save(w, "magnetic_pairs.");
+    w.write(path);
+  }
+
+  /// Restores a state written by save_checkpoint into a stepper built from the same set-up; the
+  /// run then continues bit for bit as if uninterrupted. A checkpoint of another kind of stepper
+  /// (dimension, components, float type) or size is refused with io_error / invalid_parameter,
+  /// and this stepper is left unchanged only if the file fails validation before any section is read.
+  void load_checkpoint(const std::filesystem::path& path) {
+    const checkpoint_reader r(path);
+    const auto sig = r.scalar<std::uint64_t>("stepper.signature");
+    if (sig != signature())
+      throw io_error("mrfluid: checkpoint '" + path.string() + "' was written by another kind of stepper");
+    if constexpr (has_fluid) fluid_.load(r, "fluid.");
+    if constexpr (has_particles) dem_.load(r, "dem.");
+    if constexpr (has_magnetism) mag_pairs_->load(r, "magnetic_pairs.");
+    steps_ = static_cast<std::size_t>(r.scalar<std::uint64_t>("stepper.steps"));
+    iterations_ = r.scalar<std::int64_t>("stepper.magnetic_iterations");
+    report_.iterations = static_cast<int>(r.scalar<std::int64_t>("stepper.last_iterations"));
+    report_.residual = r.scalar<double>("stepper.last_residual");
+    initial_forces_done_ = r.scalar<std::uint8_t>("stepper.initial_forces_done") != 0;
+  }
+
   // ---- access ---------------------------------------------------------------------------------------
   [[nodiscard]] std::size_t steps() const noexcept { return steps_; }
   /// Physical time [s] (lattice steps for a pure fluid).
@@ -241,6 +282,12 @@ class coupled_stepper {
   }
 
  private:
+  // Which components, dimension and float type wrote a checkpoint.
+  static constexpr std::uint64_t signature() noexcept {
+    return 0x4d52460000000000ull | (std::uint64_t(dimension) << 16) | (std::uint64_t(has_fluid) << 12) |
+           (std::uint64_t(has_particles) << 8) | (std::uint64_t(has_magnetism) << 4) | sizeof(Real);
+  }
+
   void init_magnetism() {
     if constexpr (has_magnetism) {
       const auto& p = dem_.particles();

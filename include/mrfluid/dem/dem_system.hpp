@@ -25,6 +25,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <string>
 #include <utility>
@@ -234,6 +235,43 @@ class dem_system {
   [[nodiscard]] const params& parameters() const noexcept { return prm_; }
   [[nodiscard]] std::size_t steps() const noexcept { return steps_; }
   [[nodiscard]] real time() const noexcept { return time_; }
+
+  /// Checkpoint hooks: particles, walls, neighbour list, integrator history and counters; a
+  /// system built from the same set-up and then loaded continues bit for bit.
+  template <class Writer>
+  void save(Writer& w, const std::string& prefix) const {
+    p_.save(w, prefix + "particles.");
+    std::vector<typename wall_type::vector> point, velocity, force;
+    for (const auto& wall : walls_)
+      point.push_back(wall.point), velocity.push_back(wall.velocity), force.push_back(wall.force);
+    w.add(prefix + "walls.point", point), w.add(prefix + "walls.velocity", velocity),
+        w.add(prefix + "walls.force", force);
+    neighbours_.save(w, prefix + "neighbours.");
+    if constexpr (requires { integrator_.save(w, prefix); }) integrator_.save(w, prefix + "integrator.");
+    w.add_scalar(prefix + "steps", static_cast<std::uint64_t>(steps_));
+    w.add_scalar(prefix + "time", static_cast<double>(time_));
+    w.add_scalar(prefix + "reference_energy", static_cast<double>(reference_energy_));
+    w.add_scalar(prefix + "forces_ready", std::uint8_t{forces_ready_});
+  }
+  template <class Reader>
+  void load(const Reader& r, const std::string& prefix) {
+    p_.load(r, prefix + "particles.");
+    std::vector<typename wall_type::vector> point, velocity, force;
+    r.read(prefix + "walls.point", point), r.read(prefix + "walls.velocity", velocity),
+        r.read(prefix + "walls.force", force);
+    require(point.size() == walls_.size(), "checkpoint walls", point.size(),
+            "must equal the walls of this system (" + std::to_string(walls_.size()) + ")");
+    for (std::size_t k = 0; k < walls_.size(); ++k)
+      walls_[k].point = point[k], walls_[k].velocity = velocity[k], walls_[k].force = force[k];
+    neighbours_.load(r, prefix + "neighbours.");
+    if constexpr (requires { integrator_.load(r, prefix); }) integrator_.load(r, prefix + "integrator.");
+    steps_ = static_cast<std::size_t>(r.template scalar<std::uint64_t>(prefix + "steps"));
+    time_ = static_cast<real>(r.template scalar<double>(prefix + "time"));
+    reference_energy_ = static_cast<real>(r.template scalar<double>(prefix + "reference_energy"));
+    forces_ready_ = r.template scalar<std::uint8_t>(prefix + "forces_ready") != 0;
+    r_max_ = *std::max_element(p_.radius.begin(), p_.radius.end());
+    m_min_ = *std::min_element(p_.mass.begin(), p_.mass.end());
+  }
 
  private:
   static params checked(const params& p) {

@@ -46,6 +46,25 @@ class particle_set {
   [[nodiscard]] std::size_t size() const noexcept { return position.size(); }
   [[nodiscard]] bool empty() const noexcept { return position.empty(); }
 
+  /// Checkpoint hooks (io/checkpoint.hpp's writer/reader, or anything with add/read): every array.
+  template <class Writer>
+  void save(Writer& w, const std::string& prefix) const {
+    w.add(prefix + "position", position), w.add(prefix + "velocity", velocity),
+        w.add(prefix + "omega", omega);
+    w.add(prefix + "force", force), w.add(prefix + "torque", torque), w.add(prefix + "moment", moment);
+    w.add(prefix + "radius", radius), w.add(prefix + "mass", mass), w.add(prefix + "inertia", inertia);
+    w.add(prefix + "damping", damping), w.add(prefix + "angular_damping", angular_damping);
+  }
+  template <class Reader>
+  void load(const Reader& r, const std::string& prefix) {
+    r.read(prefix + "position", position), r.read(prefix + "velocity", velocity),
+        r.read(prefix + "omega", omega);
+    r.read(prefix + "force", force), r.read(prefix + "torque", torque), r.read(prefix + "moment", moment);
+    r.read(prefix + "radius", radius), r.read(prefix + "mass", mass), r.read(prefix + "inertia", inertia);
+    r.read(prefix + "damping", damping), r.read(prefix + "angular_damping", angular_damping);
+    validate();
+  }
+
   /// Adds a solid sphere of the given radius and density at rest; returns its index.
   std::size_t add(const vector& x, Real r, Real density) {
     const std::size_t index = size();

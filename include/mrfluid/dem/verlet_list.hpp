@@ -11,7 +11,9 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "mrfluid/core/box.hpp"
@@ -62,6 +64,29 @@ class verlet_list {
 
   /// Forces a rebuild at the next update (e.g. after particles were moved by hand).
   void invalidate() noexcept { valid_ = false; }
+
+  /// Checkpoint hooks: the pair list and the reference positions, so that a restarted run
+  /// rebuilds exactly when the uninterrupted one would (same pairs, same summation order).
+  template <class Writer>
+  void save(Writer& w, const std::string& prefix) const {
+    std::vector<std::uint32_t> flat;
+    flat.reserve(2 * pairs_.size());
+    for (const auto& p : pairs_) flat.push_back(p.i), flat.push_back(p.j);
+    w.add(prefix + "pairs", flat);
+    w.add(prefix + "reference", reference_);
+    w.add_scalar(prefix + "valid", std::uint8_t{valid_});
+    w.add_scalar(prefix + "rebuilds", static_cast<std::uint64_t>(rebuilds_));
+  }
+  template <class Reader>
+  void load(const Reader& r, const std::string& prefix) {
+    std::vector<std::uint32_t> flat;
+    r.read(prefix + "pairs", flat);
+    pairs_.clear();
+    for (std::size_t k = 0; k + 1 < flat.size(); k += 2) pairs_.push_back(index_pair{flat[k], flat[k + 1]});
+    r.read(prefix + "reference", reference_);
+    valid_ = r.template scalar<std::uint8_t>(prefix + "valid") != 0;
+    rebuilds_ = static_cast<std::size_t>(r.template scalar<std::uint64_t>(prefix + "rebuilds"));
+  }
 
   [[nodiscard]] const std::vector<index_pair>& pairs() const noexcept { return pairs_; }
   [[nodiscard]] Real cutoff() const noexcept { return cutoff_; }

@@ -19,6 +19,8 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <string>
 
 #include "mrfluid/concepts/integrator.hpp"
 #include "mrfluid/dem/particles.hpp"
@@ -62,6 +64,18 @@ class central_difference {
   void post_force(particle_set<Dim, Real>&, Real) noexcept {}
 
   void reset() noexcept { started_ = false, previous_dt_ = 0; }
+
+  /// Checkpoint hooks: the start-up flag and the previous step (Eq. 2.5 needs it).
+  template <class Writer>
+  void save(Writer& w, const std::string& prefix) const {
+    w.add_scalar(prefix + "started", std::uint8_t{started_});
+    w.add_scalar(prefix + "previous_dt", previous_dt_);
+  }
+  template <class Reader>
+  void load(const Reader& r, const std::string& prefix) {
+    started_ = r.template scalar<std::uint8_t>(prefix + "started") != 0;
+    previous_dt_ = r.template scalar<double>(prefix + "previous_dt");
+  }
 
   [[nodiscard]] bool started() const noexcept { return started_; }
   /// Δt_n of the last step (0 before the first).
