@@ -48,3 +48,7 @@
 #include "mrfluid/integrate/overdamped.hpp"
 #include "mrfluid/observe/chains.hpp"
 #include "mrfluid/observe/steady_state.hpp"
+#include "mrfluid/io/checkpoint.hpp"
+#include "mrfluid/observe/observers.hpp"
+#include "mrfluid/coupling/scene_policies.hpp"
+#include "mrfluid/coupling/coupled_stepper.hpp"
