@@ -155,11 +155,12 @@ class coupled_stepper {
   /// Particles without a fluid lattice, advanced by steps of dt [s].
   coupled_stepper(dem_type dem, magnetic_type magnetic, hydro_type hydro,
                   Real dt) requires(!has_fluid && has_particles)
-      : dem_(std::move(dem)), magnetic_(std::move(magnetic)), hydro_(std::move(hydro)) {
+      : dem_(std::move(dem)),
+        magnetic_(std::move(magnetic)),
+        hydro_(std::move(hydro)),
+        dem_dt_(dt),
+        step_dt_(dt) {
     require(dt > Real(0) && std::isfinite(dt), "dt", dt, "must be positive and finite");
-    substeps_ = 1;
-    dem_dt_ = dt;
-    step_dt_ = dt;
     init_magnetism();
   }
 
@@ -170,10 +171,10 @@ class coupled_stepper {
       : fluid_(std::move(fluid)),
         dem_(std::move(dem)),
         magnetic_(std::move(magnetic)),
-        units_(std::make_unique<coupling_units<dimension>>(units)) {
-    step_dt_ = static_cast<Real>(units.time_step());
-    substeps_ = subcycle_count(static_cast<double>(step_dt_), static_cast<double>(max_dem_dt));
-    dem_dt_ = step_dt_ / static_cast<Real>(substeps_);
+        units_(std::make_unique<coupling_units<dimension>>(units)),
+        substeps_(subcycle_count(units.time_step(), static_cast<double>(max_dem_dt))),
+        dem_dt_(static_cast<Real>(units.time_step() / substeps_)),
+        step_dt_(static_cast<Real>(units.time_step())) {
     init_coverage(units);
     init_magnetism();
   }

@@ -119,6 +119,7 @@ constexpr int static_components() {
                   U::ColsAtCompileTime;
                 }) {
     return static_cast<int>(U::RowsAtCompileTime) * static_cast<int>(U::ColsAtCompileTime);
+    // cppcheck-suppress identicalConditionAfterEarlyExit ; two different requires-expressions
   } else if constexpr (requires { std::tuple_size<U>::value; }) {
     return static_cast<int>(std::tuple_size<U>::value);
   } else {
