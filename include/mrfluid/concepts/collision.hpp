@@ -22,11 +22,32 @@
 // compile time (mrfluid::bgk does). Without it, collide(ctx, f) is called with a zero force.
 // ctx.u is the velocity of the Guo scheme, u = (sum_i f_i c_i + F/2) / rho, the physical fluid
 // velocity at the node; ctx.node = x + nx (y + ny z).
+//
+// Optional: covered runs (mrfluid::SplitCollisionModel, below). A policy that behaves like a
+// simpler, branch-free collision at most nodes (mrfluid::psm is plain BGK wherever no particle
+// covers the node) may declare
+//
+//     using plain_collision = bgk;                                   // a default-constructible
+//                                                                    // CollisionModel
+//     std::span<const node_run> covered_runs(std::size_t first, std::size_t count) const noexcept;
+//
+// covered_runs returns runs [lo, hi) of linear node indices, sorted by lo and disjoint, that
+// contain every node of [first, first + count) where collide(ctx, f) may differ from
+// plain_collision{}.collide(ctx, f) (runs may reach outside that window; the solver clips them).
+// The solver then splits each row: the nodes outside the runs go through plain_collision (inlined
+// into the vectorised row loop), the nodes inside through collide. It may still call collide at
+// any node (e.g. at the ends of a row), so collide must stay correct everywhere; and at an
+// uncovered node the two must agree bit for bit (so that the result does not depend on how a
+// row is split, nor on the streaming scheme). The solver calls covered_runs once per row and
+// sweep (once for the whole lattice in an AA local sweep), before it touches the row's nodes, and
+// keeps the span only for that row: it must be cheap and must not allocate. Without the hook
+// (mrfluid::bgk) the row loop is the plain one, unchanged.
 #pragma once
 
 #include <array>
 #include <concepts>
 #include <cstddef>
+#include <span>
 
 #include "mrfluid/concepts/lattice.hpp"
 
@@ -48,6 +69,21 @@ template <class C, class L, class Real>
 concept CollisionModel = Lattice<L> && std::floating_point<Real> && std::copy_constructible<C> &&
     requires(C& c, const collision_context<L, Real>& ctx, population_array<L, Real>& f) {
   { c.collide(ctx, f) } -> std::same_as<void>;
+};
+
+/// A run [lo, hi) of linear node indices (x + nx (y + ny z)), lo < hi, within one x-row.
+struct node_run {
+  std::size_t lo;
+  std::size_t hi;
+};
+
+/// A CollisionModel with the optional covered-runs hook (see the contract above).
+template <class C, class L, class Real>
+concept SplitCollisionModel = CollisionModel<C, L, Real> &&
+    std::default_initializable<typename C::plain_collision> &&
+    CollisionModel<typename C::plain_collision, L, Real> &&
+    requires(const C& c, std::size_t first, std::size_t count) {
+  { c.covered_runs(first, count) } -> std::convertible_to<std::span<const node_run>>;
 };
 
 }  // namespace mrfluid

@@ -30,11 +30,14 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <numbers>
+#include <span>
 #include <string>
 #include <type_traits>
 #include <vector>
 
+#include "mrfluid/concepts/collision.hpp"
 #include "mrfluid/config.hpp"
 #include "mrfluid/core/errors.hpp"
 
@@ -268,6 +271,12 @@ void for_each_covered_cell(const lattice_extent<Dim>& lat, const Eigen::Matrix<R
 /// vector from the particle centre to the node and the solid velocity there (v_b = V + omega x r),
 /// linked per node through `head` (one int per lattice node, -1 for pure fluid). Rebuilding costs
 /// O(covered cells): only the heads of the previous entries are cleared.
+///
+/// Also kept: the covered nodes as sorted runs along x, per row (`runs`), which lbm/psm.hpp hands
+/// to lattice_fluid's row loop so that the uncovered nodes take the vectorised BGK path
+/// (concepts/collision.hpp, covered runs). build() finds them from a byte per node (a word-wise
+/// scan of the rows, O(nodes / 8) when the map is sparse); no allocation once the capacity of
+/// the largest map so far is reached.
 template <int Dim, class Real = double>
 class solid_coverage {
  public:
@@ -291,6 +300,9 @@ class solid_coverage {
       require(lat.n[static_cast<std::size_t>(k)] > 0, "lattice_extent.n", lat.n[static_cast<std::size_t>(k)],
               "must be positive");
     }
+    nx_ = static_cast<std::size_t>(lat.n[0]);
+    covered_.assign(head_.size(), 0);
+    row_first_.assign(head_.size() / nx_ + 1, 0);
   }
 
   [[nodiscard]] const lattice_extent<Dim>& extent() const noexcept { return lat_; }
@@ -299,6 +311,19 @@ class solid_coverage {
   /// First entry of a node (none for a pure fluid node); follow entry::next.
   [[nodiscard]] index head(std::size_t node) const noexcept { return head_[node]; }
   [[nodiscard]] const std::vector<index>& heads() const noexcept { return head_; }
+
+  /// Every covered node as runs [lo, hi) of linear node indices along x, sorted, disjoint, none
+  /// crossing a row (a run ends at x = nx - 1; one at x = 0 starts the row).
+  [[nodiscard]] std::span<const node_run> runs() const noexcept { return runs_; }
+  /// The runs of the rows that hold nodes first .. first + count - 1 (a superset of the runs
+  /// meeting that window; empty for count == 0).
+  [[nodiscard]] std::span<const node_run> runs(std::size_t first, std::size_t count) const noexcept {
+    if (count == 0 || runs_.empty()) return {};
+    const std::size_t r0 = first / nx_, r1 = (first + count - 1) / nx_ + 1;
+    const std::size_t rows = row_first_.size() - 1;
+    const std::size_t b = row_first_[std::min(r0, rows)], e = row_first_[std::min(r1, rows)];
+    return std::span<const node_run>(runs_.data() + b, e - b);
+  }
 
   /// Total solid fraction of a node's cell, min(1, sum of gamma_p).
   [[nodiscard]] Real gamma(std::size_t node) const noexcept {
@@ -310,8 +335,10 @@ class solid_coverage {
   }
 
   void clear() noexcept {
-    for (const entry& e : entries_) head_[e.node] = none;
+    for (const entry& e : entries_) head_[e.node] = none, covered_[e.node] = 0;
     entries_.clear();
+    if (!runs_.empty()) std::fill(row_first_.begin(), row_first_.end(), std::size_t(0));
+    runs_.clear();
   }
 
   /// Rebuilds the map from particle centres x, radii r, velocities v and angular velocities w, all
@@ -330,6 +357,7 @@ class solid_coverage {
                                          entry e{node, static_cast<index>(p),   head_[node],   g,
                                                  off,  v[p] + cross(w[p], off), vector::Zero()};
                                          head_[node] = static_cast<index>(entries_.size());
+                                         covered_[node] = 1;
                                          entries_.push_back(e);
                                        });
     }
@@ -350,6 +378,7 @@ class solid_coverage {
         }
       }
     }
+    if (!entries_.empty()) find_runs();
   }
 
   /// Refreshes the solid velocity of every entry, V + omega x offset, keeping the fractions (for a
@@ -380,9 +409,37 @@ class solid_coverage {
   }
 
  private:
+  /// Runs of covered nodes, row by row, from the byte mask (skipping 8 fluid nodes at a time).
+  void find_runs() {
+    const std::size_t rows = row_first_.size() - 1;
+    const unsigned char* m = covered_.data();
+    for (std::size_t r = 0; r < rows; ++r) {
+      row_first_[r] = runs_.size();
+      const std::size_t off = r * nx_;
+      const unsigned char* row = m + off;
+      std::size_t x = 0;
+      while (x < nx_) {
+        for (std::uint64_t w = 0; x + 8 <= nx_; x += 8) {
+          std::memcpy(&w, row + x, 8);
+          if (w != 0) break;
+        }
+        while (x < nx_ && row[x] == 0) ++x;
+        if (x == nx_) break;
+        const std::size_t lo = x;
+        while (x < nx_ && row[x] != 0) ++x;
+        runs_.push_back(node_run{off + lo, off + x});
+      }
+    }
+    row_first_[rows] = runs_.size();
+  }
+
   lattice_extent<Dim> lat_;
+  std::size_t nx_ = 1;
   std::vector<index> head_;
   std::vector<entry> entries_;
+  std::vector<unsigned char> covered_;  ///< 1 where a particle covers the node (mirrors head_)
+  std::vector<node_run> runs_;          ///< covered nodes as runs along x, sorted
+  std::vector<std::size_t> row_first_;  ///< per row: its first run in runs_ (rows + 1 entries)
 };
 
 }  // namespace mrfluid

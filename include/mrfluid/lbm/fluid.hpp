@@ -11,8 +11,12 @@
 //   auto m = f.macroscopic();                                           // rho, u on every node
 //
 // Template parameters: the lattice (D2Q9, D3Q19: mrfluid::Lattice), the per-node collision policy
-// (mrfluid::bgk, later psm: mrfluid::CollisionModel), the floating-point type, and the streaming
+// (mrfluid::bgk, mrfluid::psm: mrfluid::CollisionModel), the floating-point type, and the streaming
 // scheme (mrfluid::two_lattice or the in-place mrfluid::aa_pattern, lbm/streaming.hpp).
+// A policy with the covered-runs hook (mrfluid::SplitCollisionModel, concepts/collision.hpp; psm)
+// has each row split into runs: its plain nodes go through the policy's plain_collision in the
+// vectorised loop, its covered runs through the policy's collide; other policies get the single
+// loop unchanged.
 //
 // One step() is one fused stream-collide sweep over all nodes (no allocation, no virtual call),
 // then the momentum-exchange wall forces of that step are summed over the wall rows, and every
@@ -33,6 +37,7 @@
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <sstream>
 #include <string>
 #include <type_traits>
@@ -99,6 +104,8 @@ class lattice_fluid {
   static constexpr std::size_t D = static_cast<std::size_t>(L::d);
   static constexpr std::size_t Q = static_cast<std::size_t>(L::q);
   static constexpr bool in_place = std::same_as<Streaming, aa_pattern>;
+  /// Whether rows are split into plain and covered runs (the policy has the covered-runs hook).
+  static constexpr bool split_rows = SplitCollisionModel<Collision, L, Real>;
   using params = fluid_params<d, Real>;
   using vector = std::array<Real, D>;
   using coordinates = std::array<std::size_t, D>;
@@ -401,8 +408,20 @@ class lattice_fluid {
     return std::size_t(x < 0 ? x + nx : (x >= nx ? x - nx : x));
   }
 
-  /// Moments, Guo velocity and the collision policy at one node.
-  template <bool Force>
+  /// The policy's unforced entry point when the force is zero and it has one, else collide(ctx, f).
+  template <bool Force, class C>
+  MRFLUID_ALWAYS_INLINE static void apply(C& c, const collision_context<L, Real>& ctx,
+                                          std::array<Real, Q>& f) {
+    if constexpr (!Force && requires { c.collide(ctx, f, std::false_type{}); }) {
+      c.collide(ctx, f, std::false_type{});  // optional unforced entry point
+    } else {
+      c.collide(ctx, f);
+    }
+  }
+
+  /// Moments, Guo velocity and the collision policy at one node (Plain: the policy's
+  /// plain_collision, at a node outside its covered runs).
+  template <bool Force, bool Plain = false>
   MRFLUID_ALWAYS_INLINE void collide_node(std::size_t node, std::array<Real, Q>& f, const vector& force,
                                           Real omega) {
     Real rho;
@@ -416,10 +435,11 @@ class lattice_fluid {
     } else {
       unroll<D>([&](auto a) { ctx.u[a] = j[a] * inv; });
     }
-    if constexpr (!Force && requires { collision_.collide(ctx, f, std::false_type{}); }) {
-      collision_.collide(ctx, f, std::false_type{});  // optional unforced entry point
+    if constexpr (Plain) {
+      typename Collision::plain_collision plain{};
+      apply<Force>(plain, ctx, f);
     } else {
-      collision_.collide(ctx, f);
+      apply<Force>(collision_, ctx, f);
     }
   }
 
@@ -434,7 +454,9 @@ class lattice_fluid {
   };
 
   // flatten: everything the kernel calls (moments, the collision policy, the unrolled direction
-  // lambdas) is inlined into the loop, which then vectorises across x.
+  // lambdas) is inlined into the loop, which then vectorises across x. With the covered-runs hook
+  // the interior [x0, x1) is cut at the policy's runs: plain stretches run the same loop with the
+  // plain collision (vectorised), covered runs with the policy's collide.
   template <bool ReadShift, bool WriteShift, bool Wall, bool Force>
   [[gnu::flatten]] void run_row(const row_plan& plan, std::size_t offset, std::size_t length) {
     // In place (AA), direction i is written where direction opp(i) is read: dst_i == src_opp(i).
@@ -454,25 +476,43 @@ class lattice_fluid {
     const auto len = std::ptrdiff_t(length);
     constexpr bool shifts = ReadShift || WriteShift;
     const std::ptrdiff_t x0 = shifts ? 1 : 0, x1 = shifts ? len - 1 : len;
+    const auto span = [&](auto plain, std::ptrdiff_t begin, std::ptrdiff_t end) {
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC ivdep
 #endif
-    for (std::ptrdiff_t x = x0; x < x1; ++x) {
-      std::array<Real, Q> f;
-      unroll<Q>([&](auto i) {
-        constexpr int cx = ReadShift ? L::c[i][0] : 0;
-        f[i] = src[i][x - cx];
-        if constexpr (Wall) f[i] += radd[i];
-      });
-      collide_node<Force>(offset + std::size_t(x), f, force, omega);
-      unroll<Q>([&](auto i) {
-        constexpr int cx = WriteShift ? L::c[i][0] : 0;
-        if constexpr (Wall && WriteShift) {
-          out(i)[x + cx] = f[i] + wadd[i];
-        } else {
-          out(i)[x + cx] = f[i];
-        }
-      });
+      for (std::ptrdiff_t x = begin; x < end; ++x) {
+        std::array<Real, Q> f;
+        unroll<Q>([&](auto i) {
+          constexpr int cx = ReadShift ? L::c[i][0] : 0;
+          f[i] = src[i][x - cx];
+          if constexpr (Wall) f[i] += radd[i];
+        });
+        collide_node<Force, decltype(plain)::value>(offset + std::size_t(x), f, force, omega);
+        unroll<Q>([&](auto i) {
+          constexpr int cx = WriteShift ? L::c[i][0] : 0;
+          if constexpr (Wall && WriteShift) {
+            out(i)[x + cx] = f[i] + wadd[i];
+          } else {
+            out(i)[x + cx] = f[i];
+          }
+        });
+      }
+    };
+    if constexpr (split_rows) {
+      const std::span<const node_run> runs = collision_.covered_runs(offset, length);
+      const auto off = std::ptrdiff_t(offset);
+      std::ptrdiff_t x = x0;
+      for (const node_run& r : runs) {
+        const std::ptrdiff_t lo = std::max(std::ptrdiff_t(r.lo) - off, x);
+        const std::ptrdiff_t hi = std::min(std::ptrdiff_t(r.hi) - off, x1);
+        if (lo >= hi) continue;
+        span(std::true_type{}, x, lo);
+        span(std::false_type{}, lo, hi);
+        x = hi;
+      }
+      span(std::true_type{}, x, x1);
+    } else {
+      span(std::false_type{}, x0, x1);
     }
     if constexpr (shifts) {
       // The two end nodes of the row wrap around the periodic x axis.

@@ -31,14 +31,17 @@
 // psm<psm_weighting::noble_torczynski, psm_solid::superposition> is within 1 % (also in 3D): use it
 // at low resolution, and keep tau <= 1 (every pair degrades as tau grows).
 //
-// Cost: the branch on the coverage map at every node keeps lattice_fluid's row loop from
-// vectorising, so even uncovered nodes run at about half the BGK rate (docs/performance.md).
+// Cost: psm declares the covered-runs hook of the CollisionModel contract (plain_collision = bgk,
+// covered_runs from the coverage map's per-row runs), so lattice_fluid runs the uncovered nodes
+// through its inlined, vectorised BGK loop and only the covered ones (~15 % of the lattice at 10 %
+// solid area, R = 3) through collide(); an empty map runs at the BGK rate (docs/performance.md).
 #pragma once
 
 #include <algorithm>
 #include <array>
 #include <concepts>
 #include <cstddef>
+#include <span>
 #include <type_traits>
 
 #include "mrfluid/concepts/collision.hpp"
@@ -139,6 +142,8 @@ class psm {
   using weighting = Weighting;
   using solid_operator = SolidOperator;
   using coverage_type = solid_coverage<Dim, Real>;
+  /// What collide() does at a node no particle covers (the covered-runs hook, concepts/collision.hpp).
+  using plain_collision = bgk;
   static constexpr int dimension = Dim;
 
   psm() = default;  ///< unbound: every node is fluid (BGK)
@@ -146,6 +151,13 @@ class psm {
 
   void bind(coverage_type& coverage) noexcept { coverage_ = &coverage; }
   [[nodiscard]] coverage_type* coverage() const noexcept { return coverage_; }
+
+  /// The covered nodes of the rows holding nodes first .. first + count - 1, as sorted runs (the
+  /// covered-runs hook: every other node is plain BGK). Empty when unbound.
+  [[nodiscard]] std::span<const node_run> covered_runs(std::size_t first, std::size_t count) const noexcept {
+    if (coverage_ == nullptr) return {};
+    return coverage_->runs(first, count);
+  }
 
   template <Lattice L, class R>
   MRFLUID_ALWAYS_INLINE void collide(const collision_context<L, R>& ctx,
@@ -156,6 +168,21 @@ class psm {
     const auto first = coverage_ != nullptr ? coverage_->head(ctx.node) : coverage_type::none;
     if (first == coverage_type::none) [[likely]] {
       bgk{}.collide(ctx, f);
+      return;
+    }
+    solid_collide(ctx, f, first);
+  }
+  /// The unforced entry (ctx.force == 0): plain nodes take bgk's unforced entry, the same
+  /// arithmetic as lattice_fluid's plain path (adding the vanishing force terms would change no bit).
+  template <Lattice L, class R>
+  MRFLUID_ALWAYS_INLINE void collide(const collision_context<L, R>& ctx, population_array<L, R>& f,
+                                     std::false_type) const noexcept {
+    static_assert(L::d == Dim,
+                  "mrfluid::psm: the lattice dimension must match the psm's Dim template argument");
+    static_assert(std::is_same_v<R, Real>, "mrfluid::psm: the solver's float type must match the psm's Real");
+    const auto first = coverage_ != nullptr ? coverage_->head(ctx.node) : coverage_type::none;
+    if (first == coverage_type::none) [[likely]] {
+      bgk{}.collide(ctx, f, std::false_type{});
       return;
     }
     solid_collide(ctx, f, first);
