@@ -7,9 +7,20 @@
 // with the overdamped integrator (the inertial relaxation time m / 6 pi eta R is 35 ns).
 // Spheres with in-plane moments (3D dipole field evaluated in the plane).
 //
-// Contact softening: E is chosen so that a contact pressed by F_max = force_factor x (the
-// mutual-dipole attraction of two touching spheres along the field) overlaps by
-// overlap_fraction x R; the largest overlap during the run is measured and reported.
+// Magnetic model (--model): mutual (default; mutual_dipole, Gauss-Seidel), fixed (fixed_dipole),
+// tabulated (cutoff_tabulated, fixed moments + exact two-sphere near field) or tabulated-mutual
+// (cutoff_tabulated<..., mutual_moments<>>). The two-sphere table of the tabulated models is read
+// from --table-file (default two_sphere_table_mu2000.txt in the working directory) and built and
+// saved there when missing or unusable, so that a rerun does not rebuild it.
+//
+// Contact softening: E is chosen so that a contact pressed by F_max = force_factor x (the chosen
+// model's attraction of two touching spheres along the field: fixed, mutual, or the tabulated
+// value at the table's smallest gap, ~85x the mutual one at mu_r = 2000) overlaps by
+// overlap_fraction x R; the largest overlap during the run is measured and reported. The default
+// force_factor is 6 for the point-dipole models (along a mutual chain the net pull on a sphere
+// reaches 2.5x the pair value) and 1.5 for the tabulated ones (there the touching pair force is the
+// largest force: measured 1.0x); the time step scales as 1 / F_max, so a tabulated run takes
+// 85 / 6 x 1.5 = 21x the steps of a mutual one per simulated second.
 // Time step: 0.075 x 2 gamma / k, k = dF/d(delta) of that contact. Explicit Euler is stable for
 // dt < 2 gamma / lambda_max, lambda_max the largest eigenvalue of the contact stiffness matrix: 4 k
 // along a chain, up to ~9 k in a close-packed 2D cluster; with a larger step the velocities of
@@ -21,6 +32,7 @@
 // chains.png when python3 and scripts/plot_chains.py are found.
 //
 //   chain_formation --fraction 10 --seed 1 --out out/chains_10
+//   chain_formation --fraction 10 --model tabulated-mutual --out out/chains_10_tabm
 //   chain_formation --table out/chains_5 out/chains_10 ...   (the table vs the seed's times)
 #include <chrono>
 #include <cmath>
@@ -34,6 +46,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "mrfluid/core/box.hpp"
@@ -42,6 +55,8 @@
 #include "mrfluid/dem/verlet_list.hpp"
 #include "mrfluid/integrate/overdamped.hpp"
 #include "mrfluid/io/vtk.hpp"
+#include "mrfluid/magnetic/cutoff_tabulated.hpp"
+#include "mrfluid/magnetic/fixed_dipole.hpp"
 #include "mrfluid/magnetic/mutual_dipole.hpp"
 #include "mrfluid/observe/chains.hpp"
 #include "mrfluid/observe/steady_state.hpp"
@@ -57,13 +72,49 @@ struct options {
   std::string out = "chain_formation_out";
   double max_time = 1.0;           // [s] hard stop
   double overlap_fraction = 0.02;  // target largest overlap / R
-  double force_factor = 6.0;       // F_max / (mutual touching-pair attraction)
+  double force_factor = 0;         // F_max / (the model's touching-pair attraction); 0: 6 or 1.5
   double threshold = 0.01;         // steady: KE <= threshold * KE_max ...
   double window = 5e-3;            // ... for at least this long [s] and 25 % of t_s
   double snapshot_every = 0.01;    // [s]
   double cutoff_radii = 4.0;       // magnetic cutoff r_c / R (seed Eq. 2.21: 4)
   std::string plot_script = "scripts/plot_chains.py";
+  std::string model = "mutual";                            // mutual | fixed | tabulated | tabulated-mutual
+  std::string table_file = "two_sphere_table_mu2000.txt";  // the tabulated models' cache
 };
+
+using tabulated_fixed = cutoff_tabulated<2>;
+using tabulated_mutual = cutoff_tabulated<2, double, mutual_moments<>>;
+using any_model = std::variant<mutual_dipole<2>, fixed_dipole<2>, tabulated_fixed, tabulated_mutual>;
+
+// The two-sphere table for mu_r, reaching r_t = table_cutoff: loaded from path when it is there and
+// fits, otherwise built and saved there (seconds at mu_r = 2000).
+two_sphere_table cached_table(const std::string& path, double mu_r, double table_cutoff) {
+  if (!path.empty() && fs::exists(path)) {
+    try {
+      two_sphere_table t = two_sphere_table::load(path);
+      if (std::abs(t.mu_r() - mu_r) <= 1e-9 * mu_r && t.max_distance() >= table_cutoff * (1 - 1e-12)) {
+        std::printf("  two-sphere table read from %s\n", path.c_str());
+        return t;
+      }
+      std::fprintf(stderr, "  %s is for mu_r = %g up to d = %g a; rebuilding\n", path.c_str(), t.mu_r(),
+                   t.max_distance());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "  %s: %s; rebuilding\n", path.c_str(), e.what());
+    }
+  }
+  two_sphere_table_params tp;
+  tp.table_cutoff = table_cutoff;
+  const auto t0 = std::chrono::steady_clock::now();
+  two_sphere_table t = two_sphere_table::build(mu_r, tp);
+  std::printf("  two-sphere table built (%.1f s)",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  if (!path.empty()) {
+    t.save(path);
+    std::printf(", saved to %s", path.c_str());
+  }
+  std::printf("\n");
+  return t;
+}
 
 const std::map<int, std::pair<int, double>> seed_scene = {
     {5, {170, 103e-3}}, {10, {341, 73e-3}}, {20, {682, 36e-3}}, {30, {1024, 27e-3}}};
@@ -124,6 +175,10 @@ int main(int argc, char** argv) {
       o.cutoff_radii = std::stod(next());
     else if (k == "--plot-script")
       o.plot_script = next();
+    else if (k == "--model")
+      o.model = next();
+    else if (k == "--table-file")
+      o.table_file = next();
     else if (k == "--table") {
       while (a + 1 < argc) table.push_back(argv[++a]);
     } else {
@@ -136,6 +191,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "--fraction must be 5, 10, 20 or 30\n");
     return 2;
   }
+  const bool tabulated = o.model == "tabulated" || o.model == "tabulated-mutual";
+  if (!tabulated && o.model != "mutual" && o.model != "fixed") {
+    std::fprintf(stderr, "--model must be mutual, fixed, tabulated or tabulated-mutual\n");
+    return 2;
+  }
+  if (!(o.force_factor > 0)) o.force_factor = tabulated ? 1.5 : 6.0;
   const auto [n, seed_time] = seed_scene.at(o.fraction);
   fs::create_directories(o.out);
 
@@ -160,13 +221,38 @@ int main(int argc, char** argv) {
   mp.mu_f = mu_f;
   mp.mu_p = 2000 * mu_f;
   mp.H0 = V2(0, H0);
-  mutual_dipole<2> magnet({mp, o.cutoff_radii, 0.0, on_failure::fall_back}, gauss_seidel{{1e-5, 200}});
-  const double rc = magnet.cutoff(p);
-
-  // ---- contact softening and time step -------------------------------------------------------
   const double m0 = mp.C_p(R) * H0, x = mp.beta() / 8;
   const double f_fixed = 6 * mu_f * m0 * m0 / (4 * pi * std::pow(2 * R, 4));  // touching, fixed dipoles
-  const double f_pair = f_fixed / ((1 - 2 * x) * (1 - 2 * x));                // mutual (16/9 at chi -> inf)
+  const double f_mutual = f_fixed / ((1 - 2 * x) * (1 - 2 * x));              // mutual (16/9 at chi -> inf)
+  double f_pair = f_mutual;  // the chosen model's touching attraction
+  any_model magnet = [&]() -> any_model {
+    if (o.model == "fixed") {
+      f_pair = f_fixed;
+      return fixed_dipole<2>({mp, o.cutoff_radii, 0.0});
+    }
+    if (tabulated) {
+      const double r_t = 4.0;  // exact two-body near field below 4R, point dipoles beyond
+      two_sphere_table t = cached_table(o.table_file, static_cast<double>(mp.chi()), r_t);
+      f_pair = f_fixed * t(t.min_distance()).f_par;  // the value at the smallest tabulated gap
+      if (o.model == "tabulated") {
+        tabulated_fixed::params tp;
+        tp.magnetic = mp;
+        tp.cutoff_radii = o.cutoff_radii;
+        tp.table_cutoff_radii = r_t;
+        return tabulated_fixed(tp, std::move(t));
+      }
+      tabulated_mutual::params tp;
+      tp.magnetic = mp;
+      tp.cutoff_radii = o.cutoff_radii;
+      tp.table_cutoff_radii = r_t;
+      tp.failure = on_failure::fall_back;
+      return tabulated_mutual(tp, std::move(t));
+    }
+    return mutual_dipole<2>({mp, o.cutoff_radii, 0.0, on_failure::fall_back}, gauss_seidel{{1e-5, 200}});
+  }();
+  const double rc = std::visit([&](const auto& m) { return m.cutoff(p); }, magnet);
+
+  // ---- contact softening and time step -------------------------------------------------------
   const double f_max = o.force_factor * f_pair;
   const double delta = o.overlap_fraction * R, r_star = R / 2;
   const double e_star = f_max / (4.0 / 3.0 * std::sqrt(r_star) * std::pow(delta, 1.5));
@@ -186,9 +272,12 @@ int main(int argc, char** argv) {
   dem_system<2, hertz<double>, overdamped<>> sys(p, box, hertz<double>({E, nu}), overdamped<>(drag), dp);
   verlet_list<2> mag_pairs(box, rc, 0.5 * R);
 
-  std::printf("chain formation: %d %% area fraction, %d particles, seed %u\n", o.fraction, n, o.seed);
-  std::printf("  m0 = %.4e A m^2, touching attraction: fixed %.4e N, mutual %.4e N; F_max = %.4e N\n", m0,
-              f_fixed, f_pair, f_max);
+  std::printf("chain formation: %d %% area fraction, %d particles, seed %u, magnetic model %s\n", o.fraction,
+              n, o.seed, o.model.c_str());
+  std::printf(
+      "  m0 = %.4e A m^2, touching attraction: fixed %.4e N, mutual %.4e N, this model %.4e N\n"
+      "  F_max = %.3g x %.4e N = %.4e N\n",
+      m0, f_fixed, f_mutual, f_pair, o.force_factor, f_pair, f_max);
   std::printf("  contact: E = %.4e Pa (iron %.3g Pa, softened %.3g x), nu = %.2f, target overlap %.3g R\n", E,
               E_iron, E_iron / E, nu, o.overlap_fraction);
   std::printf("  drag gamma = %.4e kg/s, m/gamma = %.3g s; dt = %.4e s; r_c = %.3g R\n", gamma, t_relax, dt,
@@ -203,12 +292,18 @@ int main(int argc, char** argv) {
   double max_overlap = 0, max_fmag = 0, step_fmag = 0;
   long iters_total = 0;
   int iters_max = 0;
+  std::size_t fall_backs = 0;
   std::vector<V2> before;
   auto magnetic = [&](particle_set<2>& q) {
     mag_pairs.update(q.position);
-    rep = magnet.update_moments(q, sys.box(), mag_pairs.pairs());
-    before.assign(q.force.begin(), q.force.end());
-    magnet.accumulate_forces(q, sys.box(), mag_pairs.pairs());
+    std::visit(
+        [&](auto& m) {
+          rep = m.update_moments(q, sys.box(), mag_pairs.pairs());
+          before.assign(q.force.begin(), q.force.end());
+          m.accumulate_forces(q, sys.box(), mag_pairs.pairs());
+        },
+        magnet);
+    fall_backs += rep.fell_back ? 1 : 0;
     step_fmag = 0;
     for (std::size_t i = 0; i < q.size(); ++i)
       step_fmag = std::max(step_fmag, (q.force[i] - before[i]).norm());
@@ -247,6 +342,7 @@ int main(int argc, char** argv) {
     }
   }
   snapshot();
+  ke.close();  // complete on disk before the plot script reads it
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
   // ---- chains --------------------------------------------------------------------------------
@@ -283,7 +379,7 @@ int main(int argc, char** argv) {
       << ',' << cs.mean_orientation_deg << ',' << cs.weighted_orientation_deg << ',' << cs.longest << ','
       << cs.spanning << ',' << max_overlap << ',' << wall << ',' << (steady ? 1 : 0) << ',' << steps << ','
       << dt << ',' << E << ',' << static_cast<double>(iters_total) / static_cast<double>(steps) << ','
-      << iters_max << ',' << magnet.fall_backs() << ',' << max_fmag << ',' << f_max << ',' << t90 << '\n';
+      << iters_max << ',' << fall_backs << ',' << max_fmag << ',' << f_max << ',' << t90 << '\n';
   }
   std::printf("  %s after %zu steps, t = %.4f s (wall %.1f s)\n", steady ? "steady" : "NOT steady (max time)",
               steps, sys.time(), wall);
@@ -299,7 +395,7 @@ int main(int argc, char** argv) {
       cs.chains, cs.isolated, cs.mean_length, cs.longest, cs.spanning, cs.mean_orientation_deg,
       cs.weighted_orientation_deg);
   std::printf("  Gauss-Seidel: %.2f iterations per step on average, max %d, fall-backs %zu\n",
-              static_cast<double>(iters_total) / static_cast<double>(steps), iters_max, magnet.fall_backs());
+              static_cast<double>(iters_total) / static_cast<double>(steps), iters_max, fall_backs);
   std::printf("  largest overlap %.4f R (target %.3g R); largest net magnetic force %.3e N (F_max %.3e N)\n",
               max_overlap, o.overlap_fraction, max_fmag, f_max);
 
