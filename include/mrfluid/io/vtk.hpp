@@ -306,6 +306,27 @@ inline void write_array_header(std::ostream& os, const data_array& a, vtk_encodi
   }
 }
 
+/// The <PointData> element: the first scalar and vector arrays are the active ones; every array's
+/// header is written and the array queued (in `order`) for the appended block.
+inline void write_point_data(std::ostream& os, const std::vector<data_array>& arrays, vtk_encoding enc,
+                             std::uint64_t& offset, std::vector<const data_array*>& order) {
+  os << "      <PointData";
+  for (int components : {1, 3}) {
+    for (const auto& a : arrays) {
+      if (a.components == components) {
+        os << (components == 1 ? " Scalars=\"" : " Vectors=\"") << a.name << '"';
+        break;
+      }
+    }
+  }
+  os << ">\n";
+  for (const auto& a : arrays) {
+    write_array_header(os, a, enc, offset, "        ");
+    order.push_back(&a);
+  }
+  os << "      </PointData>\n";
+}
+
 inline void write_appended(std::ostream& os, const std::vector<const data_array*>& arrays) {
   os << "  <AppendedData encoding=\"raw\">\n   _";
   for (const data_array* a : arrays) {
@@ -459,26 +480,8 @@ class vtk_image {
        << "    <Piece Extent=\"" << extent.str() << "\">\n";
     std::uint64_t offset = 0;
     std::vector<const detail::vtk::data_array*> order;
-    os << "      <PointData";
-    for (const auto& a : arrays_) {
-      if (a.components == 1) {
-        os << " Scalars=\"" << a.name << '"';
-        break;
-      }
-    }
-    for (const auto& a : arrays_) {
-      if (a.components == 3) {
-        os << " Vectors=\"" << a.name << '"';
-        break;
-      }
-    }
-    os << ">\n";
-    for (const auto& a : arrays_) {
-      detail::vtk::write_array_header(os, a, encoding, offset, "        ");
-      order.push_back(&a);
-    }
-    os << "      </PointData>\n"
-       << "      <CellData>\n      </CellData>\n"
+    detail::vtk::write_point_data(os, arrays_, encoding, offset, order);
+    os << "      <CellData>\n      </CellData>\n"
        << "    </Piece>\n"
        << "  </ImageData>\n";
     if (encoding == vtk_encoding::binary) detail::vtk::write_appended(os, order);
@@ -596,26 +599,8 @@ class vtk_points {
        << "  <PolyData>\n"
        << "    <Piece NumberOfPoints=\"" << size_ << "\" NumberOfVerts=\"" << size_
        << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
-    os << "      <PointData";
-    for (const auto& a : arrays_) {
-      if (a.components == 1) {
-        os << " Scalars=\"" << a.name << '"';
-        break;
-      }
-    }
-    for (const auto& a : arrays_) {
-      if (a.components == 3) {
-        os << " Vectors=\"" << a.name << '"';
-        break;
-      }
-    }
-    os << ">\n";
-    for (const auto& a : arrays_) {
-      detail::vtk::write_array_header(os, a, encoding, offset, "        ");
-      order.push_back(&a);
-    }
-    os << "      </PointData>\n"
-       << "      <Points>\n";
+    detail::vtk::write_point_data(os, arrays_, encoding, offset, order);
+    os << "      <Points>\n";
     detail::vtk::write_array_header(os, points_, encoding, offset, "        ");
     order.push_back(&points_);
     os << "      </Points>\n"
