@@ -31,9 +31,15 @@ function(mrfluid_add_failtest)
   set_tests_properties(${T_NAME} PROPERTIES WILL_FAIL OFF PASS_REGULAR_EXPRESSION "${T_REGEX}" LABELS "static")
 endfunction()
 
-# Every module keeps its own CMakeLists.txt in a folder below; they are picked up here.
-file(GLOB mrfluid_test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/unit/* ${CMAKE_CURRENT_SOURCE_DIR}/validation/*
-  ${CMAKE_CURRENT_SOURCE_DIR}/static ${CMAKE_CURRENT_SOURCE_DIR}/failtest)
+# Every module keeps its own CMakeLists.txt in a folder below; they are picked up here. The
+# sanitizer build (scripts/run-sanitizers.sh) runs the unit tests only and skips the rest.
+option(MRFLUID_BUILD_VALIDATION "Build the validation tests (tests/validation)" ON)
+set(mrfluid_test_globs ${CMAKE_CURRENT_SOURCE_DIR}/unit/* ${CMAKE_CURRENT_SOURCE_DIR}/static
+  ${CMAKE_CURRENT_SOURCE_DIR}/failtest)
+if(MRFLUID_BUILD_VALIDATION)
+  list(APPEND mrfluid_test_globs ${CMAKE_CURRENT_SOURCE_DIR}/validation/*)
+endif()
+file(GLOB mrfluid_test_dirs LIST_DIRECTORIES true ${mrfluid_test_globs})
 list(SORT mrfluid_test_dirs)
 foreach(dir ${mrfluid_test_dirs})
   if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
