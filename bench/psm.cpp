@@ -4,16 +4,21 @@
 //
 // Counters: MLUPS        million lattice-node updates per second (every node, fluid or covered);
 //           roofline_pct MLUPS as a percentage of B / (2 Q sizeof(Real)), B the bandwidth measured
-//                        in this process at start-up (bench/roofline.hpp). PSM also reads one int per
-//                        node (the coverage head) and the coverage entries; they are not counted.
+//                        in this process at start-up (bench/roofline.hpp). PSM also reads the
+//                        coverage map's runs (per row), the heads and entries of the covered nodes;
+//                        they are not counted.
 //           particles    number of particles.
 // Cases: 475x201 with 341 particles of R = 3 (the seed's 10 % shear case: walls on y, the top one
 // moving) and 2048x2048 with 14 836 particles of R = 3 (periodic, also 10 %), particles on a jittered
 // square lattice.
 //   step        the fluid step alone (coverage built once, particles fixed)
-//   no_particles the psm policy with an empty map (every node takes the BGK branch)
+//   no_particles the psm policy with an empty map (no covered run: every row is one vectorised
+//               BGK run, so this should match D2Q9_bgk)
 //   coupled     coverage rebuilt from moving particles + fluid step + load sums (one fluid step of a
 //               coupled run, without the DEM part)
+// lattice_fluid splits each row at the map's covered runs (the covered-runs hook of
+// concepts/collision.hpp): plain nodes run the inlined, vectorised BGK loop, covered nodes psm's
+// solid collision; coverage_build includes finding those runs.
 //
 // Reproduce (docs/performance.md):
 //   cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DMRFLUID_NATIVE=ON
@@ -165,7 +170,7 @@ void register_cases() {
     add("D2Q9_psm_seed_step", BM_psm_step<seed>);
     add("D2Q9_psm_superposition_step", BM_psm_step<superposition>);
     add("D2Q9_psm_seed_coupled", BM_psm_coupled<seed>);
-    // No particle at all: the cost of the per-node coverage test alone.
+    // No particle at all: the psm policy's overhead over BGK when nothing is covered.
     benchmark::RegisterBenchmark("D2Q9_psm_no_particles_step", BM_psm_step<seed>)
         ->Args({args[0], args[1], args[2], 0})
         ->Unit(benchmark::kMillisecond);

@@ -170,7 +170,7 @@ class psm {
       bgk{}.collide(ctx, f);
       return;
     }
-    solid_collide(ctx, f, first);
+    solid_collide<true>(ctx, f, first);
   }
   /// The unforced entry (ctx.force == 0): plain nodes take bgk's unforced entry, the same
   /// arithmetic as lattice_fluid's plain path (adding the vanishing force terms would change no bit).
@@ -185,11 +185,13 @@ class psm {
       bgk{}.collide(ctx, f, std::false_type{});
       return;
     }
-    solid_collide(ctx, f, first);
+    solid_collide<false>(ctx, f, first);
   }
 
  private:
-  template <Lattice L>
+  // Forced = false: ctx.force == 0 and the vanishing Guo source terms are dropped (they would add
+  // +-0 to nonzero populations, which changes no bit).
+  template <bool Forced, Lattice L>
   [[gnu::noinline]] void solid_collide(const collision_context<L, Real>& ctx, population_array<L, Real>& f,
                                        typename coverage_type::index first) const noexcept {
     constexpr auto q = static_cast<std::size_t>(L::q);
@@ -224,14 +226,18 @@ class psm {
       });
       for (std::size_t a = 0; a < d; ++a) en.force[static_cast<Eigen::Index>(a)] = force[a];
     }
-    Real uF(0);
-    unroll<d>([&](auto a) { uF += ctx.u[a] * ctx.force[a]; });
     const Real fluid = Real(1) - b;
     const Real relax = fluid * omega;
-    const Real source = fluid * (Real(1) - Real(0.5) * omega);
-    unroll<q>([&](auto i) {
-      f[i] += relax * (feq[i] - f[i]) + solid[i] + source * guo_source<L, i>(ctx.u, ctx.force, uF);
-    });
+    if constexpr (Forced) {
+      Real uF(0);
+      unroll<d>([&](auto a) { uF += ctx.u[a] * ctx.force[a]; });
+      const Real source = fluid * (Real(1) - Real(0.5) * omega);
+      unroll<q>([&](auto i) {
+        f[i] += relax * (feq[i] - f[i]) + solid[i] + source * guo_source<L, i>(ctx.u, ctx.force, uF);
+      });
+    } else {
+      unroll<q>([&](auto i) { f[i] += relax * (feq[i] - f[i]) + solid[i]; });
+    }
   }
 
   coverage_type* coverage_ = nullptr;
