@@ -27,6 +27,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -274,9 +275,9 @@ void for_each_covered_cell(const lattice_extent<Dim>& lat, const Eigen::Matrix<R
 ///
 /// Also kept: the covered nodes as sorted runs along x, per row (`runs`), which lbm/psm.hpp hands
 /// to lattice_fluid's row loop so that the uncovered nodes take the vectorised BGK path
-/// (concepts/collision.hpp, covered runs). build() finds them from a byte per node (a word-wise
-/// scan of the rows, O(nodes / 8) when the map is sparse); no allocation once the capacity of
-/// the largest map so far is reached.
+/// (concepts/collision.hpp, covered runs). build() finds them from a bit per node (rows padded to
+/// 64-bit words, scanned a word at a time for 0/1 transitions: O(nodes / 64 + runs)); no
+/// allocation once the capacity of the largest map so far is reached.
 template <int Dim, class Real = double>
 class solid_coverage {
  public:
@@ -301,8 +302,9 @@ class solid_coverage {
               "must be positive");
     }
     nx_ = static_cast<std::size_t>(lat.n[0]);
-    covered_.assign(head_.size(), 0);
+    words_per_row_ = (nx_ + 63) / 64;
     row_first_.assign(head_.size() / nx_ + 1, 0);
+    bits_.assign((row_first_.size() - 1) * words_per_row_, 0);
   }
 
   [[nodiscard]] const lattice_extent<Dim>& extent() const noexcept { return lat_; }
@@ -335,8 +337,18 @@ class solid_coverage {
   }
 
   void clear() noexcept {
-    for (const entry& e : entries_) head_[e.node] = none, covered_[e.node] = 0;
+    for (const entry& e : entries_) head_[e.node] = none;
     entries_.clear();
+    if (bits_dirty_) {  // a build() that threw before find_runs(): bits the runs do not reflect
+      std::fill(bits_.begin(), bits_.end(), std::uint64_t(0));
+      bits_dirty_ = false;
+    } else {
+      for (const node_run& r : runs_) {
+        const std::size_t row = r.lo / nx_, x0 = r.lo - row * nx_, x1 = r.hi - row * nx_;
+        std::uint64_t* w = bits_.data() + row * words_per_row_;
+        for (std::size_t k = x0 / 64; k <= (x1 - 1) / 64; ++k) w[k] = 0;
+      }
+    }
     if (!runs_.empty()) std::fill(row_first_.begin(), row_first_.end(), std::size_t(0));
     runs_.clear();
   }
@@ -357,7 +369,7 @@ class solid_coverage {
                                          entry e{node, static_cast<index>(p),   head_[node],   g,
                                                  off,  v[p] + cross(w[p], off), vector::Zero()};
                                          head_[node] = static_cast<index>(entries_.size());
-                                         covered_[node] = 1;
+                                         mark(cell);
                                          entries_.push_back(e);
                                        });
     }
@@ -378,7 +390,7 @@ class solid_coverage {
         }
       }
     }
-    if (!entries_.empty()) find_runs();
+    if (bits_dirty_) find_runs();
   }
 
   /// Refreshes the solid velocity of every entry, V + omega x offset, keeping the fractions (for a
@@ -409,35 +421,55 @@ class solid_coverage {
   }
 
  private:
-  /// Runs of covered nodes, row by row, from the byte mask (skipping 8 fluid nodes at a time).
+  /// Sets the bit of a covered cell (its row from the cell's coordinates: no division).
+  void mark(const std::array<int, Dim>& cell) noexcept {
+    std::size_t row = 0;
+    for (int k = Dim - 1; k >= 1; --k) {
+      const auto kk = static_cast<std::size_t>(k);
+      row = row * static_cast<std::size_t>(lat_.n[kk]) + static_cast<std::size_t>(cell[kk]);
+    }
+    const auto x = static_cast<std::size_t>(cell[0]);
+    bits_[row * words_per_row_ + x / 64] |= std::uint64_t(1) << (x % 64);
+    bits_dirty_ = true;
+  }
+
+  /// Runs of covered nodes, row by row: the 0/1 transitions of each word of the bit rows.
   void find_runs() {
     const std::size_t rows = row_first_.size() - 1;
-    const unsigned char* m = covered_.data();
     for (std::size_t r = 0; r < rows; ++r) {
       row_first_[r] = runs_.size();
       const std::size_t off = r * nx_;
-      const unsigned char* row = m + off;
-      std::size_t x = 0;
-      while (x < nx_) {
-        for (std::uint64_t w = 0; x + 8 <= nx_; x += 8) {
-          std::memcpy(&w, row + x, 8);
-          if (w != 0) break;
+      const std::uint64_t* w = bits_.data() + r * words_per_row_;
+      bool in = false;
+      std::size_t lo = 0;
+      for (std::size_t k = 0; k < words_per_row_; ++k) {
+        const std::uint64_t m = w[k];
+        // bit j of t: node 64 k + j differs from the node before it (a run starts or ends there)
+        std::uint64_t t = m ^ ((m << 1) | std::uint64_t(in ? 1 : 0));
+        while (t != 0) {
+          const std::size_t x = 64 * k + static_cast<std::size_t>(std::countr_zero(t));
+          if (!in) {
+            lo = x;
+          } else {
+            runs_.push_back(node_run{off + lo, off + x});
+          }
+          in = !in;
+          t &= t - 1;
         }
-        while (x < nx_ && row[x] == 0) ++x;
-        if (x == nx_) break;
-        const std::size_t lo = x;
-        while (x < nx_ && row[x] != 0) ++x;
-        runs_.push_back(node_run{off + lo, off + x});
       }
+      if (in) runs_.push_back(node_run{off + lo, off + nx_});  // a run that ends the row
     }
     row_first_[rows] = runs_.size();
+    bits_dirty_ = false;
   }
 
   lattice_extent<Dim> lat_;
   std::size_t nx_ = 1;
   std::vector<index> head_;
   std::vector<entry> entries_;
-  std::vector<unsigned char> covered_;  ///< 1 where a particle covers the node (mirrors head_)
+  std::size_t words_per_row_ = 1;
+  std::vector<std::uint64_t> bits_;     ///< bit x % 64 of word x / 64 of a row: a particle covers node x
+  bool bits_dirty_ = false;             ///< bits set since the last find_runs()
   std::vector<node_run> runs_;          ///< covered nodes as runs along x, sorted
   std::vector<std::size_t> row_first_;  ///< per row: its first run in runs_ (rows + 1 entries)
 };
