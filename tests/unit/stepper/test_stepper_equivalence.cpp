@@ -8,6 +8,7 @@
 #include <mrfluid/dem/contact/hertz.hpp>
 #include <mrfluid/integrate/central_difference.hpp>
 #include <mrfluid/lattice/D2Q9.hpp>
+#include <mrfluid/magnetic/cutoff_tabulated.hpp>
 #include <mrfluid/magnetic/fixed_dipole.hpp>
 #include <mrfluid/magnetic/mutual_dipole.hpp>
 #include <random>
@@ -123,4 +124,44 @@ TEST_CASE("observers are called every interval steps and record what they observ
   CHECK(contacts.contacts.size() == 5);
   // Free particles without contacts keep their kinetic energy.
   CHECK(ke.energy.back() == doctest::Approx(ke.energy.front()).epsilon(1e-12));
+}
+
+TEST_CASE("the cutoff-tabulated model plugs into the stepper like the point-dipole models") {
+  // mu_r = 5 and a coarse table keep the build cheap; the check is the plumbing, bit for bit
+  // against dem_system driven by hand with the same model.
+  const double R = 1.5e-6, L = 60e-6;
+  const periodic_box<2> box(V2(0, 0), V2(L, L), {true, true});
+  const auto particles = random_particles(30, L, R, 11);
+  using magnet_t = cutoff_tabulated<2>;
+  magnet_t::params mp;
+  mp.magnetic.mu_f = 4e-7 * std::numbers::pi;
+  mp.magnetic.mu_p = 5 * mp.magnetic.mu_f;
+  mp.magnetic.H0 = V2(0, 1.33e4);
+  mp.table.min_gap = 1e-2;
+  mp.table.nodes = 16;
+  const magnet_t magnet(mp);
+  const hertz<double> law({2e6, 0.29});
+  using dem_t = dem_system<2, hertz<double>, central_difference>;
+  dem_t::params dp;
+  dp.allow_above_critical_time_step = true;
+  const double dt = 2e-9;
+  dem_t reference(particles, box, law, central_difference{}, dp);
+  magnet_t model = magnet;
+  verlet_list<2> pairs(box, model.cutoff(particles), 0.25 * R);
+  auto magnetic = [&](particle_set<2>& q) {
+    pairs.update(q.position);
+    (void)model.update_moments(q, reference.box(), pairs.pairs());
+    model.accumulate_forces(q, reference.box(), pairs.pairs());
+  };
+  coupled_stepper<no_lattice<2>, no_collision, hertz<double>, magnet_t, central_difference, no_hydrodynamics>
+      stepper(dem_t(particles, box, law, central_difference{}, dp), magnet, {}, dt);
+  for (int s = 0; s < 100; ++s) {
+    reference.step(dt, magnetic);
+    stepper.step();
+  }
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    REQUIRE(reference.particles().position[i] == stepper.particles().position[i]);
+    REQUIRE(reference.particles().force[i] == stepper.particles().force[i]);
+  }
+  CHECK(stepper.particles().force[0].norm() > 0);
 }
