@@ -65,45 +65,51 @@ TEST_CASE("stepper without particles equals lattice_fluid bit for bit") {
   CHECK(stepper.steps() == 300);
 }
 
-TEST_CASE("stepper without a fluid lattice equals dem_system + the magnetic model bit for bit") {
-  const double R = 1.5e-6, L = 60e-6;
-  const periodic_box<2> box(V2(0, 0), V2(L, L), {true, true});
-  const auto particles = random_particles(40, L, R, 7);
-  magnetic_properties<2> mp;
-  mp.mu_f = 4e-7 * std::numbers::pi;
-  mp.mu_p = 2000 * mp.mu_f;
-  mp.H0 = V2(0, 1.33e4);
-  using magnet_t = mutual_dipole<2>;
-  const magnet_t magnet({mp, 4.0, 0.0, on_failure::fall_back}, gauss_seidel{{1e-8, 200}});
+// Runs the same particles through dem_system driven by hand with `magnet` (as the chain-formation
+// example does) and through the stepper without a lattice, and requires bit-identical states.
+template <class Magnet>
+coupled_stepper<no_lattice<2>, no_collision, hertz<double>, Magnet, central_difference, no_hydrodynamics>
+compare_with_hand_driven(const Magnet& magnet, const particle_set<2>& particles, const periodic_box<2>& box,
+                         int steps) {
+  const double R = particles.radius[0], dt = 2e-9;
   const hertz<double> law({2e6, 0.29});
   using dem_t = dem_system<2, hertz<double>, central_difference>;
   dem_t::params dp;
   dp.allow_above_critical_time_step = true;  // the comparison needs the same steps, not accuracy
-  const double dt = 2e-9;
-
-  // The reference: dem_system driven by hand, as the chain-formation example does.
   dem_t reference(particles, box, law, central_difference{}, dp);
-  magnet_t model = magnet;
+  Magnet model = magnet;
   verlet_list<2> pairs(box, model.cutoff(particles), 0.25 * R);
   auto magnetic = [&](particle_set<2>& q) {
     pairs.update(q.position);
     (void)model.update_moments(q, reference.box(), pairs.pairs());
     model.accumulate_forces(q, reference.box(), pairs.pairs());
   };
-
-  coupled_stepper<no_lattice<2>, no_collision, hertz<double>, magnet_t, central_difference, no_hydrodynamics>
+  coupled_stepper<no_lattice<2>, no_collision, hertz<double>, Magnet, central_difference, no_hydrodynamics>
       stepper(dem_t(particles, box, law, central_difference{}, dp), magnet, {}, dt);
-  for (int s = 0; s < 200; ++s) {
+  for (int s = 0; s < steps; ++s) {
     reference.step(dt, magnetic);
     stepper.step();
   }
   for (std::size_t i = 0; i < particles.size(); ++i) {
     REQUIRE(reference.particles().position[i] == stepper.particles().position[i]);
     REQUIRE(reference.particles().velocity[i] == stepper.particles().velocity[i]);
+    REQUIRE(reference.particles().force[i] == stepper.particles().force[i]);
     REQUIRE(reference.particles().moment[i] == stepper.particles().moment[i]);
   }
+  CHECK(stepper.time() == doctest::Approx(steps * dt));
+  return stepper;
+}
+
+TEST_CASE("stepper without a fluid lattice equals dem_system + the magnetic model bit for bit") {
+  const double R = 1.5e-6, L = 60e-6;
+  const periodic_box<2> box(V2(0, 0), V2(L, L), {true, true});
+  magnetic_properties<2> mp;
+  mp.mu_f = 4e-7 * std::numbers::pi;
+  mp.mu_p = 2000 * mp.mu_f;
+  mp.H0 = V2(0, 1.33e4);
+  const mutual_dipole<2> magnet({mp, 4.0, 0.0, on_failure::fall_back}, gauss_seidel{{1e-8, 200}});
+  const auto stepper = compare_with_hand_driven(magnet, random_particles(40, L, R, 7), box, 200);
   CHECK(stepper.magnetic_iterations() > 0);
-  CHECK(stepper.time() == doctest::Approx(200 * dt));
 }
 
 TEST_CASE("observers are called every interval steps and record what they observe") {
@@ -131,37 +137,13 @@ TEST_CASE("the cutoff-tabulated model plugs into the stepper like the point-dipo
   // against dem_system driven by hand with the same model.
   const double R = 1.5e-6, L = 60e-6;
   const periodic_box<2> box(V2(0, 0), V2(L, L), {true, true});
-  const auto particles = random_particles(30, L, R, 11);
-  using magnet_t = cutoff_tabulated<2>;
-  magnet_t::params mp;
+  cutoff_tabulated<2>::params mp;
   mp.magnetic.mu_f = 4e-7 * std::numbers::pi;
   mp.magnetic.mu_p = 5 * mp.magnetic.mu_f;
   mp.magnetic.H0 = V2(0, 1.33e4);
   mp.table.min_gap = 1e-2;
   mp.table.nodes = 16;
-  const magnet_t magnet(mp);
-  const hertz<double> law({2e6, 0.29});
-  using dem_t = dem_system<2, hertz<double>, central_difference>;
-  dem_t::params dp;
-  dp.allow_above_critical_time_step = true;
-  const double dt = 2e-9;
-  dem_t reference(particles, box, law, central_difference{}, dp);
-  magnet_t model = magnet;
-  verlet_list<2> pairs(box, model.cutoff(particles), 0.25 * R);
-  auto magnetic = [&](particle_set<2>& q) {
-    pairs.update(q.position);
-    (void)model.update_moments(q, reference.box(), pairs.pairs());
-    model.accumulate_forces(q, reference.box(), pairs.pairs());
-  };
-  coupled_stepper<no_lattice<2>, no_collision, hertz<double>, magnet_t, central_difference, no_hydrodynamics>
-      stepper(dem_t(particles, box, law, central_difference{}, dp), magnet, {}, dt);
-  for (int s = 0; s < 100; ++s) {
-    reference.step(dt, magnetic);
-    stepper.step();
-  }
-  for (std::size_t i = 0; i < particles.size(); ++i) {
-    REQUIRE(reference.particles().position[i] == stepper.particles().position[i]);
-    REQUIRE(reference.particles().force[i] == stepper.particles().force[i]);
-  }
+  const auto stepper =
+      compare_with_hand_driven(cutoff_tabulated<2>(mp), random_particles(30, L, R, 11), box, 100);
   CHECK(stepper.particles().force[0].norm() > 0);
 }
