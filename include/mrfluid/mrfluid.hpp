@@ -19,6 +19,7 @@
 #include "mrfluid/coupling/stokes_drag.hpp"
 #include "mrfluid/coupling/subcycling.hpp"
 #include "mrfluid/dem/cell_list.hpp"
+#include "mrfluid/dem/collision_substepping.hpp"
 #include "mrfluid/dem/contact/hertz.hpp"
 #include "mrfluid/dem/contact/linear_spring_dashpot.hpp"
 #include "mrfluid/dem/contact_forces.hpp"

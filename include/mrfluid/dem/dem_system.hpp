@@ -36,6 +36,7 @@
 #include "mrfluid/core/box.hpp"
 #include "mrfluid/core/errors.hpp"
 #include "mrfluid/dem/cell_list.hpp"
+#include "mrfluid/dem/collision_substepping.hpp"
 #include "mrfluid/dem/contact_forces.hpp"
 #include "mrfluid/dem/minimum_image.hpp"
 #include "mrfluid/dem/particles.hpp"
@@ -124,6 +125,9 @@ class dem_system {
     real energy_growth_limit = real(1e6);  ///< kinetic energy / reference energy treated as a blow-up
     real energy_scale = real(0);           ///< floor of the reference energy [J]
     std::size_t check_interval = 1;        ///< steps between the kinetic-energy checks
+    /// Velocity-Verlet sub-steps per step for the particles in or near contact (1: none; see
+    /// collision_substepping.hpp). The critical-step check then applies to dt / substeps.
+    std::size_t collision_substeps = 1;
   };
 
   /// Without walls.
@@ -141,7 +145,8 @@ class dem_system {
         integrator_(std::move(integrator)),
         prm_(checked(prm)),
         r_max_(extreme_radius()),
-        neighbours_(box, real(2) * r_max_, prm_.skin_fraction * r_max_) {
+        neighbours_(box, real(2) * r_max_, prm_.skin_fraction * r_max_),
+        substepping_(prm_.collision_substeps) {
     check_initial_configuration<Dim, real>(p_, box, walls_, prm_.max_initial_overlap);
     m_min_ = *std::min_element(p_.mass.begin(), p_.mass.end());
   }
@@ -155,20 +160,25 @@ class dem_system {
   /// (it must not clear them).
   template <class ExtraForces>
   void step(real dt, ExtraForces&& extra_forces) {
-    check_time_step(dt, critical_time_step(), prm_.allow_above_critical_time_step);
+    const auto substeps = static_cast<real>(substepping_.substeps());
+    check_time_step(dt / substeps, critical_time_step(), prm_.allow_above_critical_time_step);
     if (!forces_ready_) {
       evaluate_forces(extra_forces);
       reference_energy_ = std::max(p_.kinetic_energy() + potential_energy(), prm_.energy_scale);
       forces_ready_ = true;
     }
-    integrator_.pre_force(p_, dt);
-    advance_walls(std::span<wall_type>(walls_), dt);
-    {
-      const detail::image_folder<Dim, real> fold(box());
-      for (auto& x : p_.position) x = fold.wrap(x);
+    if (substepping_.enabled()) {
+      substepped_step(dt, extra_forces);
+    } else {
+      integrator_.pre_force(p_, dt);
+      advance_walls(std::span<wall_type>(walls_), dt);
+      {
+        const detail::image_folder<Dim, real> fold(box());
+        for (auto& x : p_.position) x = fold.wrap(x);
+      }
+      evaluate_forces(extra_forces);
+      integrator_.post_force(p_, dt);
     }
-    evaluate_forces(extra_forces);
-    integrator_.post_force(p_, dt);
     ++steps_;
     time_ += dt;
     if (prm_.max_overlap > real(0) && stats_.max_overlap_ratio > prm_.max_overlap) {
@@ -228,6 +238,7 @@ class dem_system {
   [[nodiscard]] const std::vector<wall_type>& walls() const noexcept { return walls_; }
   [[nodiscard]] const verlet_list<Dim, real>& neighbours() const noexcept { return neighbours_; }
   [[nodiscard]] const contact_statistics<real>& contact_stats() const noexcept { return stats_; }
+  [[nodiscard]] const collision_substepping<Dim, real>& substepping() const noexcept { return substepping_; }
   [[nodiscard]] std::size_t contacts() const noexcept { return stats_.contacts; }
   [[nodiscard]] const Law& pair_law() const noexcept { return pair_law_; }
   [[nodiscard]] const Law& wall_law() const noexcept { return wall_law_; }
@@ -248,6 +259,7 @@ class dem_system {
         w.add(prefix + "walls.force", force);
     neighbours_.save(w, prefix + "neighbours.");
     if constexpr (requires { integrator_.save(w, prefix); }) integrator_.save(w, prefix + "integrator.");
+    if (substepping_.enabled()) substepping_.save(w, prefix + "substepping.");
     w.add_scalar(prefix + "steps", static_cast<std::uint64_t>(steps_));
     w.add_scalar(prefix + "time", static_cast<double>(time_));
     w.add_scalar(prefix + "reference_energy", static_cast<double>(reference_energy_));
@@ -265,6 +277,7 @@ class dem_system {
       walls_[k].point = point[k], walls_[k].velocity = velocity[k], walls_[k].force = force[k];
     neighbours_.load(r, prefix + "neighbours.");
     if constexpr (requires { integrator_.load(r, prefix); }) integrator_.load(r, prefix + "integrator.");
+    if (substepping_.enabled()) substepping_.load(r, prefix + "substepping.");
     steps_ = static_cast<std::size_t>(r.template scalar<std::uint64_t>(prefix + "steps"));
     time_ = static_cast<real>(r.template scalar<double>(prefix + "time"));
     reference_energy_ = static_cast<real>(r.template scalar<double>(prefix + "reference_energy"));
@@ -283,6 +296,13 @@ class dem_system {
             "must be positive");
     require(p.energy_growth_limit > real(1), "energy_growth_limit", p.energy_growth_limit, "must exceed 1");
     require(p.check_interval > 0, "check_interval", p.check_interval, "must be positive");
+    if (p.collision_substeps > 1) {
+      require(p.skin_fraction > real(0), "skin_fraction", p.skin_fraction,
+              "must be positive with collision_substeps > 1 (the pairs about to touch come from the "
+              "Verlet list)");
+      require(has_opening_kick, "collision_substeps", p.collision_substeps,
+              "needs the velocity_verlet integrator (an opening half kick); use 1 with this integrator");
+    }
     return p;
   }
 
@@ -292,6 +312,10 @@ class dem_system {
     return *std::max_element(p_.radius.begin(), p_.radius.end());
   }
 
+  static constexpr bool has_opening_kick = requires(Integ & in, particles_type& q, real h) {
+    in.opening_kick(q, h);
+  };
+
   template <class ExtraForces>
   void evaluate_forces(ExtraForces& extra_forces) {
     neighbours_.update(p_.position);
@@ -300,7 +324,51 @@ class dem_system {
     accumulate_contact_forces(std::span<const index_pair>(neighbours_.pairs()), p_, box(), pair_law_, r_max_,
                               stats_);
     if (!walls_.empty()) accumulate_wall_forces(std::span<wall_type>(walls_), p_, wall_law_, stats_);
+    if (substepping_.enabled()) {  // keep the contact and the slow part apart
+      substepping_.contact_force = p_.force;
+      evaluate_slow_forces(extra_forces);
+      add_contact_forces();
+      return;
+    }
     extra_forces(p_);
+  }
+
+  // the slow forces alone: p_.force = F_s (kept in substepping_.slow_force)
+  template <class ExtraForces>
+  void evaluate_slow_forces(ExtraForces& extra_forces) {
+    p_.clear_forces();
+    extra_forces(p_);
+    substepping_.slow_force = p_.force;
+  }
+  // p_.force += F_c: the total, for observers and checkpoints
+  void add_contact_forces() {
+    for (std::size_t i = 0; i < p_.size(); ++i) p_.force[i] += substepping_.contact_force[i];
+  }
+
+  // collision_substepping.hpp: slow kick, contact sub-steps, slow forces, slow kick
+  template <class ExtraForces>
+  void substepped_step(real dt, ExtraForces& extra_forces) {
+    if constexpr (has_opening_kick) {
+      p_.force = substepping_.slow_force;
+      integrator_.opening_kick(p_, dt);
+      real v_max = 0;
+      for (const auto& v : p_.velocity) v_max = std::max(v_max, v.norm());
+      for (const auto& w : walls_) v_max = std::max(v_max, w.velocity.norm());
+      const real lookahead = real(2) * v_max * dt;
+      if (!(lookahead < real(0.5) * neighbours_.skin())) {
+        throw_invalid("dt", dt,
+                      "moves a particle (speed " + detail::to_text(v_max) +
+                          ") more than a quarter of the Verlet skin in one step, too far for collision "
+                          "sub-stepping; raise skin_fraction or lower dt");
+      }
+      neighbours_.update(p_.position, lookahead);
+      substepping_.advance(p_, std::span<const index_pair>(neighbours_.pairs()), box(),
+                           std::span<wall_type>(walls_), pair_law_, wall_law_, r_max_, dt, stats_);
+      neighbours_.update(p_.position);
+      evaluate_slow_forces(extra_forces);
+      integrator_.post_force(p_, dt);  // the closing kick, slow forces alone
+      add_contact_forces();
+    }
   }
 
   void check_energy(real dt) const {
@@ -331,6 +399,7 @@ class dem_system {
   real r_max_;
   real m_min_{};
   verlet_list<Dim, real> neighbours_;
+  collision_substepping<Dim, real> substepping_;
   contact_statistics<real> stats_{};
   real reference_energy_ = 0;
   std::size_t steps_ = 0;

@@ -35,9 +35,11 @@ class verlet_list {
       : cells_(box, checked(cutoff, skin)), cutoff_(cutoff), skin_(skin) {}
 
   /// Rebuilds when needed (first call, particle count changed, or a displacement > skin/2);
-  /// returns whether it rebuilt.
-  bool update(std::span<const vector> x) {
-    if (needs_rebuild(x)) {
+  /// returns whether it rebuilt. With a lookahead ℓ < skin/2 the list stays complete for any
+  /// further displacement of up to ℓ per particle (it rebuilds past skin/2 - ℓ): what a caller
+  /// needs that evaluates forces inside the coming step (collision sub-stepping).
+  bool update(std::span<const vector> x, Real lookahead = Real(0)) {
+    if (needs_rebuild(x, lookahead)) {
       rebuild(x);
       return true;
     }
@@ -51,9 +53,11 @@ class verlet_list {
     valid_ = true;
   }
 
-  [[nodiscard]] bool needs_rebuild(std::span<const vector> x) const {
+  [[nodiscard]] bool needs_rebuild(std::span<const vector> x, Real lookahead = Real(0)) const {
     if (!valid_ || x.size() != reference_.size() || skin_ == Real(0)) return true;
-    const Real limit2 = Real(0.25) * skin_ * skin_;
+    const Real limit = Real(0.5) * skin_ - lookahead;
+    if (!(limit > Real(0))) return true;
+    const Real limit2 = limit * limit;
     const detail::image_folder<Dim, Real> fold(cells_.box());
     for (std::size_t i = 0; i < x.size(); ++i) {
       const Real d2 = fold.minimum_image(reference_[i], x[i]).squaredNorm();

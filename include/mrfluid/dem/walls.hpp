@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <string>
 
@@ -53,16 +54,17 @@ struct contact_statistics {
   std::size_t worst_particle = 0;  ///< a particle of the contact with max_overlap_ratio
 };
 
-/// Adds the wall contact forces of every particle to particles.force with law `law`; resets and
-/// accumulates wall.force. Returns the number of wall contacts, updating `stats`.
-template <ContactLaw Law, int Dim, class Real>
-void accumulate_wall_forces(std::span<flat_wall<Dim, Real>> walls, particle_set<Dim, Real>& p, const Law& law,
-                            contact_statistics<Real>& stats) {
-  const std::size_t n = p.size();
+/// Adds the wall contact forces of the particles `index(0..count-1)` to particles.force with law
+/// `law`; resets and accumulates wall.force, updating `stats`.
+template <ContactLaw Law, int Dim, class Real, class Index>
+void accumulate_wall_forces_of(std::span<flat_wall<Dim, Real>> walls, particle_set<Dim, Real>& p,
+                               const Law& law, contact_statistics<Real>& stats, std::size_t count,
+                               Index&& index) {
   for (auto& w : walls) {
     using vector = Eigen::Matrix<Real, Dim, 1>;
     vector total = vector::Zero();
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::size_t i = index(k);
       const Real overlap = p.radius[i] - w.distance(p.position[i]);
       if (!(overlap > Real(0))) continue;
       const contact_geometry<Real> g{overlap, -(p.velocity[i] - w.velocity).dot(w.normal), p.radius[i],
@@ -76,6 +78,22 @@ void accumulate_wall_forces(std::span<flat_wall<Dim, Real>> walls, particle_set<
     }
     w.force = total;
   }
+}
+
+/// Adds the wall contact forces of every particle to particles.force with law `law`; resets and
+/// accumulates wall.force, updating `stats`.
+template <ContactLaw Law, int Dim, class Real>
+void accumulate_wall_forces(std::span<flat_wall<Dim, Real>> walls, particle_set<Dim, Real>& p, const Law& law,
+                            contact_statistics<Real>& stats) {
+  accumulate_wall_forces_of(walls, p, law, stats, p.size(), [](std::size_t k) { return k; });
+}
+
+/// The same for the particles listed in `subset` only.
+template <ContactLaw Law, int Dim, class Real>
+void accumulate_wall_forces(std::span<flat_wall<Dim, Real>> walls, particle_set<Dim, Real>& p, const Law& law,
+                            contact_statistics<Real>& stats, std::span<const std::uint32_t> subset) {
+  accumulate_wall_forces_of(walls, p, law, stats, subset.size(),
+                            [subset](std::size_t k) { return subset[k]; });
 }
 
 /// Elastic energy stored in the wall contacts.

@@ -28,10 +28,18 @@ class velocity_verlet {
     const std::size_t n = p.size();
     const Real h = Real(0.5) * dt;
     for (std::size_t i = 0; i < n; ++i) {
-      p.velocity[i] += (p.force[i] - p.damping[i] * p.velocity[i]) * (h / p.mass[i]);
+      open(p, i, h);
       p.position[i] += dt * p.velocity[i];
-      p.omega[i] += (p.torque[i] - p.angular_damping[i] * p.omega[i]) * (h / p.inertia[i]);
     }
+  }
+
+  /// The opening half kick of pre_force without the drift (the outer kick of collision
+  /// sub-stepping, dem/collision_substepping.hpp): v += (dt / 2m)(F - c v), ω likewise.
+  template <int Dim, class Real>
+  void opening_kick(particle_set<Dim, Real>& p, Real dt) noexcept {
+    const std::size_t n = p.size();
+    const Real h = Real(0.5) * dt;
+    for (std::size_t i = 0; i < n; ++i) open(p, i, h);
   }
 
   template <int Dim, class Real>
@@ -47,6 +55,14 @@ class velocity_verlet {
   }
 
   void reset() noexcept {}
+
+ private:
+  // v += h (F - c v) / m, ω likewise: the opening half kick (h = dt / 2)
+  template <int Dim, class Real>
+  static void open(particle_set<Dim, Real>& p, std::size_t i, Real h) noexcept {
+    p.velocity[i] += (p.force[i] - p.damping[i] * p.velocity[i]) * (h / p.mass[i]);
+    p.omega[i] += (p.torque[i] - p.angular_damping[i] * p.omega[i]) * (h / p.inertia[i]);
+  }
 };
 
 static_assert(Integrator<velocity_verlet, particle_set<2, double>>);

@@ -27,26 +27,32 @@ void* operator new(std::size_t n) {
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
-TEST_CASE("dem_system: no allocation inside step() after warm-up") {
+TEST_CASE("dem_system: no allocation inside step() after warm-up, with and without collision sub-stepping") {
   using v2 = Eigen::Vector2d;
-  mrfluid::particle_set<2> p;
-  std::mt19937 rng(4);
-  std::uniform_real_distribution<double> u(-1, 1);
-  for (int a = 0; a < 20; ++a)
-    for (int b = 0; b < 20; ++b)
-      p.add_with_mass(v2(2.5 * a + 1.5, 2.5 * b + 1.5), 1.0, 1.0, v2(u(rng), u(rng)));
-  const mrfluid::periodic_box<2> box(v2(0, 0), v2(50, 50), {true, false});
-  std::vector<mrfluid::flat_wall<2>> walls{mrfluid::flat_wall<2>::make(v2(0, 0), v2(0, 1)),
-                                           mrfluid::flat_wall<2>::make(v2(0, 50), v2(0, -1), v2(1, 0))};
-  const mrfluid::hertz<> law({.youngs_modulus = 1e5, .poisson_ratio = 0.3});
-  mrfluid::dem_system<2, mrfluid::hertz<>, mrfluid::velocity_verlet> sys(p, box, law, law, walls);
-  const double dt = sys.recommended_time_step();
-  for (int s = 0; s < 3000; ++s) sys.step(dt);  // warm-up: lists grow to their working size
-  const std::size_t rebuilds = sys.neighbours().rebuilds();
-  const long before = allocations.load();
-  for (int s = 0; s < 3000; ++s) sys.step(dt);
-  const long during = allocations.load() - before;
-  MESSAGE("rebuilds during the measured steps: " << sys.neighbours().rebuilds() - rebuilds);
-  CHECK(sys.neighbours().rebuilds() > rebuilds);  // rebuilds happened and did not allocate
-  CHECK(during == 0);
+  for (const std::size_t substeps : {std::size_t{1}, std::size_t{8}}) {
+    CAPTURE(substeps);
+    mrfluid::particle_set<2> p;
+    std::mt19937 rng(4);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (int a = 0; a < 20; ++a)
+      for (int b = 0; b < 20; ++b)
+        p.add_with_mass(v2(2.5 * a + 1.5, 2.5 * b + 1.5), 1.0, 1.0, v2(u(rng), u(rng)));
+    const mrfluid::periodic_box<2> box(v2(0, 0), v2(50, 50), {true, false});
+    std::vector<mrfluid::flat_wall<2>> walls{mrfluid::flat_wall<2>::make(v2(0, 0), v2(0, 1)),
+                                             mrfluid::flat_wall<2>::make(v2(0, 50), v2(0, -1), v2(1, 0))};
+    const mrfluid::hertz<> law({.youngs_modulus = 1e5, .poisson_ratio = 0.3});
+    using sys_t = mrfluid::dem_system<2, mrfluid::hertz<>, mrfluid::velocity_verlet>;
+    sys_t::params prm;
+    prm.collision_substeps = substeps;
+    sys_t sys(p, box, law, law, walls, mrfluid::velocity_verlet{}, prm);
+    const double dt = sys.recommended_time_step();
+    for (int s = 0; s < 3000; ++s) sys.step(dt);  // warm-up: lists grow to their working size
+    const std::size_t rebuilds = sys.neighbours().rebuilds();
+    const long before = allocations.load();
+    for (int s = 0; s < 3000; ++s) sys.step(dt);
+    const long during = allocations.load() - before;
+    MESSAGE("rebuilds during the measured steps: " << sys.neighbours().rebuilds() - rebuilds);
+    CHECK(sys.neighbours().rebuilds() > rebuilds);  // rebuilds happened and did not allocate
+    CHECK(during == 0);
+  }
 }

@@ -160,8 +160,9 @@ TEST_CASE("undamped elastic collisions: energy error per collision at 0.1 dt_cr,
   // Leapfrog/velocity Verlet are symplectic, but the Hertz force is not smooth where a contact
   // opens (F ~ δ^{3/2}), so each collision leaves an energy error whose sign depends on where the
   // contact starts within a step. Measured per collision at 0.1 dt_cr: ~1e-4 relative, falling
-  // like dt^3 (below 1e-6 at ~0.01 dt_cr). This bounds the drift of collisional systems
-  // (docs/dem.md); the 1e-6 drift criterion is checked for persistent contacts below.
+  // like dt^3 (below 1e-6 at ~0.01 dt_cr). This bounds the drift of plain stepping in collisional
+  // systems (docs/dem.md); with collision sub-stepping they meet the 1e-6 drift criterion
+  // (test_collision_substepping.cpp), and persistent contacts meet it plainly (below).
   const mrfluid::hertz<> law({.youngs_modulus = 2e8, .poisson_ratio = 0.3});
   const double v0 = 0.5, Rs = R / 2, ms = m / 2;
   const double dmax = law.max_overlap(v0, Rs, ms), tc = law.contact_time(v0, Rs, ms);

@@ -1,0 +1,234 @@
+// Collision sub-stepping: multiple time stepping (r-RESPA; Tuckerman, Berne & Martyna 1992) in
+// which the contact forces of the particles that are in, or about to come into, contact are
+// integrated with M velocity-Verlet sub-steps of dt/M, while every other force (magnetic, fluid,
+// external: "slow") kicks at the outer step dt and particles far from any contact drift once.
+//
+// Why: a Hertz force F ~ δ^{3/2} is not smooth where a contact opens, so a symplectic scheme
+// leaves an energy error in every collision (about 2e-4 at 0.1 of the critical step, falling
+// only like dt^2.5..3; docs/dem.md). Refining only the step in which the contact opens does not
+// help (measured): at 0.1 dt_cr a collision lasts ~20 steps and the non-smooth layer spans most
+// of it. Refining the whole collision for the colliding particles does, at a cost that scales
+// with the particles in contact rather than with all of them.
+//
+// One outer step of size h, given the split forces at x_n (contact F_c in contact_force, slow
+// F_s in slow_force) and after the driver's opening slow kick v += (h/2m)(F_s - c v):
+//   1. select: a pair (i, j) of the neighbour list is *close* when its gap
+//      |x_j - x_i| - R_i - R_j <= 2 (|v_i| + |v_j|) h, a particle-wall pair when
+//      distance - R <= 2 |v - v_wall| h. A particle in a close pair is active; the sub-stepped
+//      pairs are every listed pair with two active ends.
+//   2. M sub-steps of dt/M for the active particles only: kick (F_c), drift, walls move, F_c at
+//      the new positions (active pairs, active particles against walls), kick.
+//   3. verify: every pair with exactly one active end must still have a positive gap at the end
+//      (the inactive end drifted freely). If not, that particle joins the active set and the
+//      sub-steps are redone from the saved state (rare: a particle knocked into a resting one
+//      inside one step, e.g. Newton's cradle).
+//   4. inactive particles drift h (their contact force is zero throughout: exact); wrap.
+// The driver then evaluates F_s at x_{n+1} and closes with v = (v + (h/2m) F_s)/(1 + c h/2m).
+// With M = 1 the scheme equals velocity Verlet.
+//
+// Contacts exert no torque (normal laws only), so rotation is entirely in the slow kicks.
+// Requirements (checked by dem_system): velocity Verlet, a Verlet skin > 0 (the close pairs come
+// from the neighbour list, which is kept complete for the step's motion by a lookahead of
+// 2 v_max h). No allocation once the buffers have reached their capacities.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mrfluid/concepts/contact_law.hpp"
+#include "mrfluid/core/box.hpp"
+#include "mrfluid/core/errors.hpp"
+#include "mrfluid/core/index_pair.hpp"
+#include "mrfluid/dem/contact_forces.hpp"
+#include "mrfluid/dem/minimum_image.hpp"
+#include "mrfluid/dem/particles.hpp"
+#include "mrfluid/dem/walls.hpp"
+
+namespace mrfluid {
+
+template <int Dim, class Real>
+class collision_substepping {
+ public:
+  using vector = Eigen::Matrix<Real, Dim, 1>;
+  using particles_type = particle_set<Dim, Real>;
+  using wall_type = flat_wall<Dim, Real>;
+
+  /// Margin factor of the selection: a pair is close when its gap is at most this many times
+  /// the distance it can close at its current speeds in one step.
+  static constexpr Real closing_margin = Real(2);
+
+  explicit collision_substepping(std::size_t substeps = 1) : substeps_(checked(substeps)) {}
+
+  [[nodiscard]] std::size_t substeps() const noexcept { return substeps_; }
+  [[nodiscard]] bool enabled() const noexcept { return substeps_ > 1; }
+
+  /// Contact and slow forces at the current state (what step() expects on entry).
+  std::vector<vector> contact_force;
+  std::vector<vector> slow_force;
+
+  /// Particles sub-stepped in the last step, and how often a step was redone (verification).
+  [[nodiscard]] std::size_t active_particles() const noexcept { return active_.size(); }
+  [[nodiscard]] std::size_t redone_steps() const noexcept { return redone_; }
+
+  /// Steps 1-4 of the header comment. `pairs` must contain every pair that can touch within the
+  /// step; on return p.force holds the contact forces F_c(x_{n+1}) (also in contact_force), the
+  /// walls have moved by h and `stats` describes the contacts at x_{n+1}.
+  template <ContactLaw Law>
+  void advance(particles_type& p, std::span<const index_pair> pairs, const periodic_box<Dim, Real>& box,
+               std::span<wall_type> walls, const Law& pair_law, const Law& wall_law, Real max_radius, Real h,
+               contact_statistics<Real>& stats) {
+    const std::size_t n = p.size();
+    const detail::image_folder<Dim, Real> fold(box);
+    select(p, pairs, fold, walls, h);
+    save_state(p, walls);
+    for (;;) {
+      substep_active(p, box, walls, pair_law, wall_law, max_radius, h, stats);
+      if (verify(p, fold, h)) break;
+      ++redone_;
+      restore_state(p, walls);
+      collect_pairs(pairs);
+      save_state(p, walls);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (active_flag_[i]) {
+        contact_force[i] = p.force[i];
+      } else {
+        p.position[i] += h * p.velocity[i];
+        contact_force[i].setZero();
+        p.force[i].setZero();
+      }
+      p.position[i] = fold.wrap(p.position[i]);
+    }
+  }
+
+  /// Checkpoint hooks (the split forces are part of the state between steps).
+  template <class Writer>
+  void save(Writer& w, const std::string& prefix) const {
+    w.add(prefix + "contact_force", contact_force);
+    w.add(prefix + "slow_force", slow_force);
+    w.add_scalar(prefix + "redone", static_cast<std::uint64_t>(redone_));
+  }
+  template <class Reader>
+  void load(const Reader& r, const std::string& prefix) {
+    r.read(prefix + "contact_force", contact_force);
+    r.read(prefix + "slow_force", slow_force);
+    redone_ = static_cast<std::size_t>(r.template scalar<std::uint64_t>(prefix + "redone"));
+  }
+
+ private:
+  static std::size_t checked(std::size_t m) {
+    require(m >= 1, "collision_substeps", m, "must be at least 1 (1: no sub-stepping)");
+    return m;
+  }
+
+  void select(const particles_type& p, std::span<const index_pair> pairs,
+              const detail::image_folder<Dim, Real>& fold, std::span<wall_type> walls, Real h) {
+    const std::size_t n = p.size();
+    active_flag_.assign(n, 0);
+    reach_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) reach_[i] = closing_margin * h * p.velocity[i].norm();
+    for (const index_pair& pr : pairs) {
+      // gap <= reach, compared squared: r <= R_i + R_j + reach_i + reach_j
+      const Real r2 = fold.minimum_image_vector(p.position[pr.i], p.position[pr.j]).squaredNorm();
+      const Real limit = p.radius[pr.i] + p.radius[pr.j] + reach_[pr.i] + reach_[pr.j];
+      if (r2 <= limit * limit) active_flag_[pr.i] = 1, active_flag_[pr.j] = 1;
+    }
+    for (const auto& w : walls) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const Real gap = w.distance(p.position[i]) - p.radius[i];
+        if (gap <= closing_margin * h * (p.velocity[i] - w.velocity).norm()) active_flag_[i] = 1;
+      }
+    }
+    collect_pairs(pairs);
+  }
+
+  // active_ from the flags; inner_ = pairs with two active ends, boundary_ = with one
+  void collect_pairs(std::span<const index_pair> pairs) {
+    active_.clear();
+    for (std::size_t i = 0; i < active_flag_.size(); ++i)
+      if (active_flag_[i]) active_.push_back(static_cast<std::uint32_t>(i));
+    inner_.clear();
+    boundary_.clear();
+    for (const index_pair& pr : pairs) {
+      const int ends = active_flag_[pr.i] + active_flag_[pr.j];
+      if (ends == 2) inner_.push_back(pr);
+      if (ends == 1) boundary_.push_back(pr);
+    }
+  }
+
+  void save_state(const particles_type& p, std::span<const wall_type> walls) {
+    saved_active_.assign(active_.begin(), active_.end());
+    saved_x_.clear(), saved_v_.clear(), saved_walls_.clear();
+    for (const std::uint32_t i : active_)
+      saved_x_.push_back(p.position[i]), saved_v_.push_back(p.velocity[i]);
+    for (const auto& w : walls) saved_walls_.push_back(w.point);
+  }
+
+  // back to the state of save_state; particles activated since were not moved yet
+  void restore_state(particles_type& p, std::span<wall_type> walls) const {
+    for (std::size_t k = 0; k < saved_active_.size(); ++k) {
+      const std::uint32_t i = saved_active_[k];
+      p.position[i] = saved_x_[k], p.velocity[i] = saved_v_[k];
+    }
+    for (std::size_t k = 0; k < walls.size(); ++k) walls[k].point = saved_walls_[k];
+  }
+
+  template <ContactLaw Law>
+  void substep_active(particles_type& p, const periodic_box<Dim, Real>& box, std::span<wall_type> walls,
+                      const Law& pair_law, const Law& wall_law, Real max_radius, Real h,
+                      contact_statistics<Real>& stats) {
+    const Real hs = h / static_cast<Real>(substeps_);
+    const Real half = Real(0.5) * hs;
+    for (const std::uint32_t i : active_) p.force[i] = contact_force[i];
+    if (active_.empty()) {  // nothing in contact: walls still move, the statistics are empty
+      for (std::size_t s = 0; s < substeps_; ++s) advance_walls(walls, hs);
+      stats = {};
+      for (auto& w : walls) w.force.setZero();
+      return;
+    }
+    for (std::size_t s = 0; s < substeps_; ++s) {
+      for (const std::uint32_t i : active_) {
+        p.velocity[i] += (half / p.mass[i]) * p.force[i];
+        p.position[i] += hs * p.velocity[i];
+        p.force[i].setZero();
+      }
+      advance_walls(walls, hs);
+      stats = {};
+      accumulate_contact_forces(std::span<const index_pair>(inner_), p, box, pair_law, max_radius, stats);
+      if (!walls.empty())
+        accumulate_wall_forces(walls, p, wall_law, stats, std::span<const std::uint32_t>(active_));
+      for (const std::uint32_t i : active_) p.velocity[i] += (half / p.mass[i]) * p.force[i];
+    }
+  }
+
+  // step 3: a pair with one active end must not touch at the end; else activate its other end
+  bool verify(const particles_type& p, const detail::image_folder<Dim, Real>& fold, Real h) {
+    bool ok = true;
+    for (const index_pair& pr : boundary_) {
+      const vector xi =
+          active_flag_[pr.i] ? p.position[pr.i] : vector(p.position[pr.i] + h * p.velocity[pr.i]);
+      const vector xj =
+          active_flag_[pr.j] ? p.position[pr.j] : vector(p.position[pr.j] + h * p.velocity[pr.j]);
+      if (fold.minimum_image_vector(xi, xj).norm() < p.radius[pr.i] + p.radius[pr.j]) {
+        active_flag_[pr.i] = 1, active_flag_[pr.j] = 1;
+        ok = false;
+      }
+    }
+    return ok;
+  }
+
+  std::size_t substeps_;
+  std::size_t redone_ = 0;
+  std::vector<std::uint8_t> active_flag_;
+  std::vector<Real> reach_;  // closing_margin h |v_i|
+  std::vector<std::uint32_t> active_, saved_active_;
+  std::vector<index_pair> inner_, boundary_;
+  std::vector<vector> saved_x_, saved_v_, saved_walls_;
+};
+
+}  // namespace mrfluid
