@@ -11,8 +11,8 @@
 // Storage: the pair list (each pair once, any order) is expanded once per step into a
 // compressed-row (CSR) neighbour table holding, per directed neighbour, its index, the unit vector
 // e and s = 1 / (4 pi r^3), so each iteration applies T_ij m = s (3 e (e.m) - m) without
-// recomputing distances. Neighbours are found with the box's minimum image (periodic images) and
-// kept when r < cutoff.
+// recomputing distances. Neighbours are found with the minimum image (periodic images;
+// dem/minimum_image.hpp's fast path) and kept when r < cutoff.
 //
 // Residual convention, shared by every solver and reported each step: the relative residual
 // ||b - A m||_2 / ||b||_2 of the scaled system (a field, relative to sqrt(N) |H0|).
@@ -27,13 +27,13 @@
 #include <numbers>
 #include <span>
 #include <string>
-#include <type_traits>
 #include <vector>
 
 #include "mrfluid/config.hpp"
 #include "mrfluid/core/box.hpp"
 #include "mrfluid/core/errors.hpp"
 #include "mrfluid/core/index_pair.hpp"
+#include "mrfluid/dem/minimum_image.hpp"
 
 namespace mrfluid {
 
@@ -93,23 +93,15 @@ class dipole_system {
     inv_cp_.resize(n);
     cp_.assign(cp.begin(), cp.end());
     for (std::size_t i = 0; i < n; ++i) inv_cp_[i] = Real(1) / cp[i];
+    for (auto& w : workspace_) w.resize(n);
     offset_.assign(n + 1, 0);
     const Real cut2 = cutoff * cutoff;
     // pass 1: distances once, count per particle
     kept_.clear();
     kept_.reserve(pairs.size());
-    // minimum image as periodic_box::minimum_image, with the reciprocal lengths (0 along
-    // non-periodic axes) and an inline round-to-nearest, all as whole-vector operations (element
-    // writes into d cost a store-forwarding stall; std::nearbyint is a library call here)
-    vector Lp, inv_Lp;
-    for (int a = 0; a < Dim; ++a) {
-      const bool per = box.periodic(a);
-      Lp[a] = per ? box.length()[a] : Real(0);
-      inv_Lp[a] = per ? Real(1) / box.length()[a] : Real(0);
-    }
+    const detail::image_folder<Dim, Real> fold(box);  // the pair driver's fast minimum image
     for (const index_pair& pr : pairs) {
-      vector d = x[pr.j] - x[pr.i];
-      d -= Lp.cwiseProduct(round_nearest(d.cwiseProduct(inv_Lp)));
+      const vector d = fold.minimum_image_vector(x[pr.i], x[pr.j]);
       const Real r2 = d.squaredNorm();
       if (!(r2 < cut2) || r2 == Real(0)) continue;
       const Real inv_r = Real(1) / std::sqrt(r2);
@@ -165,6 +157,29 @@ class dipole_system {
   /// ||b||_2 = sqrt(N) |H0|.
   [[nodiscard]] Real rhs_norm() const noexcept { return std::sqrt(static_cast<Real>(size())) * H0_.norm(); }
 
+  /// Scratch vectors of N moments for the solvers (k = 0, 1), sized by build(): workspace, not
+  /// part of the system (hence usable through a const system; no allocation after the first
+  /// build of a size).
+  [[nodiscard]] std::span<vector> workspace(int k) const noexcept { return workspace_[k]; }
+
+  /// The relative residual of a Gauss-Seidel iterate from its last update dm = m^k - m^{k-1},
+  /// at half the cost of relative_residual: the sweep zeroed row i's residual for the moments it
+  /// saw, so what is left is sum_{j > i} T_ij dm_j (the neighbours updated after i). Uses
+  /// workspace(1); dm may be workspace(0).
+  [[nodiscard]] Real gauss_seidel_residual(std::span<const vector> dm) const {
+    std::vector<vector>& r = workspace_[1];
+    std::fill(r.begin(), r.end(), vector::Zero());
+    for (const kept_pair& k : kept_) {
+      const std::uint32_t lo = std::min(k.pr.i, k.pr.j), hi = std::max(k.pr.i, k.pr.j);
+      const vector& d = dm[hi];
+      r[lo] += k.s * (Real(3) * k.e.dot(d) * k.e - d);
+    }
+    Real sum = 0;
+    for (const vector& ri : r) sum += ri.squaredNorm();
+    const Real bn = rhs_norm();
+    return bn > Real(0) ? std::sqrt(sum) / bn : std::sqrt(sum);
+  }
+
   /// The relative residual ||b - A m|| / ||b|| (0 when b = 0 and m = 0).
   [[nodiscard]] Real relative_residual(std::span<const vector> m) const {
     Real sum = 0;
@@ -175,19 +190,6 @@ class dipole_system {
     return bn > Real(0) ? std::sqrt(sum) / bn : std::sqrt(sum);
   }
 
-  /// Round to nearest (ties to even) for |v| < 2^51 without a library call: adding and
-  /// subtracting 1.5 * 2^52 leaves the rounded value in the default rounding mode (the volatile-free
-  /// form is kept by the compiler because -ffast-math is not used).
-  static MRFLUID_ALWAYS_INLINE vector round_nearest(const vector& v) noexcept {
-    if constexpr (std::is_same_v<Real, double>) {
-      constexpr double magic = 6755399441055744.0;  // 1.5 * 2^52
-      const vector c = vector::Constant(magic);
-      return (v + c) - c;
-    } else {
-      return v.unaryExpr([](Real t) { return std::nearbyint(t); });
-    }
-  }
-
  private:
   static constexpr Real inv_four_pi = Real(1) / (Real(4) * std::numbers::pi_v<Real>);
   vector H0_ = vector::Zero();
@@ -195,6 +197,7 @@ class dipole_system {
   std::vector<std::uint32_t> offset_, fill_;
   std::vector<neighbour> table_;
   std::vector<kept_pair> kept_;
+  mutable std::array<std::vector<vector>, 2> workspace_;
 };
 
 namespace detail {

@@ -6,7 +6,8 @@
 //
 // Stopping rule: after each sweep the relative update ||m^{k+1} - m^k|| / ||m^{k+1}|| is
 // compared with the tolerance; when it is below, the true relative residual ||b - A m|| / ||b||
-// is computed (one extra pass) and must be below the tolerance too. The update sequence feeds
+// is computed and must be below the tolerance too (from the last update, half a pass:
+// dipole_system::gauss_seidel_residual). The update sequence feeds
 // the divergence monitor (solver_control): consecutive growth or blow-up stops the solve as
 // `diverged`, the iteration limit as `stalled`; either is reported, never returned as converged.
 // Convergence is guaranteed when A is symmetric positive definite.
@@ -34,12 +35,15 @@ struct gauss_seidel {
     const vector H0 = sys.H0();
     const double scale = detail::start_scale(sys, std::span<const vector>(m.data(), m.size()));
     vector* MRFLUID_RESTRICT mm = m.data();
+    const std::span<vector> dm = sys.workspace(0);  // the last update, per particle
     for (int k = 1; k <= prm.max_iterations; ++k) {
       Real du2 = 0, m2 = 0;
       for (std::size_t i = 0; i < sys.size(); ++i) {
         const vector mi = sys.cp(i) * (H0 + sys.secondary_field(i, mm));
-        du2 += (mi - mm[i]).squaredNorm();
+        const vector d = mi - mm[i];
+        du2 += d.squaredNorm();
         m2 += mi.squaredNorm();
+        dm[i] = d;
         mm[i] = mi;
       }
       res.iterations = k;
@@ -52,7 +56,7 @@ struct gauss_seidel {
         return res;
       }
       if (update <= prm.tolerance) {
-        res.residual = static_cast<double>(sys.relative_residual(m));
+        res.residual = static_cast<double>(sys.gauss_seidel_residual(dm));
         if (res.residual <= prm.tolerance) return res;
       }
     }

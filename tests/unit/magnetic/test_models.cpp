@@ -154,6 +154,17 @@ TEST_CASE("mutual_dipole: converged moments are parallel to the local field (no 
   CHECK(rep.iterations > 1);
   CHECK(rep.residual <= 1e-12);
   CHECK(std::string(rep.solver) == "gauss_seidel");
+  // the reported residual (from the last update, half a pass) is the true one: it differs from
+  // the full recomputation by round-off only
+  CHECK(std::abs(rep.residual - model.system().relative_residual(p.moment)) <= 1e-14);
+  {
+    auto q = test::random_packing(box, 150, 1.0, 5);
+    mutual_dipole<2> loose({mp, 4.0, 0.0, on_failure::throw_error}, gauss_seidel{{1e-4, 500}});
+    const double r = loose.update_moments(q, box, pairs).residual;
+    const double full = loose.system().relative_residual(q.moment);
+    CHECK(full > 1e-10);  // a residual well above round-off, so the comparison means something
+    CHECK(r == doctest::Approx(full).epsilon(1e-9));
+  }
   for (std::size_t i = 0; i < p.size(); ++i) {
     const V2 h = mp.H0 + model.system().secondary_field(i, p.moment.data());
     const V2 m = p.moment[i];
