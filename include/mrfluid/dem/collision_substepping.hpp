@@ -75,15 +75,29 @@ class collision_substepping {
   [[nodiscard]] std::size_t active_particles() const noexcept { return active_.size(); }
   [[nodiscard]] std::size_t redone_steps() const noexcept { return redone_; }
 
-  /// Steps 1-4 of the header comment. `pairs` must contain every pair that can touch within the
-  /// step; on return p.force holds the contact forces F_c(x_{n+1}) (also in contact_force), the
-  /// walls have moved by h and `stats` describes the contacts at x_{n+1}.
+  /// Before advance (after the opening kick): the selection reach 2 h |v_i| of every particle;
+  /// returns the largest speed (for the neighbour-list lookahead).
+  Real prepare(const particles_type& p, Real h) {
+    reach_.resize(p.size());
+    Real v2_max = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Real v2 = p.velocity[i].squaredNorm();
+      v2_max = v2 > v2_max ? v2 : v2_max;
+      reach_[i] = closing_margin * h * std::sqrt(v2);
+    }
+    return std::sqrt(v2_max);
+  }
+
+  /// Steps 1-4 of the header comment (after prepare). `pairs` must contain every pair that can touch within
+  /// the step; on return p.force holds the contact forces F_c(x_{n+1}) (also in contact_force), the walls
+  /// have moved by h and `stats` describes the contacts at x_{n+1}.
   template <ContactLaw Law>
   void advance(particles_type& p, std::span<const index_pair> pairs, const periodic_box<Dim, Real>& box,
                std::span<wall_type> walls, const Law& pair_law, const Law& wall_law, Real max_radius, Real h,
                contact_statistics<Real>& stats) {
     const std::size_t n = p.size();
     const detail::image_folder<Dim, Real> fold(box);
+    if (reach_.size() != n) prepare(p, h);
     select(p, pairs, fold, walls, h);
     save_state(p, walls);
     for (;;) {
@@ -130,8 +144,6 @@ class collision_substepping {
               const detail::image_folder<Dim, Real>& fold, std::span<wall_type> walls, Real h) {
     const std::size_t n = p.size();
     active_flag_.assign(n, 0);
-    reach_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) reach_[i] = closing_margin * h * p.velocity[i].norm();
     for (const index_pair& pr : pairs) {
       // gap <= reach, compared squared: r <= R_i + R_j + reach_i + reach_j
       const Real r2 = fold.minimum_image_vector(p.position[pr.i], p.position[pr.j]).squaredNorm();
@@ -225,7 +237,7 @@ class collision_substepping {
   std::size_t substeps_;
   std::size_t redone_ = 0;
   std::vector<std::uint8_t> active_flag_;
-  std::vector<Real> reach_;  // closing_margin h |v_i|
+  std::vector<Real> reach_;  // closing_margin h |v_i|, from prepare()
   std::vector<std::uint32_t> active_, saved_active_;
   std::vector<index_pair> inner_, boundary_;
   std::vector<vector> saved_x_, saved_v_, saved_walls_;

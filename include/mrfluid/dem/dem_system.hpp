@@ -351,8 +351,7 @@ class dem_system {
     if constexpr (has_opening_kick) {
       p_.force = substepping_.slow_force;
       integrator_.opening_kick(p_, dt);
-      real v_max = 0;
-      for (const auto& v : p_.velocity) v_max = std::max(v_max, v.norm());
+      real v_max = substepping_.prepare(p_, dt);
       for (const auto& w : walls_) v_max = std::max(v_max, w.velocity.norm());
       const real lookahead = real(2) * v_max * dt;
       if (!(lookahead < real(0.5) * neighbours_.skin())) {
@@ -364,7 +363,7 @@ class dem_system {
       neighbours_.update(p_.position, lookahead);
       substepping_.advance(p_, std::span<const index_pair>(neighbours_.pairs()), box(),
                            std::span<wall_type>(walls_), pair_law_, wall_law_, r_max_, dt, stats_);
-      neighbours_.update(p_.position);
+      // no update at x_{n+1}: the lookahead kept the list complete through the step
       evaluate_slow_forces(extra_forces);
       integrator_.post_force(p_, dt);  // the closing kick, slow forces alone
       add_contact_forces();
