@@ -13,3 +13,11 @@
 #define MRFLUID_ALWAYS_INLINE inline
 #define MRFLUID_RESTRICT
 #endif
+
+namespace mrfluid {
+/// The value a running sum starts from in the hot kernels: -0.0 is the exact identity of IEEE
+/// addition (-0.0 + x == x for every x), so the compiler drops the first addition; 0.0 is not
+/// (0.0 + -0.0 == +0.0), so `s = 0; s += x` costs a real add per sum without -ffast-math.
+template <class Real>
+inline constexpr Real sum_start = Real(-0.0);
+}  // namespace mrfluid

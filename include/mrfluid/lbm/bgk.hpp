@@ -35,7 +35,7 @@ struct bgk {
   MRFLUID_ALWAYS_INLINE void collide(const collision_context<L, Real>& ctx, population_array<L, Real>& f,
                                      std::bool_constant<Forced>) const noexcept {
     constexpr auto d = static_cast<std::size_t>(L::d);
-    Real usq(0), uF(0);
+    Real usq = sum_start<Real>, uF = sum_start<Real>;
     unroll<d>([&](auto a) {
       usq += ctx.u[a] * ctx.u[a];
       if constexpr (Forced) uF += ctx.u[a] * ctx.force[a];

@@ -16,7 +16,7 @@ namespace mrfluid {
 template <Lattice L, std::size_t I, class Real>
 MRFLUID_ALWAYS_INLINE constexpr Real dot_c(
     const std::array<Real, static_cast<std::size_t>(L::d)>& v) noexcept {
-  Real s(0);
+  Real s = sum_start<Real>;
   unroll<static_cast<std::size_t>(L::d)>([&](auto a) {
     constexpr int ca = L::c[I][a];
     if constexpr (ca == 1) s += v[a];
@@ -38,7 +38,7 @@ MRFLUID_ALWAYS_INLINE constexpr Real equilibrium(Real rho,
 template <Lattice L, class Real>
 constexpr std::array<Real, static_cast<std::size_t>(L::q)> equilibria(
     Real rho, const std::array<Real, static_cast<std::size_t>(L::d)>& u) noexcept {
-  Real usq(0);
+  Real usq = sum_start<Real>;
   for (const Real ua : u) usq += ua * ua;
   const Real usq15 = Real(1.5) * usq;
   std::array<Real, static_cast<std::size_t>(L::q)> feq{};

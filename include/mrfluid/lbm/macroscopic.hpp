@@ -19,8 +19,8 @@ template <Lattice L, class Real>
 MRFLUID_ALWAYS_INLINE constexpr void moments(const std::array<Real, static_cast<std::size_t>(L::q)>& f,
                                              Real& rho,
                                              std::array<Real, static_cast<std::size_t>(L::d)>& j) noexcept {
-  rho = Real(0);
-  j = {};
+  rho = sum_start<Real>;
+  j.fill(sum_start<Real>);
   unroll<static_cast<std::size_t>(L::q)>([&](auto i) {
     rho += f[i];
     unroll<static_cast<std::size_t>(L::d)>([&](auto a) {
