@@ -7,6 +7,7 @@
 #include <mrfluid/coupling/coupled_stepper.hpp>
 #include <mrfluid/dem/contact/hertz.hpp>
 #include <mrfluid/integrate/central_difference.hpp>
+#include <mrfluid/integrate/velocity_verlet.hpp>
 #include <mrfluid/lattice/D2Q9.hpp>
 #include <mrfluid/magnetic/cutoff_tabulated.hpp>
 #include <mrfluid/magnetic/fixed_dipole.hpp>
@@ -67,16 +68,17 @@ TEST_CASE("stepper without particles equals lattice_fluid bit for bit") {
 
 // Runs the same particles through dem_system driven by hand with `magnet` (as the chain-formation
 // example does) and through the stepper without a lattice, and requires bit-identical states.
-template <class Magnet>
-coupled_stepper<no_lattice<2>, no_collision, hertz<double>, Magnet, central_difference, no_hydrodynamics>
+template <class Magnet, class Integ = central_difference>
+coupled_stepper<no_lattice<2>, no_collision, hertz<double>, Magnet, Integ, no_hydrodynamics>
 compare_with_hand_driven(const Magnet& magnet, const particle_set<2>& particles, const periodic_box<2>& box,
-                         int steps) {
+                         int steps, std::size_t collision_substeps = 1) {
   const double R = particles.radius[0], dt = 2e-9;
   const hertz<double> law({2e6, 0.29});
-  using dem_t = dem_system<2, hertz<double>, central_difference>;
-  dem_t::params dp;
+  using dem_t = dem_system<2, hertz<double>, Integ>;
+  typename dem_t::params dp;
   dp.allow_above_critical_time_step = true;  // the comparison needs the same steps, not accuracy
-  dem_t reference(particles, box, law, central_difference{}, dp);
+  dp.collision_substeps = collision_substeps;
+  dem_t reference(particles, box, law, Integ{}, dp);
   Magnet model = magnet;
   verlet_list<2> pairs(box, model.cutoff(particles), 0.25 * R);
   auto magnetic = [&](particle_set<2>& q) {
@@ -84,8 +86,8 @@ compare_with_hand_driven(const Magnet& magnet, const particle_set<2>& particles,
     (void)model.update_moments(q, reference.box(), pairs.pairs());
     model.accumulate_forces(q, reference.box(), pairs.pairs());
   };
-  coupled_stepper<no_lattice<2>, no_collision, hertz<double>, Magnet, central_difference, no_hydrodynamics>
-      stepper(dem_t(particles, box, law, central_difference{}, dp), magnet, {}, dt);
+  coupled_stepper<no_lattice<2>, no_collision, hertz<double>, Magnet, Integ, no_hydrodynamics> stepper(
+      dem_t(particles, box, law, Integ{}, dp), magnet, {}, dt);
   for (int s = 0; s < steps; ++s) {
     reference.step(dt, magnetic);
     stepper.step();
@@ -110,6 +112,31 @@ TEST_CASE("stepper without a fluid lattice equals dem_system + the magnetic mode
   const mutual_dipole<2> magnet({mp, 4.0, 0.0, on_failure::fall_back}, gauss_seidel{{1e-8, 200}});
   const auto stepper = compare_with_hand_driven(magnet, random_particles(40, L, R, 7), box, 200);
   CHECK(stepper.magnetic_iterations() > 0);
+}
+
+TEST_CASE("collision sub-stepping runs through the stepper: magnetism is the slow force, bit for bit") {
+  // Attracting dipoles collide; their contacts take 8 sub-steps while the magnetic forces (the
+  // stepper's particle forces) kick at the outer step, the same in the stepper as by hand.
+  const double R = 1.5e-6, L = 60e-6;
+  const periodic_box<2> box(V2(0, 0), V2(L, L), {true, true});
+  magnetic_properties<2> mp;
+  mp.mu_f = 4e-7 * std::numbers::pi;
+  mp.mu_p = 2000 * mp.mu_f;
+  mp.H0 = V2(0, 1.33e4);
+  const fixed_dipole<2> magnet({mp, 4.0, 0.0});
+  // 16 pairs along the field, a gap of 0.002 R, closing at 0.06 m/s: they touch within ~30 steps
+  particle_set<2> pairs;
+  for (int a = 0; a < 4; ++a)
+    for (int b = 0; b < 4; ++b) {
+      const V2 x((a + 0.5) * L / 4, (b + 0.5) * L / 4);
+      pairs.add(x, R, 7000.0);
+      pairs.add(x + V2(0, 2.002 * R), R, 7000.0);
+      pairs.velocity[pairs.size() - 2] = V2(0, 0.03);
+      pairs.velocity[pairs.size() - 1] = V2(0, -0.03);
+    }
+  const auto stepper = compare_with_hand_driven<fixed_dipole<2>, velocity_verlet>(magnet, pairs, box, 400, 8);
+  CHECK(stepper.dem().substepping().substeps() == 8);
+  CHECK(stepper.dem().contacts() > 0);  // chains formed: the contact sub-steps were exercised
 }
 
 TEST_CASE("observers are called every interval steps and record what they observe") {
