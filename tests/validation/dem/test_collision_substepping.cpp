@@ -189,3 +189,50 @@ TEST_CASE("collision sub-stepping equals plain velocity Verlet at the sub-step: 
   CHECK(worst < 1e-9);                                // round-off of the separate drifts only
   CHECK(sub.particles().velocity[4].x() > 0.5 * v0);  // the momentum went down the row
 }
+
+TEST_CASE("collision sub-stepping in 3D: a periodic gas of spheres conserves energy to 1e-6") {
+  // 64 spheres at 20 % volume fraction in a fully periodic cube, otherwise as the 2D gas above.
+  using v3 = Eigen::Vector3d;
+  using sys3 = mrfluid::dem_system<3, mrfluid::hertz<>, mrfluid::velocity_verlet>;
+  constexpr int side = 4;
+  const double L = std::cbrt(side * side * side * (4.0 / 3.0) * M_PI * R * R * R / 0.2);
+  const double spacing = L / side;
+  auto run = [&](std::size_t substeps) {
+    mrfluid::particle_set<3> p;
+    std::mt19937 rng(5);
+    std::normal_distribution<double> gauss(0.0, 0.3);
+    std::uniform_real_distribution<double> jitter(-0.15, 0.15);
+    for (int a = 0; a < side; ++a)
+      for (int b = 0; b < side; ++b)
+        for (int c = 0; c < side; ++c)
+          p.add_with_mass(v3((a + 0.5 + jitter(rng)) * spacing, (b + 0.5 + jitter(rng)) * spacing,
+                             (c + 0.5 + jitter(rng)) * spacing),
+                          R, m, v3(gauss(rng), gauss(rng), gauss(rng)));
+    v3 mean = v3::Zero();
+    for (const auto& v : p.velocity) mean += v / static_cast<double>(p.size());
+    double v_max = 0;
+    for (auto& v : p.velocity) v -= mean, v_max = std::max(v_max, v.norm());
+    const mrfluid::periodic_box<3> box(v3::Zero(), v3::Constant(L), {true, true, true});
+    sys3::params prm;
+    prm.characteristic_overlap = law.max_overlap(2 * v_max, R / 2, m / 2) / R;
+    prm.collision_substeps = substeps;
+    sys3 sys(p, box, law, mrfluid::velocity_verlet{}, prm);
+    const double dt = sys.recommended_time_step();
+    std::vector<double> e{sys.kinetic_energy() + sys.potential_energy()};
+    std::size_t opened = 0, contacts = 0;
+    for (int s = 0; s < 10000; ++s) {
+      sys.step(dt);
+      if (sys.contacts() > contacts) opened += sys.contacts() - contacts;
+      contacts = sys.contacts();
+      e.push_back(sys.kinetic_energy() + sys.potential_energy());
+    }
+    return std::pair{relative_drift(e), opened};
+  };
+  const auto [plain, n_plain] = run(1);
+  const auto [sub, n_sub] = run(16);
+  MESSAGE("3D gas: " << n_sub << " contacts opened, drift " << plain << " (plain), " << sub
+                     << " (16 sub-steps)");
+  REQUIRE(n_sub >= 100);
+  CHECK(sub < 1e-6);
+  CHECK(plain > 10 * sub);
+}
