@@ -3,9 +3,10 @@
 // contact sub-steps (args M:k = M:1), or plain velocity Verlet with the whole step refined k times
 // (1:k, 1e4 k steps): the same physical time, so the costs compare directly. One benchmark
 // iteration is the whole run; counters:
-//   energy_drift   least-squares slope of the total energy over the run x its duration / E(0);
+//   energy_drift   least-squares slope of the total energy x the run's duration / E(0)
+//                  (observe/energy_drift.hpp);
 //   end_to_end     |E_end / E_0 - 1|;
-//   us_per_step    CPU time per step;
+//   us_per_step    CPU time per outer step of 0.1 dt_cr (per unit of simulated time);
 //   active_fraction particles sub-stepped per step / N.
 // Scene: 400 spheres (R = 1 mm, steel density, E = 0.2 GPa, elastic Hertz) on a jittered square
 // lattice at 20 % area fraction between a bottom and a top wall, periodic along x, Gaussian
@@ -26,6 +27,7 @@
 #include <mrfluid/dem/contact/hertz.hpp>
 #include <mrfluid/dem/dem_system.hpp>
 #include <mrfluid/integrate/velocity_verlet.hpp>
+#include <mrfluid/observe/energy_drift.hpp>
 
 namespace {
 
@@ -66,22 +68,17 @@ struct accuracy {
 accuracy measure(std::size_t substeps, int refine, int steps) {
   auto sys = make_gas(substeps);
   const double dt = sys.recommended_time_step() / refine;
-  std::vector<double> e{sys.kinetic_energy() + sys.potential_energy()};
-  double active = 0;
+  const double e0 = sys.kinetic_energy() + sys.potential_energy();
+  mrfluid::energy_drift drift;
+  drift.add(sys.time(), e0);
+  double active = 0, e = e0;
   for (int s = 0; s < steps; ++s) {
     sys.step(dt);
-    e.push_back(sys.kinetic_energy() + sys.potential_energy());
+    e = sys.kinetic_energy() + sys.potential_energy();
+    drift.add(sys.time(), e);
     active += static_cast<double>(sys.substepping().active_particles());
   }
-  // least-squares slope over the step index, times the number of steps, relative to E(0)
-  const double n = static_cast<double>(e.size()), km = 0.5 * (n - 1);
-  double em = 0, num = 0, den = 0;
-  for (const double x : e) em += x / n;
-  for (std::size_t k = 0; k < e.size(); ++k) {
-    const double dk = static_cast<double>(k) - km;
-    num += dk * (e[k] - em), den += dk * dk;
-  }
-  return {std::abs(num / den * (n - 1)) / e.front(), std::abs(e.back() / e.front() - 1),
+  return {drift.relative(), std::abs(e / e0 - 1),
           active / (static_cast<double>(steps) * static_cast<double>(sys.particles().size()))};
 }
 

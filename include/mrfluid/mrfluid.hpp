@@ -50,6 +50,7 @@
 #include "mrfluid/magnetic/mutual_dipole.hpp"
 #include "mrfluid/magnetic/two_sphere.hpp"
 #include "mrfluid/observe/chains.hpp"
+#include "mrfluid/observe/energy_drift.hpp"
 #include "mrfluid/observe/observers.hpp"
 #include "mrfluid/observe/steady_state.hpp"
 #include "mrfluid/version.hpp"

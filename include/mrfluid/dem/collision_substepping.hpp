@@ -5,9 +5,9 @@
 //
 // Why: a Hertz force F ~ δ^{3/2} is not smooth where a contact opens, so a symplectic scheme
 // leaves an energy error in every collision (about 2e-4 at 0.1 of the critical step, falling
-// only like dt^2.5..3; docs/dem.md). Refining only the step in which the contact opens does not
-// help (measured): at 0.1 dt_cr a collision lasts ~20 steps and the non-smooth layer spans most
-// of it. Refining the whole collision for the colliding particles does, at a cost that scales
+// erratically, roughly like dt^2.5..3; docs/dem.md). Refining only the steps near the onset does
+// not help (measured): at 0.1 dt_cr a collision lasts ~20 steps and the non-smooth layer spans
+// most of it. Refining the whole collision for the colliding particles does, at a cost that scales
 // with the particles in contact rather than with all of them.
 //
 // One outer step of size h, given the split forces at x_n (contact F_c in contact_force, slow
@@ -79,6 +79,7 @@ class collision_substepping {
   /// returns the largest speed (for the neighbour-list lookahead).
   Real prepare(const particles_type& p, Real h) {
     reach_.resize(p.size());
+    prepared_ = true;
     Real v2_max = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
       const Real v2 = p.velocity[i].squaredNorm();
@@ -97,7 +98,8 @@ class collision_substepping {
                contact_statistics<Real>& stats) {
     const std::size_t n = p.size();
     const detail::image_folder<Dim, Real> fold(box);
-    if (reach_.size() != n) prepare(p, h);
+    if (!prepared_) prepare(p, h);  // the reach must be of this step's velocities
+    prepared_ = false;
     select(p, pairs, fold, walls, h);
     save_state(p, walls);
     for (;;) {
@@ -236,6 +238,7 @@ class collision_substepping {
 
   std::size_t substeps_;
   std::size_t redone_ = 0;
+  bool prepared_ = false;  // prepare() ran for the coming advance()
   std::vector<std::uint8_t> active_flag_;
   std::vector<Real> reach_;  // closing_margin h |v_i|, from prepare()
   std::vector<std::uint32_t> active_, saved_active_;

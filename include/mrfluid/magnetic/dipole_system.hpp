@@ -93,7 +93,6 @@ class dipole_system {
     inv_cp_.resize(n);
     cp_.assign(cp.begin(), cp.end());
     for (std::size_t i = 0; i < n; ++i) inv_cp_[i] = Real(1) / cp[i];
-    for (auto& w : workspace_) w.resize(n);
     offset_.assign(n + 1, 0);
     const Real cut2 = cutoff * cutoff;
     // pass 1: distances once, count per particle
@@ -157,17 +156,11 @@ class dipole_system {
   /// ||b||_2 = sqrt(N) |H0|.
   [[nodiscard]] Real rhs_norm() const noexcept { return std::sqrt(static_cast<Real>(size())) * H0_.norm(); }
 
-  /// Scratch vectors of N moments for the solvers (k = 0, 1), sized by build(): workspace, not
-  /// part of the system (hence usable through a const system; no allocation after the first
-  /// build of a size).
-  [[nodiscard]] std::span<vector> workspace(int k) const noexcept { return workspace_[k]; }
-
   /// The relative residual of a Gauss-Seidel iterate from its last update dm = m^k - m^{k-1},
   /// at half the cost of relative_residual: the sweep zeroed row i's residual for the moments it
-  /// saw, so what is left is sum_{j > i} T_ij dm_j (the neighbours updated after i). Uses
-  /// workspace(1); dm may be workspace(0).
-  [[nodiscard]] Real gauss_seidel_residual(std::span<const vector> dm) const {
-    std::vector<vector>& r = workspace_[1];
+  /// saw, so what is left is sum_{j > i} T_ij dm_j (the neighbours updated after i). `r` is
+  /// scratch of N vectors.
+  [[nodiscard]] Real gauss_seidel_residual(std::span<const vector> dm, std::span<vector> r) const {
     std::fill(r.begin(), r.end(), vector::Zero());
     for (const kept_pair& k : kept_) {
       const std::uint32_t lo = std::min(k.pr.i, k.pr.j), hi = std::max(k.pr.i, k.pr.j);
@@ -197,7 +190,6 @@ class dipole_system {
   std::vector<std::uint32_t> offset_, fill_;
   std::vector<neighbour> table_;
   std::vector<kept_pair> kept_;
-  mutable std::array<std::vector<vector>, 2> workspace_;
 };
 
 namespace detail {
@@ -237,6 +229,43 @@ double start_scale(const dipole_system<Dim, Real>& sys, std::span<const Eigen::M
     t += static_cast<double>((sys.cp(i) * sys.H0()).squaredNorm());
   }
   return s > 0 ? std::sqrt(s) : (t > 0 ? std::sqrt(t) : 1.0);
+}
+
+/// Per-thread scratch of N moment vectors for solver `Tag`, slot `Slot`: kept between solves, so
+/// a solve allocates nothing once the size has been reached.
+template <class Tag, int Slot, int Dim, class Real>
+std::span<Eigen::Matrix<Real, Dim, 1>> solver_scratch(std::size_t n) {
+  thread_local std::vector<Eigen::Matrix<Real, Dim, 1>> w;
+  w.resize(n);
+  return w;
+}
+
+/// The stopping rule of the sweep solvers (Gauss-Seidel, Jacobi) after sweep k, given the squared
+/// update du2 and squared new moments m2: diverged (the update relative to the fixed start
+/// `scale` grows or blows up: the relative update of a geometrically growing iterate tends to a
+/// constant), converged (relative update within the tolerance and confirm() too), or stalled at
+/// the iteration limit. Returns true when the solve ends, with `res` filled; `full()` is the true
+/// relative residual.
+template <class Confirm, class Full>
+bool sweep_ends(int k, double du2, double m2, double scale, const solver_control& c,
+                divergence_monitor& monitor, solve_result& res, Confirm&& confirm, Full&& full) {
+  res.iterations = k;
+  if (monitor.diverging(std::sqrt(du2) / scale)) {
+    res.status = solver_status::diverged;
+    res.residual = full();
+    return true;
+  }
+  const double update = m2 > 0 ? std::sqrt(du2 / m2) : 0.0;
+  if (update <= c.tolerance) {
+    res.residual = confirm();
+    if (res.residual <= c.tolerance) return true;
+  }
+  if (k >= c.max_iterations) {
+    res.status = solver_status::stalled;
+    res.residual = full();
+    return true;
+  }
+  return false;
 }
 
 inline void require_control(const solver_control& c, const char* who) {

@@ -34,9 +34,12 @@ struct gauss_seidel {
     detail::divergence_monitor monitor(prm);
     const vector H0 = sys.H0();
     const double scale = detail::start_scale(sys, std::span<const vector>(m.data(), m.size()));
+    const auto dm = detail::solver_scratch<gauss_seidel, 0, Dim, Real>(sys.size());  // the last update
+    const auto r = detail::solver_scratch<gauss_seidel, 1, Dim, Real>(sys.size());
+    const auto confirm = [&] { return static_cast<double>(sys.gauss_seidel_residual(dm, r)); };
+    const auto full = [&] { return static_cast<double>(sys.relative_residual(m)); };
     vector* MRFLUID_RESTRICT mm = m.data();
-    const std::span<vector> dm = sys.workspace(0);  // the last update, per particle
-    for (int k = 1; k <= prm.max_iterations; ++k) {
+    for (int k = 1;; ++k) {
       Real du2 = 0, m2 = 0;
       for (std::size_t i = 0; i < sys.size(); ++i) {
         const vector mi = sys.cp(i) * (H0 + sys.secondary_field(i, mm));
@@ -46,23 +49,10 @@ struct gauss_seidel {
         dm[i] = d;
         mm[i] = mi;
       }
-      res.iterations = k;
-      const double update = m2 > Real(0) ? std::sqrt(static_cast<double>(du2 / m2)) : 0.0;
-      // divergence is judged on the update relative to a fixed scale (the start), since the
-      // relative update of a geometrically growing iterate tends to a constant
-      if (monitor.diverging(std::sqrt(static_cast<double>(du2)) / scale)) {
-        res.status = solver_status::diverged;
-        res.residual = static_cast<double>(sys.relative_residual(m));
+      if (detail::sweep_ends(k, static_cast<double>(du2), static_cast<double>(m2), scale, prm, monitor, res,
+                             confirm, full))
         return res;
-      }
-      if (update <= prm.tolerance) {
-        res.residual = static_cast<double>(sys.gauss_seidel_residual(dm));
-        if (res.residual <= prm.tolerance) return res;
-      }
     }
-    res.status = solver_status::stalled;
-    res.residual = static_cast<double>(sys.relative_residual(m));
-    return res;
   }
 };
 

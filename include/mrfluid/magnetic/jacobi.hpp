@@ -7,9 +7,10 @@
 // eigenvalue of the coupling below -1 (with a cutoff long enough to see the layer), and Jacobi
 // diverges where Gauss-Seidel converges (tests/validation/magnetic/test_solvers.cpp).
 //
-// Stopping rule and divergence detection as in gauss_seidel.hpp (same solver_control).
+// Stopping rule and divergence detection: detail::sweep_ends (dipole_system.hpp), as Gauss-Seidel.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <span>
 #include <vector>
@@ -27,13 +28,13 @@ struct jacobi {
   solve_result solve(const dipole_system<Dim, Real>& sys, std::span<Eigen::Matrix<Real, Dim, 1>> m) {
     using vector = Eigen::Matrix<Real, Dim, 1>;
     detail::require_control(prm, name);
-    auto& next = workspace<Dim, Real>();
-    next.resize(sys.size());
+    const auto next = detail::solver_scratch<jacobi, 0, Dim, Real>(sys.size());
     solve_result res;
     detail::divergence_monitor monitor(prm);
     const vector H0 = sys.H0();
     const double scale = detail::start_scale(sys, std::span<const vector>(m.data(), m.size()));
-    for (int k = 1; k <= prm.max_iterations; ++k) {
+    const auto full = [&] { return static_cast<double>(sys.relative_residual(m)); };
+    for (int k = 1;; ++k) {
       Real du2 = 0, m2 = 0;
       const vector* MRFLUID_RESTRICT mm = m.data();
       for (std::size_t i = 0; i < sys.size(); ++i) {  // independent rows: parallel-ready
@@ -42,30 +43,10 @@ struct jacobi {
         m2 += next[i].squaredNorm();
       }
       std::copy(next.begin(), next.end(), m.begin());
-      res.iterations = k;
-      const double update = m2 > Real(0) ? std::sqrt(static_cast<double>(du2 / m2)) : 0.0;
-      // divergence is judged on the update relative to a fixed scale (the start), since the
-      // relative update of a geometrically growing iterate tends to a constant
-      if (monitor.diverging(std::sqrt(static_cast<double>(du2)) / scale)) {
-        res.status = solver_status::diverged;
-        res.residual = static_cast<double>(sys.relative_residual(m));
+      if (detail::sweep_ends(k, static_cast<double>(du2), static_cast<double>(m2), scale, prm, monitor, res,
+                             full, full))
         return res;
-      }
-      if (update <= prm.tolerance) {
-        res.residual = static_cast<double>(sys.relative_residual(m));
-        if (res.residual <= prm.tolerance) return res;
-      }
     }
-    res.status = solver_status::stalled;
-    res.residual = static_cast<double>(sys.relative_residual(m));
-    return res;
-  }
-
- private:
-  template <int Dim, class Real>
-  static std::vector<Eigen::Matrix<Real, Dim, 1>>& workspace() {
-    thread_local std::vector<Eigen::Matrix<Real, Dim, 1>> w;
-    return w;
   }
 };
 

@@ -31,6 +31,14 @@ struct magnetic_properties {
   Real mu_p = Real(2000) * Real(4e-7) * std::numbers::pi_v<Real>;  ///< particle permeability [N/A^2]
   vector H0 = vector::Zero();                                      ///< applied field [A/m], any direction
 
+  /// The seed's magnetics (Han et al. 2010, Sec. 6): the default permeabilities (mu_0 and
+  /// 2000 mu_0) and H0 = 1.33e4 A/m along the last axis (upwards in a 2D scene).
+  [[nodiscard]] static magnetic_properties seed() {
+    magnetic_properties p;
+    p.H0[Dim - 1] = Real(1.33e4);
+    return p;
+  }
+
   /// Relative permeability chi = mu_p / mu_f.
   [[nodiscard]] Real chi() const noexcept { return mu_p / mu_f; }
   /// Effective susceptibility chi_e = 3 (chi - 1) / (chi + 2) (in (-3/2, 3)).

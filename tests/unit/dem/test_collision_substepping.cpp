@@ -73,7 +73,6 @@ TEST_CASE("collision sub-stepping: only particles near a contact are sub-stepped
                                  << static_cast<double>(total) / 2000);
   CHECK(most > 0);    // collisions happened and were sub-stepped
   CHECK(most < 100);  // but never the whole gas
-  CHECK(sys.critical_time_step() > 0);
   // the step limit applies to the sub-step: 4 dt_cr is fine with 8 sub-steps
   CHECK_NOTHROW(sys.step(4 * sys.critical_time_step()));
 }

@@ -39,9 +39,7 @@ TEST_CASE("stokes_drag: 6 pi eta R, 8 pi eta R^3, the seed particle's relaxation
 TEST_CASE("overdamped: two dipoles attract in the analytic time (Euler, first order)") {
   static_assert(Integrator<overdamped<>, particle_set<2, double>>);
   const double R = 1.5e-6, eta = 0.1;
-  magnetic_properties<2> mp;
-  mp.mu_p = 2000 * mp.mu_f;
-  mp.H0 = V2(0, 1.33e4);
+  const auto mp = magnetic_properties<2>::seed();
   fixed_dipole<2> fm({mp, 20.0, 0.0});
   const periodic_box<2> box(V2::Constant(-1e-4), V2::Constant(1e-4), {});
   particle_set<2> p;

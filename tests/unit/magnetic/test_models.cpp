@@ -27,25 +27,16 @@ static_assert(MagneticModel<mutual_dipole<3, double, conjugate_gradient>>);
 static_assert(MagneticModel<mutual_dipole<2, float, conjugate_gradient>>);
 static_assert(!MagneticModel<int>);
 
-template <int Dim>
-magnetic_properties<Dim> seed_magnetics() {
-  magnetic_properties<Dim> mp;
-  mp.mu_f = mu0;
-  mp.mu_p = 2000 * mu0;
-  mp.H0.setZero();
-  mp.H0[Dim - 1] = 1.33e4;
-  return mp;
-}
-
 TEST_CASE("fixed_dipole: moments C_p H0, forces added to the particle array, Newton's third law") {
   const periodic_box<3> box(V3::Zero(), V3(20, 20, 20), {true, true, true});
   auto p = test::random_packing(box, 60, 1.0, 7);
-  fixed_dipole<3> model({seed_magnetics<3>(), 4.0, 0.0});
+  fixed_dipole<3> model({magnetic_properties<3>::seed(), 4.0, 0.0});
   CHECK(model.cutoff(p) == 4.0);
   const auto pairs = test::pairs_within(box, p, 4.0);
   const auto rep = model.update_moments(p, box, pairs);
   CHECK(rep.iterations == 0);
-  for (const auto& m : p.moment) CHECK((m - seed_magnetics<3>().primary_moment(1.0)).norm() == 0.0);
+  for (const auto& m : p.moment)
+    CHECK((m - magnetic_properties<3>::seed().primary_moment(1.0)).norm() == 0.0);
   for (auto& f : p.force) f = V3(1, 2, 3);  // accumulate adds, never clears
   model.accumulate_forces(p, box, pairs);
   V3 total = V3::Zero();
@@ -63,7 +54,7 @@ TEST_CASE("fixed_dipole: moments C_p H0, forces added to the particle array, New
 TEST_CASE("fixed_dipole: forces are minus the gradient of the model energy (many particles)") {
   const periodic_box<2> box(V2::Zero(), V2(30, 30), {true, true});
   auto p = test::random_packing(box, 40, 1.0, 11, 0.2);
-  fixed_dipole<2> model({seed_magnetics<2>(), 4.0, 0.0});
+  fixed_dipole<2> model({magnetic_properties<2>::seed(), 4.0, 0.0});
   const auto pairs = test::pairs_within(box, p, 6.0);  // skin: the model drops r >= r_c itself
   model.update_moments(p, box, pairs);
   model.accumulate_forces(p, box, pairs);
@@ -89,7 +80,7 @@ TEST_CASE("periodic images: a particle at a corner feels the images across both 
   p.add(V2(9.5, 0.5), 0.4, 7000);  // across the x edge
   p.add(V2(0.5, 9.5), 0.4, 7000);  // across the y edge
   p.add(V2(9.5, 9.5), 0.4, 7000);  // across the corner
-  auto mp = seed_magnetics<2>();
+  auto mp = magnetic_properties<2>::seed();
   fixed_dipole<2> model({mp, 4.0, 0.0});
   const auto pairs = test::pairs_within(box, p, model.cutoff(p));
   CHECK(pairs.size() == 6);
@@ -105,7 +96,7 @@ TEST_CASE("periodic images: a particle at a corner feels the images across both 
 TEST_CASE("translating the system by a lattice vector (or any shift, wrapped) changes no force") {
   const periodic_box<3> box(V3::Zero(), V3(16, 14, 15), {true, true, true});
   auto p = test::random_packing(box, 80, 1.0, 3);
-  mutual_dipole<3> model({seed_magnetics<3>(), 4.0, 0.0, on_failure::throw_error},
+  mutual_dipole<3> model({magnetic_properties<3>::seed(), 4.0, 0.0, on_failure::throw_error},
                          gauss_seidel{{1e-13, 500}});
   auto pairs = test::pairs_within(box, p, 4.0);
   model.update_moments(p, box, pairs);
@@ -130,23 +121,23 @@ TEST_CASE("cutoff above half the periodic box is rejected; bad parameters named"
   const periodic_box<2> box(V2::Zero(), V2(10, 10), {true, true});
   particle_set<2> p;
   p.add(V2(1, 1), 1.5, 7000);
-  fixed_dipole<2> model({seed_magnetics<2>(), 4.0, 0.0});  // r_c = 6 > 5
+  fixed_dipole<2> model({magnetic_properties<2>::seed(), 4.0, 0.0});  // r_c = 6 > 5
   CHECK_THROWS_AS(model.update_moments(p, box, {}), invalid_parameter);
   using P = fixed_dipole<2>::params;
-  CHECK_THROWS_AS(fixed_dipole<2>(P{seed_magnetics<2>(), -1.0, 0.0}), invalid_parameter);
-  auto bad = seed_magnetics<2>();
+  CHECK_THROWS_AS(fixed_dipole<2>(P{magnetic_properties<2>::seed(), -1.0, 0.0}), invalid_parameter);
+  auto bad = magnetic_properties<2>::seed();
   bad.mu_p = bad.mu_f;  // chi = 1: nothing to solve
   CHECK_THROWS_AS(mutual_dipole<2>({bad, 4.0, 0.0, on_failure::fall_back}), invalid_parameter);
-  CHECK_THROWS_AS(
-      mutual_dipole<2>({seed_magnetics<2>(), 4.0, 0.0, on_failure::fall_back}, gauss_seidel{{-1.0, 10}})
-          .update_moments(p, box, {}),
-      invalid_parameter);
+  CHECK_THROWS_AS(mutual_dipole<2>({magnetic_properties<2>::seed(), 4.0, 0.0, on_failure::fall_back},
+                                   gauss_seidel{{-1.0, 10}})
+                      .update_moments(p, box, {}),
+                  invalid_parameter);
 }
 
 TEST_CASE("mutual_dipole: converged moments are parallel to the local field (no torque), reported") {
   const periodic_box<2> box(V2::Zero(), V2(30, 30), {true, true});
   auto p = test::random_packing(box, 150, 1.0, 5);
-  auto mp = seed_magnetics<2>();
+  auto mp = magnetic_properties<2>::seed();
   mp.H0 = 1.33e4 * V2(std::sin(0.3), std::cos(0.3));  // any direction
   mutual_dipole<2> model({mp, 4.0, 0.0, on_failure::throw_error}, gauss_seidel{{1e-12, 500}});
   const auto pairs = test::pairs_within(box, p, 4.0);

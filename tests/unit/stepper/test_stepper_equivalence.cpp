@@ -105,10 +105,7 @@ compare_with_hand_driven(const Magnet& magnet, const particle_set<2>& particles,
 TEST_CASE("stepper without a fluid lattice equals dem_system + the magnetic model bit for bit") {
   const double R = 1.5e-6, L = 60e-6;
   const periodic_box<2> box(V2(0, 0), V2(L, L), {true, true});
-  magnetic_properties<2> mp;
-  mp.mu_f = 4e-7 * std::numbers::pi;
-  mp.mu_p = 2000 * mp.mu_f;
-  mp.H0 = V2(0, 1.33e4);
+  const auto mp = magnetic_properties<2>::seed();
   const mutual_dipole<2> magnet({mp, 4.0, 0.0, on_failure::fall_back}, gauss_seidel{{1e-8, 200}});
   const auto stepper = compare_with_hand_driven(magnet, random_particles(40, L, R, 7), box, 200);
   CHECK(stepper.magnetic_iterations() > 0);
@@ -119,10 +116,7 @@ TEST_CASE("collision sub-stepping runs through the stepper: magnetism is the slo
   // stepper's particle forces) kick at the outer step, the same in the stepper as by hand.
   const double R = 1.5e-6, L = 60e-6;
   const periodic_box<2> box(V2(0, 0), V2(L, L), {true, true});
-  magnetic_properties<2> mp;
-  mp.mu_f = 4e-7 * std::numbers::pi;
-  mp.mu_p = 2000 * mp.mu_f;
-  mp.H0 = V2(0, 1.33e4);
+  const auto mp = magnetic_properties<2>::seed();
   const fixed_dipole<2> magnet({mp, 4.0, 0.0});
   // 16 pairs along the field, a gap of 0.002 R, closing at 0.06 m/s: they touch within ~30 steps
   particle_set<2> pairs;

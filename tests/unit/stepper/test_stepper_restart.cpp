@@ -48,10 +48,7 @@ stepper_t make_scene() {
   dem_t::params dp;
   dp.allow_above_critical_time_step = true;
   dp.skin_fraction = 0.05;  // small skin: the neighbour list rebuilds during the run
-  magnetic_properties<2> mp;
-  mp.mu_f = 4e-7 * std::numbers::pi;
-  mp.mu_p = 2000 * mp.mu_f;
-  mp.H0 = V2(0, 1.33e4);
+  const auto mp = magnetic_properties<2>::seed();
   return stepper_t(fluid_t(fp), units, dem_t(p, box, law, law, walls, central_difference{}, dp),
                    magnet_t({mp, 4.0, 0.0, on_failure::fall_back}, gauss_seidel{{1e-6, 100}}),
                    0.6 * units.time_step());

@@ -14,6 +14,7 @@
 #include <mrfluid/dem/dem_system.hpp>
 #include <mrfluid/integrate/critical_time_step.hpp>
 #include <mrfluid/integrate/velocity_verlet.hpp>
+#include <mrfluid/observe/energy_drift.hpp>
 
 namespace {
 
@@ -25,23 +26,25 @@ constexpr double rho = 7.8e3;  // steel-like density
 const double m = rho * 4.0 / 3.0 * M_PI * R * R * R;
 const mrfluid::hertz<> law({.youngs_modulus = 2e8, .poisson_ratio = 0.3});
 
-// Drift = least-squares slope of E(t) times the duration, relative to E(0).
-double relative_drift(const std::vector<double>& e) {
-  const auto n = static_cast<double>(e.size());
-  double tm = 0, em = 0;
-  for (std::size_t k = 0; k < e.size(); ++k) tm += static_cast<double>(k) / n, em += e[k] / n;
-  double num = 0, den = 0;
-  for (std::size_t k = 0; k < e.size(); ++k) {
-    const double dt = static_cast<double>(k) - tm;
-    num += dt * (e[k] - em), den += dt * dt;
-  }
-  return std::abs(num / den * (n - 1)) / e.front();
+// Removes the mean velocity of a gas and returns its parameters: M sub-steps, and the critical
+// step set by the stiffest contact possible, the Hertz stiffness at the maximum overlap of a
+// head-on pair at twice the fastest speed.
+template <int Dim>
+typename mrfluid::dem_system<Dim, mrfluid::hertz<>, mrfluid::velocity_verlet>::params gas_params(
+    mrfluid::particle_set<Dim>& p, std::size_t substeps) {
+  using vec = Eigen::Matrix<double, Dim, 1>;
+  vec mean = vec::Zero();
+  for (const auto& v : p.velocity) mean += v / static_cast<double>(p.size());
+  double v_max = 0;
+  for (auto& v : p.velocity) v -= mean, v_max = std::max(v_max, v.norm());
+  typename mrfluid::dem_system<Dim, mrfluid::hertz<>, mrfluid::velocity_verlet>::params prm;
+  prm.characteristic_overlap = law.max_overlap(2 * v_max, R / 2, m / 2) / R;
+  prm.collision_substeps = substeps;
+  return prm;
 }
 
 // 64 spheres at 20 % area fraction between a bottom and a top wall, periodic along x, Gaussian
-// velocities (0.3 m/s per component, zero mean). The critical step is set by the stiffest
-// contact possible: the Hertz stiffness at the maximum overlap of a head-on pair at twice the
-// fastest speed.
+// velocities (0.3 m/s per component, zero mean), the critical step of gas_params.
 gas_system make_gas(std::size_t substeps) {
   constexpr int side = 8;
   const double L = std::sqrt(side * side * M_PI * R * R / 0.2);
@@ -54,37 +57,57 @@ gas_system make_gas(std::size_t substeps) {
     for (int b = 0; b < side; ++b)
       p.add_with_mass(v2((a + 0.5 + jitter(rng)) * spacing, (b + 0.5 + jitter(rng)) * spacing), R, m,
                       v2(gauss(rng), gauss(rng)));
-  v2 mean = v2::Zero();
-  for (const auto& v : p.velocity) mean += v / static_cast<double>(p.size());
-  double v_max = 0;
-  for (auto& v : p.velocity) v -= mean, v_max = std::max(v_max, v.norm());
   const mrfluid::periodic_box<2> box(v2(0, 0), v2(L, L), {true, false});
   std::vector<mrfluid::flat_wall<2>> walls{mrfluid::flat_wall<2>::make(v2(0, 0), v2(0, 1)),
                                            mrfluid::flat_wall<2>::make(v2(0, L), v2(0, -1))};
-  gas_system::params prm;
-  prm.characteristic_overlap = law.max_overlap(2 * v_max, R / 2, m / 2) / R;
-  prm.collision_substeps = substeps;
+  const auto prm = gas_params(p, substeps);
   return gas_system(p, box, law, law, walls, mrfluid::velocity_verlet{}, prm);
 }
 
 struct energy_run {
-  double drift;        // least-squares drift over the run, relative
+  double drift;        // least-squares drift over the run, relative (observe/energy_drift.hpp)
   double end_to_end;   // |E_end / E_0 - 1|
   std::size_t opened;  // contacts opened (a lower bound on the collisions)
 };
 
-energy_run run_gas(std::size_t substeps, int steps) {
-  auto sys = make_gas(substeps);
+// Runs `steps` steps at 0.1 dt_cr recording kinetic + elastic energy and the contacts opened.
+template <class System>
+energy_run run_energy(System sys, int steps) {
   const double dt = sys.recommended_time_step();
-  std::vector<double> e{sys.kinetic_energy() + sys.potential_energy()};
+  const double e0 = sys.kinetic_energy() + sys.potential_energy();
+  mrfluid::energy_drift drift;
+  drift.add(sys.time(), e0);
   std::size_t opened = 0, contacts = 0;
+  double e = e0;
   for (int s = 0; s < steps; ++s) {
     sys.step(dt);
     if (sys.contacts() > contacts) opened += sys.contacts() - contacts;
     contacts = sys.contacts();
-    e.push_back(sys.kinetic_energy() + sys.potential_energy());
+    e = sys.kinetic_energy() + sys.potential_energy();
+    drift.add(sys.time(), e);
   }
-  return {relative_drift(e), std::abs(e.back() / e.front() - 1), opened};
+  return {drift.relative(), std::abs(e / e0 - 1), opened};
+}
+
+// The 3D counterpart of make_gas: 64 spheres at 20 % volume fraction in a fully periodic cube.
+mrfluid::dem_system<3, mrfluid::hertz<>, mrfluid::velocity_verlet> make_gas_3d(std::size_t substeps) {
+  using v3 = Eigen::Vector3d;
+  constexpr int side = 4;
+  const double L = std::cbrt(side * side * side * (4.0 / 3.0) * M_PI * R * R * R / 0.2);
+  const double spacing = L / side;
+  mrfluid::particle_set<3> p;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> gauss(0.0, 0.3);
+  std::uniform_real_distribution<double> jitter(-0.15, 0.15);
+  for (int a = 0; a < side; ++a)
+    for (int b = 0; b < side; ++b)
+      for (int c = 0; c < side; ++c)
+        p.add_with_mass(v3((a + 0.5 + jitter(rng)) * spacing, (b + 0.5 + jitter(rng)) * spacing,
+                           (c + 0.5 + jitter(rng)) * spacing),
+                        R, m, v3(gauss(rng), gauss(rng), gauss(rng)));
+  const auto prm = gas_params(p, substeps);
+  return {p, mrfluid::periodic_box<3>(v3::Zero(), v3::Constant(L), {true, true, true}), law,
+          mrfluid::velocity_verlet{}, prm};
 }
 
 }  // namespace
@@ -96,8 +119,8 @@ TEST_CASE(
   // particles are integrated at 0.1/16 dt_cr, where the error per collision is ~4e-7 rms of the
   // pair's energy (measured on a 1D model), about 1/30 of that relative to this 64-particle gas:
   // a few hundred collisions stay well below 1e-6.
-  const auto plain = run_gas(1, 10000);
-  const auto sub = run_gas(16, 10000);
+  const auto plain = run_energy(make_gas(1), 10000);
+  const auto sub = run_energy(make_gas(16), 10000);
   MESSAGE("granular gas, 1e4 steps at 0.1 dt_cr, "
           << sub.opened << " contacts opened: drift " << plain.drift << " (plain), " << sub.drift
           << " (16 sub-steps); end to end " << plain.end_to_end << " / " << sub.end_to_end);
@@ -128,15 +151,16 @@ TEST_CASE("collision sub-stepping: a ball bouncing on a wall under gravity (a sl
     const auto energy = [&] {
       return sys.kinetic_energy() + m * g * sys.particles().position[0].y() + sys.potential_energy();
     };
-    std::vector<double> e{energy()};
+    mrfluid::energy_drift drift;
+    drift.add(sys.time(), energy());
     int bounces = 0;
     for (int s = 0; s < 10000; ++s) {
       const double vy = sys.particles().velocity[0].y();
       sys.step(dt, gravity);
       if (vy < 0 && sys.particles().velocity[0].y() >= 0) ++bounces;
-      e.push_back(energy());
+      drift.add(sys.time(), energy());
     }
-    return std::pair{relative_drift(e), bounces};
+    return std::pair{drift.relative(), bounces};
   };
   const auto [plain, n_plain] = run(1);
   const auto [sub, n_sub] = run(16);
@@ -191,48 +215,11 @@ TEST_CASE("collision sub-stepping equals plain velocity Verlet at the sub-step: 
 }
 
 TEST_CASE("collision sub-stepping in 3D: a periodic gas of spheres conserves energy to 1e-6") {
-  // 64 spheres at 20 % volume fraction in a fully periodic cube, otherwise as the 2D gas above.
-  using v3 = Eigen::Vector3d;
-  using sys3 = mrfluid::dem_system<3, mrfluid::hertz<>, mrfluid::velocity_verlet>;
-  constexpr int side = 4;
-  const double L = std::cbrt(side * side * side * (4.0 / 3.0) * M_PI * R * R * R / 0.2);
-  const double spacing = L / side;
-  auto run = [&](std::size_t substeps) {
-    mrfluid::particle_set<3> p;
-    std::mt19937 rng(5);
-    std::normal_distribution<double> gauss(0.0, 0.3);
-    std::uniform_real_distribution<double> jitter(-0.15, 0.15);
-    for (int a = 0; a < side; ++a)
-      for (int b = 0; b < side; ++b)
-        for (int c = 0; c < side; ++c)
-          p.add_with_mass(v3((a + 0.5 + jitter(rng)) * spacing, (b + 0.5 + jitter(rng)) * spacing,
-                             (c + 0.5 + jitter(rng)) * spacing),
-                          R, m, v3(gauss(rng), gauss(rng), gauss(rng)));
-    v3 mean = v3::Zero();
-    for (const auto& v : p.velocity) mean += v / static_cast<double>(p.size());
-    double v_max = 0;
-    for (auto& v : p.velocity) v -= mean, v_max = std::max(v_max, v.norm());
-    const mrfluid::periodic_box<3> box(v3::Zero(), v3::Constant(L), {true, true, true});
-    sys3::params prm;
-    prm.characteristic_overlap = law.max_overlap(2 * v_max, R / 2, m / 2) / R;
-    prm.collision_substeps = substeps;
-    sys3 sys(p, box, law, mrfluid::velocity_verlet{}, prm);
-    const double dt = sys.recommended_time_step();
-    std::vector<double> e{sys.kinetic_energy() + sys.potential_energy()};
-    std::size_t opened = 0, contacts = 0;
-    for (int s = 0; s < 10000; ++s) {
-      sys.step(dt);
-      if (sys.contacts() > contacts) opened += sys.contacts() - contacts;
-      contacts = sys.contacts();
-      e.push_back(sys.kinetic_energy() + sys.potential_energy());
-    }
-    return std::pair{relative_drift(e), opened};
-  };
-  const auto [plain, n_plain] = run(1);
-  const auto [sub, n_sub] = run(16);
-  MESSAGE("3D gas: " << n_sub << " contacts opened, drift " << plain << " (plain), " << sub
+  const auto plain = run_energy(make_gas_3d(1), 10000);
+  const auto sub = run_energy(make_gas_3d(16), 10000);
+  MESSAGE("3D gas: " << sub.opened << " contacts opened, drift " << plain.drift << " (plain), " << sub.drift
                      << " (16 sub-steps)");
-  REQUIRE(n_sub >= 100);
-  CHECK(sub < 1e-6);
-  CHECK(plain > 10 * sub);
+  REQUIRE(sub.opened >= 100);
+  CHECK(sub.drift < 1e-6);
+  CHECK(plain.drift > 10 * sub.drift);
 }

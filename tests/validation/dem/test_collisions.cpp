@@ -16,6 +16,7 @@
 #include <mrfluid/integrate/central_difference.hpp>
 #include <mrfluid/integrate/critical_time_step.hpp>
 #include <mrfluid/integrate/velocity_verlet.hpp>
+#include <mrfluid/observe/energy_drift.hpp>
 
 namespace {
 
@@ -187,8 +188,8 @@ TEST_CASE_TEMPLATE("undamped persistent contacts conserve energy: drift < 1e-6 o
   // A periodic ring of 16 Hertz spheres, compressed by 1 % of R, with random velocities along
   // the ring: every contact stays closed, the force is smooth, the schemes are symplectic, so the
   // energy oscillates (O((ω dt)²)) but must not drift. Drift = the least-squares slope of E(t)
-  // over the run, times its duration, relative to E(0); E = kinetic (synchronous velocities:
-  // for central_difference the mean of the adjacent mid-step velocities) + elastic.
+  // over the run, times its duration, relative to E(0) (observe/energy_drift.hpp); E = kinetic (synchronous
+  // velocities: for central_difference the mean of the adjacent mid-step velocities) + elastic.
   const mrfluid::hertz<> law({.youngs_modulus = 2e8, .poisson_ratio = 0.3});
   constexpr int n = 16;
   const double spacing = 2 * R * (1 - 0.005);
@@ -229,16 +230,13 @@ TEST_CASE_TEMPLATE("undamped persistent contacts conserve energy: drift < 1e-6 o
     }
     pe_prev = pe;
   }
-  // least-squares slope
-  double tm = 0, em = 0;
-  for (std::size_t k = 0; k < t.size(); ++k) tm += t[k], em += e[k];
-  tm /= static_cast<double>(t.size()), em /= static_cast<double>(t.size());
-  double num = 0, den = 0, osc = 0;
+  mrfluid::energy_drift meter;
+  double osc = 0;
   for (std::size_t k = 0; k < t.size(); ++k) {
-    num += (t[k] - tm) * (e[k] - em), den += (t[k] - tm) * (t[k] - tm);
+    meter.add(t[k], e[k]);
     osc = std::max(osc, std::abs(e[k] / e[0] - 1));
   }
-  const double drift = std::abs(num / den * (t.back() - t.front())) / e[0];
+  const double drift = meter.relative();
   MESSAGE("persistent contacts: drift " << drift << ", bounded oscillation " << osc);
   CHECK(drift < 1e-6);
 }
