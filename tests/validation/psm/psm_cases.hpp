@@ -47,6 +47,27 @@ struct drag_result {
 /// Steady Stokes flow through a square array of fixed cylinders at solid fraction phi: one
 /// cylinder in a periodic L x L cell, driven by a body force g along x. L = round(r0 sqrt(pi/phi))
 /// and R = L sqrt(phi/pi), so the solid fraction is exactly phi and R is within 2 % of r0.
+// Runs `fluid` in chunks until the superficial velocity changes by less than `tolerance`
+// (relative) over one chunk, or max_steps: that velocity and the steps it took.
+struct steady_flow {
+  double superficial;
+  std::size_t steps;
+};
+template <class Fluid, class Superficial>
+steady_flow run_to_steady(Fluid& fluid, std::size_t chunk, std::size_t max_steps, double tolerance,
+                          Superficial&& superficial) {
+  double last = 0;
+  std::size_t steps = 0;
+  while (steps < max_steps) {
+    fluid.run(chunk);
+    steps += chunk;
+    const double u = superficial();
+    if (std::abs(u - last) < tolerance * std::abs(u)) break;
+    last = u;
+  }
+  return {superficial(), steps};
+}
+
 template <class Weighting, class Solid>
 drag_result cylinder_array_drag(double phi, double r0, double tau, double tolerance = 1e-6,
                                 std::size_t max_steps = 400000) {
@@ -89,16 +110,7 @@ drag_result cylinder_array_drag(double phi, double r0, double tau, double tolera
   // an error of about that size in U.
   const double tc = double(L * L) / (4.0 * std::numbers::pi * std::numbers::pi * nu);
   const auto chunk = std::max<std::size_t>(50, static_cast<std::size_t>(tc / 4));
-  double last = 0;
-  std::size_t steps = 0;
-  while (steps < max_steps) {
-    fluid.run(chunk);
-    steps += chunk;
-    const double u = superficial();
-    if (std::abs(u - last) < tolerance * std::abs(u)) break;
-    last = u;
-  }
-  const double U = superficial();
+  const auto [U, steps] = run_to_steady(fluid, chunk, max_steps, tolerance, superficial);
   const auto loads = mrfluid::sum_hydrodynamic_loads(cov, 1);
   res.drag = g * double(L * L) / (nu * U);  // mu = rho0 nu with rho0 = 1
   res.error = res.drag / res.reference - 1.0;
@@ -155,16 +167,7 @@ drag_result sphere_array_drag(double phi, double r0, double tau, double toleranc
   // Mean-flow relaxation time L^3 / (6 pi nu R K); check every quarter of it.
   const double tm = cell / (6.0 * pi * nu * R * res.reference);
   const auto chunk = std::max<std::size_t>(20, static_cast<std::size_t>(tm / 4));
-  double last = 0;
-  std::size_t steps = 0;
-  while (steps < max_steps) {
-    fluid.run(chunk);
-    steps += chunk;
-    const double u = superficial();
-    if (std::abs(u - last) < tolerance * std::abs(u)) break;
-    last = u;
-  }
-  const double U = superficial();
+  const auto [U, steps] = run_to_steady(fluid, chunk, max_steps, tolerance, superficial);
   const auto loads = mrfluid::sum_hydrodynamic_loads(cov, 1);
   res.drag = g * cell / (6.0 * pi * nu * R * U);
   res.error = res.drag / res.reference - 1.0;
