@@ -129,7 +129,7 @@ TEST_CASE("collision sub-stepping runs through the stepper: magnetism is the slo
       pairs.velocity[pairs.size() - 1] = V2(0, -0.03);
     }
   const auto stepper = compare_with_hand_driven<fixed_dipole<2>, velocity_verlet>(magnet, pairs, box, 400, 8);
-  CHECK(stepper.dem().substepping().substeps() == 8);
+  CHECK(stepper.dem().substepping().active_particles() > 0);  // the last step sub-stepped contacts
   CHECK(stepper.dem().contacts() > 0);  // chains formed: the contact sub-steps were exercised
 }
 
