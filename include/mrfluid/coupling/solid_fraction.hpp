@@ -99,11 +99,13 @@ struct gauss_legendre_01 {
 
 }  // namespace detail
 
-/// Exact area of the disc (centre (cx, cy), radius r) inside [x0, x1] x [y0, y1].
-template <class Real>
-[[nodiscard]] Real disc_rectangle_area(Real cx, Real cy, Real r, Real x0, Real x1, Real y0,
-                                       Real y1) noexcept {
-  static_assert(std::is_floating_point_v<Real>, "disc_rectangle_area: Real must be a floating-point type");
+namespace detail {
+/// disc_rectangle_area with the corner areas from corner(k), k = 0..3 for the corners (x1, y1),
+/// (x0, y1), (x1, y0), (x0, y0) relative to the centre, so that a caller may share the corners of
+/// neighbouring cells; the same operations in the same order as disc_rectangle_area.
+template <class Real, class Corner>
+MRFLUID_ALWAYS_INLINE Real disc_rectangle_area_from(Real cx, Real cy, Real r, Real x0, Real x1, Real y0,
+                                                    Real y1, Corner&& corner) noexcept {
   if (!(r > Real(0)) || !(x1 > x0) || !(y1 > y0)) return Real(0);
   const Real ax = x0 - cx, bx = x1 - cx, ay = y0 - cy, by = y1 - cy;
   // Nearest and farthest points of the rectangle from the centre: empty and full cells are exact.
@@ -111,10 +113,18 @@ template <class Real>
   if (nx * nx + ny * ny >= r * r) return Real(0);
   const Real fx = std::max(-ax, bx), fy = std::max(-ay, by);
   if (fx * fx + fy * fy <= r * r) return (x1 - x0) * (y1 - y0);
-  using detail::disc_corner_area;
-  const Real a = disc_corner_area(bx, by, r) - disc_corner_area(ax, by, r) - disc_corner_area(bx, ay, r) +
-                 disc_corner_area(ax, ay, r);
+  const Real a = corner(0, bx, by) - corner(1, ax, by) - corner(2, bx, ay) + corner(3, ax, ay);
   return std::clamp(a, Real(0), (x1 - x0) * (y1 - y0));
+}
+}  // namespace detail
+
+/// Exact area of the disc (centre (cx, cy), radius r) inside [x0, x1] x [y0, y1].
+template <class Real>
+[[nodiscard]] Real disc_rectangle_area(Real cx, Real cy, Real r, Real x0, Real x1, Real y0,
+                                       Real y1) noexcept {
+  static_assert(std::is_floating_point_v<Real>, "disc_rectangle_area: Real must be a floating-point type");
+  return detail::disc_rectangle_area_from(
+      cx, cy, r, x0, x1, y0, y1, [r](int, Real x, Real y) { return detail::disc_corner_area(x, y, r); });
 }
 
 /// Volume of the ball (centre c, radius r) inside the box [lo, hi], by Gauss-Legendre quadrature
@@ -212,6 +222,11 @@ struct lattice_extent {
   }
 };
 
+/// Corners of a particle's bounding box (2D) up to which for_each_covered_cell shares the corner
+/// areas between cells (a 30 x 30 grid: radii up to ~13 lattice units); larger particles take the
+/// per-cell path.
+inline constexpr int max_shared_corners = 900;
+
 /// Calls f(node, offset, gamma) for every cell the particle (centre x, radius r, lattice units)
 /// overlaps with gamma > 0: `node` is the cell's index folded into the lattice (std::array<int,
 /// Dim>), `offset` the vector from the particle centre to the node (cell centre) in the image
@@ -236,6 +251,41 @@ void for_each_covered_cell(const lattice_extent<Dim>& lat, const Eigen::Matrix<R
     hi[kk] = static_cast<int>(std::floor(x[k] + r));
     if (!lat.periodic[kk]) lo[kk] = std::max(lo[kk], 0), hi[kk] = std::min(hi[kk], lat.n[kk] - 1);
     if (lo[kk] > hi[kk]) return;
+  }
+  if constexpr (Dim == 2) {
+    // Neighbouring cells share corners: each corner area (two atan2 outside the circle) is
+    // computed once per particle, on a grid of the bounding box's corners, instead of once per
+    // cell it bounds. Same values, same combination as cell_solid_fraction (bit for bit).
+    const int cx = hi[0] - lo[0] + 2, cy = hi[1] - lo[1] + 2;
+    if (cx * cy <= max_shared_corners) {
+      std::array<Real, max_shared_corners>
+          area;  // NOLINT(cppcoreguidelines-pro-type-member-init): set before use
+      std::array<bool, max_shared_corners> known;  // NOLINT(cppcoreguidelines-pro-type-member-init)
+      std::fill_n(known.begin(), cx * cy, false);
+      for (int j = lo[1]; j <= hi[1]; ++j) {
+        for (int i = lo[0]; i <= hi[0]; ++i) {
+          const int k0 = (i - lo[0]) + cx * (j - lo[1]);
+          // corner k of the cell: 0 (i+1, j+1), 1 (i, j+1), 2 (i+1, j), 3 (i, j)
+          const std::array<int, 4> at{k0 + 1 + cx, k0 + cx, k0 + 1, k0};
+          const Real x0 = Real(i), y0 = Real(j);
+          const Real g = detail::disc_rectangle_area_from(
+              x[0], x[1], r, x0, x0 + Real(1), y0, y0 + Real(1), [&](int k, Real u, Real v) {
+                const auto slot = static_cast<std::size_t>(at[static_cast<std::size_t>(k)]);
+                if (!known[slot]) area[slot] = detail::disc_corner_area(u, v, r), known[slot] = true;
+                return area[slot];
+              });
+          if (!(g > Real(0))) continue;
+          const vec offset(Real(i) + Real(0.5) - x[0], Real(j) + Real(0.5) - x[1]);
+          std::array<int, Dim> node{};
+          for (std::size_t k = 0; k < 2; ++k) {
+            const int w = (k == 0 ? i : j) % lat.n[k];
+            node[k] = w < 0 ? w + lat.n[k] : w;
+          }
+          f(node, static_cast<const vec&>(offset), g);
+        }
+      }
+      return;
+    }
   }
   std::array<int, Dim> i = lo;
   while (true) {
