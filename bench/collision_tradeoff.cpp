@@ -1,4 +1,4 @@
-// Accuracy against cost of collision sub-stepping (dem/collision_substepping.hpp): an elastic
+// Accuracy against cost of collision sub-stepping (integrate/respa.hpp): an elastic
 // granular gas run over the time of 1e4 steps at 0.1 of the critical step, either with M = 1 ... 32
 // contact sub-steps (args M:k = M:1), or plain velocity Verlet with the whole step refined k times
 // (1:k, 1e4 k steps): the same physical time, so the costs compare directly. One benchmark
@@ -26,15 +26,25 @@
 
 #include <mrfluid/dem/contact/hertz.hpp>
 #include <mrfluid/dem/dem_system.hpp>
+#include <mrfluid/integrate/respa.hpp>
 #include <mrfluid/integrate/velocity_verlet.hpp>
 #include <mrfluid/observe/energy_drift.hpp>
 
 namespace {
 
 using v2 = Eigen::Vector2d;
-using gas_system = mrfluid::dem_system<2, mrfluid::hertz<>, mrfluid::velocity_verlet>;
+template <class Integ>
+using gas_system = mrfluid::dem_system<2, mrfluid::hertz<>, Integ>;
 
-gas_system make_gas(std::size_t substeps) {
+// M = 1: plain velocity Verlet; M > 1: respa(M) around it.
+template <class F>
+auto with_integrator(std::size_t substeps, F&& f) {
+  if (substeps == 1) return f(mrfluid::velocity_verlet{});
+  return f(mrfluid::respa<mrfluid::velocity_verlet>(substeps));
+}
+
+template <class Integ>
+gas_system<Integ> make_gas(Integ integ) {
   constexpr int side = 20;
   constexpr double R = 1e-3;
   const double m = 7.8e3 * 4.0 / 3.0 * std::numbers::pi * R * R * R;
@@ -49,15 +59,11 @@ gas_system make_gas(std::size_t substeps) {
                     v2(gauss(rng), gauss(rng)));
   double v_max = 0;
   for (const auto& v : p.velocity) v_max = std::max(v_max, v.norm());
-  gas_system::params prm;
+  mrfluid::dem_params<double> prm;
   prm.characteristic_overlap = law.max_overlap(2 * v_max, R / 2, m / 2) / R;
-  prm.collision_substeps = substeps;
   std::vector<mrfluid::flat_wall<2>> walls{mrfluid::flat_wall<2>::make(v2(0, 0), v2(0, 1)),
                                            mrfluid::flat_wall<2>::make(v2(0, L), v2(0, -1))};
-  return {p,     mrfluid::periodic_box<2>(v2(0, 0), v2(L, L), {true, false}),
-          law,   law,
-          walls, mrfluid::velocity_verlet{},
-          prm};
+  return {p, mrfluid::periodic_box<2>(v2(0, 0), v2(L, L), {true, false}), law, law, walls, integ, prm};
 }
 
 // The run again, untimed, with the energy recorded at every step (the scheme is deterministic:
@@ -65,8 +71,9 @@ gas_system make_gas(std::size_t substeps) {
 struct accuracy {
   double drift, end_to_end, active_fraction;
 };
-accuracy measure(std::size_t substeps, int refine, int steps) {
-  auto sys = make_gas(substeps);
+template <class Integ>
+accuracy measure(Integ integ, int refine, int steps) {
+  auto sys = make_gas(integ);
   const double dt = sys.recommended_time_step() / refine;
   const double e0 = sys.kinetic_energy() + sys.potential_energy();
   mrfluid::energy_drift drift;
@@ -76,7 +83,7 @@ accuracy measure(std::size_t substeps, int refine, int steps) {
     sys.step(dt);
     e = sys.kinetic_energy() + sys.potential_energy();
     drift.add(sys.time(), e);
-    active += static_cast<double>(sys.substepping().active_particles());
+    if constexpr (sys.substeps_contacts) active += static_cast<double>(sys.integrator().active_particles());
   }
   return {drift.relative(), std::abs(e / e0 - 1),
           active / (static_cast<double>(steps) * static_cast<double>(sys.particles().size()))};
@@ -87,14 +94,17 @@ void BM_gas_energy(benchmark::State& state) {
   const auto refine = static_cast<int>(state.range(1));
   const int steps = 10000 * refine;
   for (auto _ : state) {
-    state.PauseTiming();
-    auto sys = make_gas(substeps);
-    const double dt = sys.recommended_time_step() / refine;
-    state.ResumeTiming();
-    for (int s = 0; s < steps; ++s) sys.step(dt);
-    benchmark::DoNotOptimize(sys.particles().position.data());
+    with_integrator(substeps, [&](auto integ) {
+      state.PauseTiming();
+      auto sys = make_gas(integ);
+      const double dt = sys.recommended_time_step() / refine;
+      state.ResumeTiming();
+      for (int s = 0; s < steps; ++s) sys.step(dt);
+      benchmark::DoNotOptimize(sys.particles().position.data());
+      return 0;
+    });
   }
-  const accuracy a = measure(substeps, refine, steps);
+  const accuracy a = with_integrator(substeps, [&](auto integ) { return measure(integ, refine, steps); });
   state.counters["energy_drift"] = a.drift;
   state.counters["end_to_end"] = a.end_to_end;
   state.counters["active_fraction"] = a.active_fraction;

@@ -130,29 +130,35 @@ void BM_hand_composed(benchmark::State& state) {
   std::vector<double> r(n_particles), w(n_particles);
   hydrodynamic_loads<2> loads;
   loads.resize(n_particles);
-  bool initial = true, pending = false;
-  auto forces = [&](particle_set<2>& p) {
-    if (pending && !initial) {
-      for (std::size_t i = 0; i < p.size(); ++i) {
-        x[i] = p.position[i] / h;
-        r[i] = p.radius[i] / h;
-        v[i] = p.velocity[i] * (dt / h);
-        w[i] = p.omega[i] * dt;
-      }
-      coverage.build(x, r, v, w);
-      fluid.step();
-      sum_hydrodynamic_loads(coverage, p.size(), loads);
-      pending = false;
-    }
+  auto magnetic = [&](particle_set<2>& p) {
     pairs.update(p.position);
     (void)magnet.update_moments(p, dem.box(), pairs.pairs());
     magnet.accumulate_forces(p, dem.box(), pairs.pairs());
-    if (!initial) add_hydrodynamic_loads(loads, cu, p);
-    initial = false;
   };
+  auto fluid_step = [&](const particle_set<2>& p) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      x[i] = p.position[i] / h;
+      r[i] = p.radius[i] / h;
+      v[i] = p.velocity[i] * (dt / h);
+      w[i] = p.omega[i] * dt;
+    }
+    coverage.build(x, r, v, w);
+    fluid.step();
+    sum_hydrodynamic_loads(coverage, p.size(), loads);
+  };
+  dem.evaluate_initial_contacts();
+  magnetic(dem.particles());
+  dem.complete_initial_forces();
   auto one_step = [&] {
-    pending = true;
-    for (int k = 0; k < ns; ++k) dem.step(dts, forces);
+    auto& p = dem.particles();
+    for (int k = 0; k < ns; ++k) {
+      dem.advance(dts);
+      dem.evaluate_contacts();
+      magnetic(p);
+      if (k == 0) fluid_step(p);
+      add_hydrodynamic_loads(loads, cu, p);
+      dem.finish_step(dts);
+    }
   };
   for (int k = 0; k < 5; ++k) one_step();
   for (auto _ : state) one_step();

@@ -33,6 +33,7 @@
 #include <mrfluid/dem/contact/hertz.hpp>
 #include <mrfluid/dem/dem_system.hpp>
 #include <mrfluid/integrate/central_difference.hpp>
+#include <mrfluid/integrate/respa.hpp>
 #include <mrfluid/integrate/velocity_verlet.hpp>
 
 namespace {
@@ -50,9 +51,9 @@ double sphere_measure() {
 
 // gas: a jittered simple lattice of n^Dim sites at fraction phi, random velocities ~0.1 m/s
 template <int Dim, class Integ = mrfluid::central_difference>
-mrfluid::dem_system<Dim, mrfluid::hertz<>, Integ> gas(
-    std::size_t target, double phi,
-    typename mrfluid::dem_system<Dim, mrfluid::hertz<>, Integ>::params prm = {}) {
+mrfluid::dem_system<Dim, mrfluid::hertz<>, Integ> gas(std::size_t target, double phi,
+                                                      mrfluid::dem_params<double> prm = {},
+                                                      Integ integ = {}) {
   const auto side = static_cast<std::size_t>(std::llround(std::pow(double(target), 1.0 / Dim)));
   const double a = std::pow(sphere_measure<Dim>() / phi, 1.0 / Dim);  // lattice spacing
   std::mt19937 rng(1);
@@ -76,7 +77,7 @@ mrfluid::dem_system<Dim, mrfluid::hertz<>, Integ> gas(
   const mrfluid::periodic_box<Dim> box(vec<Dim>::Zero(), vec<Dim>::Constant(double(side) * a), {});
   std::array<bool, Dim> periodic;
   periodic.fill(true);
-  return {p, mrfluid::periodic_box<Dim>(box.lower(), box.upper(), periodic), law, Integ{}, prm};
+  return {p, mrfluid::periodic_box<Dim>(box.lower(), box.upper(), periodic), law, integ, prm};
 }
 
 // chains along x: side_x particles per chain, chains on a (Dim-1)-dimensional grid
@@ -172,21 +173,20 @@ void BM_dem_step(benchmark::State& state) {
   state.counters["rebuilds_per_step"] = double(sys.neighbours().rebuilds() - rebuilds0) / steps;
 }
 
-// Collision sub-stepping (dem/collision_substepping.hpp) on the 2D gas with velocity Verlet:
+// Collision sub-stepping (integrate/respa.hpp) on the 2D gas around velocity Verlet:
 // the price of integrating the colliding particles at dt / M. active_fraction = particles
 // sub-stepped per step / N.
 void BM_collision_substeps(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const double phi = double(state.range(1)) / 100.0;
-  typename mrfluid::dem_system<2, mrfluid::hertz<>, mrfluid::velocity_verlet>::params prm;
-  prm.collision_substeps = static_cast<std::size_t>(state.range(2));
-  auto sys = gas<2, mrfluid::velocity_verlet>(n, phi, prm);
+  using respa = mrfluid::respa<mrfluid::velocity_verlet>;
+  auto sys = gas<2, respa>(n, phi, {}, respa(static_cast<std::size_t>(state.range(2))));
   const double dt = sys.recommended_time_step();
   for (int s = 0; s < 20; ++s) sys.step(dt);
   double active = 0, steps = 0;
   for (auto _ : state) {
     sys.step(dt);
-    active += double(sys.substepping().active_particles());
+    active += double(sys.integrator().active_particles());
     steps += 1;
   }
   const double np = double(sys.particles().size());

@@ -3,6 +3,7 @@ find_package(doctest REQUIRED)
 # One shared doctest main, compiled once for all test programs.
 add_library(mrfluid_doctest_main STATIC doctest_main.cpp)
 target_link_libraries(mrfluid_doctest_main PUBLIC doctest::doctest mrfluid_dev)
+target_include_directories(mrfluid_doctest_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
 # mrfluid_add_test(NAME <name> SOURCES <files...> [LABELS <labels...>] [TIMEOUT <s>])
 # Builds one doctest program and registers it with ctest. Labels: unit, validation, static, packaging.

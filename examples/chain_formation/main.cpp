@@ -5,7 +5,10 @@
 // 5/10/20/30 % area fraction; random non-overlapping start from a seed; mutual dipole model
 // (Gauss-Seidel), Hertz contact with iron's nu and a softened modulus, free-draining Stokes drag
 // with the overdamped integrator (the inertial relaxation time m / 6 pi eta R is 35 ns).
-// Spheres with in-plane moments (3D dipole field evaluated in the plane).
+// Spheres with in-plane moments (3D dipole field evaluated in the plane). The scene runs on the
+// library's coupled_stepper without a fluid lattice (coupling/coupled_stepper.hpp): contacts, then
+// the magnetic model with its neighbour list (magnetic/magnetic_interaction.hpp), then the
+// overdamped integrator, which carries the Stokes drag.
 //
 // Magnetic model (--model): mutual (default; mutual_dipole, Gauss-Seidel), fixed (fixed_dipole),
 // tabulated (cutoff_tabulated, fixed moments + exact two-sphere near field) or tabulated-mutual
@@ -27,7 +30,8 @@
 // chains flip-flop (a bounded limit cycle of the nonlinear Hertz springs) and the kinetic energy
 // never settles.
 //
-// Output in --out DIR: kinetic_energy.csv (t, KE, iterations, residual, max overlap / R),
+// Output in --out DIR: kinetic_energy.csv (t, KE, iterations, residual, max overlap / R, largest
+// magnetic force on a particle, contacts; every 20th step),
 // particles_*.vtp (ParaView), particles_final.csv (x, y, R, chain), summary.csv, and
 // chains.png when python3 and scripts/plot_chains.py are found.
 //
@@ -50,13 +54,13 @@
 #include <vector>
 
 #include "mrfluid/core/box.hpp"
+#include "mrfluid/coupling/coupled_stepper.hpp"
 #include "mrfluid/dem/contact/hertz.hpp"
-#include "mrfluid/dem/dem_system.hpp"
-#include "mrfluid/dem/verlet_list.hpp"
 #include "mrfluid/integrate/overdamped.hpp"
 #include "mrfluid/io/vtk.hpp"
 #include "mrfluid/magnetic/cutoff_tabulated.hpp"
 #include "mrfluid/magnetic/fixed_dipole.hpp"
+#include "mrfluid/magnetic/magnetic_interaction.hpp"
 #include "mrfluid/magnetic/mutual_dipole.hpp"
 #include "mrfluid/observe/chains.hpp"
 #include "mrfluid/observe/steady_state.hpp"
@@ -140,6 +144,132 @@ int print_table(const std::vector<std::string>& dirs) {
         "|\n",
         v[0], v[1], 1e3 * v[2], v[12] > 0 ? "" : " (not steady)", 1e3 * v[3], v[2] / v[3], v[4], v[5], v[6],
         v[10], 1e3 * v[21], v[11]);
+  }
+  return 0;
+}
+
+// Runs the stepper to steady state (or o.max_time) and writes the outputs of the header comment.
+template <class Stepper>
+int run_scene(Stepper& sys, const options& o, const periodic_box<2>& box, const magnetic_properties<2>& mp,
+              int n, double seed_time, double dt, double E, double f_max, double R) {
+  // ---- run -----------------------------------------------------------------------------------
+  steady_state_detector<> detect({o.threshold, o.window, 0.25});
+  std::ofstream ke(fs::path(o.out) / "kinetic_energy.csv");
+  ke << "time_s,kinetic_energy_J,gs_iterations,residual,max_overlap_over_R,max_magnetic_force_N,contacts\n";
+  std::vector<std::pair<double, std::size_t>> contact_history;
+  double max_overlap = 0, max_fmag = 0, step_fmag = 0;
+  int iters_max = 0;
+  std::size_t fall_backs = 0;
+  particle_set<2> scratch;  // the magnetic forces alone, at the sampled steps
+  auto magnetic_force_max = [&]() {
+    scratch = sys.particles();
+    scratch.clear_forces();
+    sys.magnetic().accumulate_forces(scratch, sys.dem().box(), sys.magnetism().pairs().pairs());
+    double f = 0;
+    for (const auto& v : scratch.force) f = std::max(f, v.norm());
+    return f;
+  };
+  const auto wall0 = std::chrono::steady_clock::now();
+  const std::size_t sample = 20;
+  double next_snapshot = 0;
+  int snap = 0;
+  bool steady = false;
+  std::size_t steps = 0;
+  auto snapshot = [&]() {
+    char name[64];
+    std::snprintf(name, sizeof name, "particles_%04d.vtp", snap++);
+    write_vtk_particles(fs::path(o.out) / name, sys.particles());
+  };
+  const auto& dem = sys.dem();
+  while (dem.time() < o.max_time) {
+    sys.step();
+    ++steps;
+    const magnetic_report& rep = sys.last_magnetic_report();
+    fall_backs += rep.fell_back ? 1 : 0;
+    iters_max = std::max(iters_max, rep.iterations);
+    max_overlap = std::max(max_overlap, dem.contact_stats().max_overlap_ratio);
+    if (steps % sample == 0) {
+      step_fmag = magnetic_force_max();
+      max_fmag = std::max(max_fmag, step_fmag);
+      const double e = dem.kinetic_energy();
+      ke << dem.time() << ',' << e << ',' << rep.iterations << ',' << rep.residual << ','
+         << dem.contact_stats().max_overlap_ratio << ',' << step_fmag << ',' << dem.contacts() << '\n';
+      contact_history.emplace_back(dem.time(), dem.contacts());
+      if (detect.add(dem.time(), e)) {
+        steady = true;
+        break;
+      }
+    }
+    if (dem.time() >= next_snapshot) {
+      snapshot();
+      next_snapshot += o.snapshot_every;
+    }
+  }
+  snapshot();
+  ke.close();  // complete on disk before the plot script reads it
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+
+  // ---- chains --------------------------------------------------------------------------------
+  const auto& q = sys.particles();
+  cell_list<2> cl(box, 2 * R * 1.05);
+  const auto pairs = cl.find_pairs(q.position);
+  const auto cs = find_chains(q, box, std::span<const index_pair>(pairs), mp.H0, 0.05);
+  {
+    std::ofstream f(fs::path(o.out) / "particles_final.csv");
+    f << "x_m,y_m,radius_m,chain\n";
+    f.precision(10);
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      const V2 w = box.wrap(q.position[i]);
+      f << w.x() << ',' << w.y() << ',' << q.radius[i] << ',' << cs.label[i] << '\n';
+    }
+  }
+  const double tr = steady ? detect.response_time() : dem.time();
+  // secondary measure: the time at which the number of contacts first reaches 90 % of its final value
+  double t90 = 0;
+  const std::size_t final_contacts = contact_history.empty() ? 0 : contact_history.back().second;
+  for (const auto& [t, c] : contact_history) {
+    if (10 * c >= 9 * final_contacts) {
+      t90 = t;
+      break;
+    }
+  }
+  {
+    std::ofstream f(fs::path(o.out) / "summary.csv");
+    f << "fraction,particles,response_time_s,seed_response_time_s,chains,mean_length,mean_angle_deg,"
+         "weighted_angle_deg,longest,spanning,max_overlap_over_R,wall_s,steady,steps,dt_s,E_Pa,mean_"
+         "iterations,"
+         "max_iterations,fall_backs,max_magnetic_force_N,F_max_N,t90_contacts_s\n";
+    f << o.fraction << ',' << n << ',' << tr << ',' << seed_time << ',' << cs.chains << ',' << cs.mean_length
+      << ',' << cs.mean_orientation_deg << ',' << cs.weighted_orientation_deg << ',' << cs.longest << ','
+      << cs.spanning << ',' << max_overlap << ',' << wall << ',' << (steady ? 1 : 0) << ',' << steps << ','
+      << dt << ',' << E << ',' << static_cast<double>(sys.magnetic_iterations()) / static_cast<double>(steps)
+      << ',' << iters_max << ',' << fall_backs << ',' << max_fmag << ',' << f_max << ',' << t90 << '\n';
+  }
+  std::printf("  %s after %zu steps, t = %.4f s (wall %.1f s)\n", steady ? "steady" : "NOT steady (max time)",
+              steps, dem.time(), wall);
+  std::printf(
+      "  response time %.1f ms (seed %.0f ms); criterion: KE <= %.3g KE_max from t_s on, held >= %.3g s and "
+      ">= 25 %% of t_s\n",
+      1e3 * tr, 1e3 * seed_time, o.threshold, o.window);
+  std::printf("  contacts reach 90 %% of their final number (%zu) at %.1f ms\n", final_contacts, 1e3 * t90);
+  std::printf(
+      "  chains %zu (isolated %zu), mean length %.2f, longest %zu, spanning %zu, mean angle to field %.1f "
+      "deg "
+      "(length-weighted %.1f)\n",
+      cs.chains, cs.isolated, cs.mean_length, cs.longest, cs.spanning, cs.mean_orientation_deg,
+      cs.weighted_orientation_deg);
+  std::printf("  Gauss-Seidel: %.2f iterations per step on average, max %d, fall-backs %zu\n",
+              static_cast<double>(sys.magnetic_iterations()) / static_cast<double>(steps), iters_max,
+              fall_backs);
+  std::printf("  largest overlap %.4f R (target %.3g R); largest net magnetic force %.3e N (F_max %.3e N)\n",
+              max_overlap, o.overlap_fraction, max_fmag, f_max);
+
+  // the system python first (Debian's python3-matplotlib), then whatever python3 is on the PATH
+  const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  if (fs::exists(o.plot_script) && std::system(("command -v " + python + " > /dev/null 2>&1").c_str()) == 0) {
+    const std::string cmd = python + " " + o.plot_script + " " + o.out + " > /dev/null";
+    if (std::system(cmd.c_str()) != 0)
+      std::fprintf(stderr, "  (plot script failed; the data files are written)\n");
   }
   return 0;
 }
@@ -264,13 +394,11 @@ int main(int argc, char** argv) {
   const double dt = 0.075 * 2 * gamma / k_contact;  // 0.15 gamma / k, see the header
   const double t_relax = drag.relaxation_time(p, 0);
 
-  dem_system<2, hertz<double>, overdamped<>>::params dp;
+  dem_params<double> dp;
   dp.allow_above_critical_time_step =
       true;  // Eq. 2.10 is an inertial limit; the overdamped one is 2 gamma / k
   dp.max_overlap = 0.2;
   dp.skin_fraction = 0.5;
-  dem_system<2, hertz<double>, overdamped<>> sys(p, box, hertz<double>({E, nu}), overdamped<>(drag), dp);
-  verlet_list<2> mag_pairs(box, rc, 0.5 * R);
 
   std::printf("chain formation: %d %% area fraction, %d particles, seed %u, magnetic model %s\n", o.fraction,
               n, o.seed, o.model.c_str());
@@ -283,128 +411,17 @@ int main(int argc, char** argv) {
   std::printf("  drag gamma = %.4e kg/s, m/gamma = %.3g s; dt = %.4e s; r_c = %.3g R\n", gamma, t_relax, dt,
               rc / R);
 
-  // ---- run -----------------------------------------------------------------------------------
-  steady_state_detector<> detect({o.threshold, o.window, 0.25});
-  std::ofstream ke(fs::path(o.out) / "kinetic_energy.csv");
-  ke << "time_s,kinetic_energy_J,gs_iterations,residual,max_overlap_over_R,max_magnetic_force_N,contacts\n";
-  std::vector<std::pair<double, std::size_t>> contact_history;
-  magnetic_report rep;
-  double max_overlap = 0, max_fmag = 0, step_fmag = 0;
-  long iters_total = 0;
-  int iters_max = 0;
-  std::size_t fall_backs = 0;
-  std::vector<V2> before;
-  auto magnetic = [&](particle_set<2>& q) {
-    mag_pairs.update(q.position);
-    std::visit(
-        [&](auto& m) {
-          rep = m.update_moments(q, sys.box(), mag_pairs.pairs());
-          before.assign(q.force.begin(), q.force.end());
-          m.accumulate_forces(q, sys.box(), mag_pairs.pairs());
-        },
-        magnet);
-    fall_backs += rep.fell_back ? 1 : 0;
-    step_fmag = 0;
-    for (std::size_t i = 0; i < q.size(); ++i)
-      step_fmag = std::max(step_fmag, (q.force[i] - before[i]).norm());
-    iters_total += rep.iterations;
-    iters_max = std::max(iters_max, rep.iterations);
-  };
-  const auto wall0 = std::chrono::steady_clock::now();
-  const std::size_t sample = 20;
-  double next_snapshot = 0;
-  int snap = 0;
-  bool steady = false;
-  std::size_t steps = 0;
-  auto snapshot = [&]() {
-    char name[64];
-    std::snprintf(name, sizeof name, "particles_%04d.vtp", snap++);
-    write_vtk_particles(fs::path(o.out) / name, sys.particles());
-  };
-  while (sys.time() < o.max_time) {
-    sys.step(dt, magnetic);
-    ++steps;
-    max_overlap = std::max(max_overlap, sys.contact_stats().max_overlap_ratio);
-    max_fmag = std::max(max_fmag, step_fmag);
-    if (steps % sample == 0) {
-      const double e = sys.kinetic_energy();
-      ke << sys.time() << ',' << e << ',' << rep.iterations << ',' << rep.residual << ','
-         << sys.contact_stats().max_overlap_ratio << ',' << step_fmag << ',' << sys.contacts() << '\n';
-      contact_history.emplace_back(sys.time(), sys.contacts());
-      if (detect.add(sys.time(), e)) {
-        steady = true;
-        break;
-      }
-    }
-    if (sys.time() >= next_snapshot) {
-      snapshot();
-      next_snapshot += o.snapshot_every;
-    }
-  }
-  snapshot();
-  ke.close();  // complete on disk before the plot script reads it
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-
-  // ---- chains --------------------------------------------------------------------------------
-  const auto& q = sys.particles();
-  cell_list<2> cl(box, 2 * R * 1.05);
-  const auto pairs = cl.find_pairs(q.position);
-  const auto cs = find_chains(q, box, std::span<const index_pair>(pairs), mp.H0, 0.05);
-  {
-    std::ofstream f(fs::path(o.out) / "particles_final.csv");
-    f << "x_m,y_m,radius_m,chain\n";
-    f.precision(10);
-    for (std::size_t i = 0; i < q.size(); ++i) {
-      const V2 w = box.wrap(q.position[i]);
-      f << w.x() << ',' << w.y() << ',' << q.radius[i] << ',' << cs.label[i] << '\n';
-    }
-  }
-  const double tr = steady ? detect.response_time() : sys.time();
-  // secondary measure: the time at which the number of contacts first reaches 90 % of its final value
-  double t90 = 0;
-  const std::size_t final_contacts = contact_history.empty() ? 0 : contact_history.back().second;
-  for (const auto& [t, c] : contact_history) {
-    if (10 * c >= 9 * final_contacts) {
-      t90 = t;
-      break;
-    }
-  }
-  {
-    std::ofstream f(fs::path(o.out) / "summary.csv");
-    f << "fraction,particles,response_time_s,seed_response_time_s,chains,mean_length,mean_angle_deg,"
-         "weighted_angle_deg,longest,spanning,max_overlap_over_R,wall_s,steady,steps,dt_s,E_Pa,mean_"
-         "iterations,"
-         "max_iterations,fall_backs,max_magnetic_force_N,F_max_N,t90_contacts_s\n";
-    f << o.fraction << ',' << n << ',' << tr << ',' << seed_time << ',' << cs.chains << ',' << cs.mean_length
-      << ',' << cs.mean_orientation_deg << ',' << cs.weighted_orientation_deg << ',' << cs.longest << ','
-      << cs.spanning << ',' << max_overlap << ',' << wall << ',' << (steady ? 1 : 0) << ',' << steps << ','
-      << dt << ',' << E << ',' << static_cast<double>(iters_total) / static_cast<double>(steps) << ','
-      << iters_max << ',' << fall_backs << ',' << max_fmag << ',' << f_max << ',' << t90 << '\n';
-  }
-  std::printf("  %s after %zu steps, t = %.4f s (wall %.1f s)\n", steady ? "steady" : "NOT steady (max time)",
-              steps, sys.time(), wall);
-  std::printf(
-      "  response time %.1f ms (seed %.0f ms); criterion: KE <= %.3g KE_max from t_s on, held >= %.3g s and "
-      ">= 25 %% of t_s\n",
-      1e3 * tr, 1e3 * seed_time, o.threshold, o.window);
-  std::printf("  contacts reach 90 %% of their final number (%zu) at %.1f ms\n", final_contacts, 1e3 * t90);
-  std::printf(
-      "  chains %zu (isolated %zu), mean length %.2f, longest %zu, spanning %zu, mean angle to field %.1f "
-      "deg "
-      "(length-weighted %.1f)\n",
-      cs.chains, cs.isolated, cs.mean_length, cs.longest, cs.spanning, cs.mean_orientation_deg,
-      cs.weighted_orientation_deg);
-  std::printf("  Gauss-Seidel: %.2f iterations per step on average, max %d, fall-backs %zu\n",
-              static_cast<double>(iters_total) / static_cast<double>(steps), iters_max, fall_backs);
-  std::printf("  largest overlap %.4f R (target %.3g R); largest net magnetic force %.3e N (F_max %.3e N)\n",
-              max_overlap, o.overlap_fraction, max_fmag, f_max);
-
-  // the system python first (Debian's python3-matplotlib), then whatever python3 is on the PATH
-  const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  if (fs::exists(o.plot_script) && std::system(("command -v " + python + " > /dev/null 2>&1").c_str()) == 0) {
-    const std::string cmd = python + " " + o.plot_script + " " + o.out + " > /dev/null";
-    if (std::system(cmd.c_str()) != 0)
-      std::fprintf(stderr, "  (plot script failed; the data files are written)\n");
-  }
-  return 0;
+  // ---- run: the coupled stepper without a fluid lattice, for the chosen magnetic model -------
+  return std::visit(
+      [&](const auto& model) {
+        using model_t = std::decay_t<decltype(model)>;
+        using stepper_t =
+            coupled_stepper<no_lattice<2>, no_collision, hertz<double>, model_t, overdamped<>, stokes_drag<>>;
+        dem_system<2, hertz<double>, overdamped<>> dem0(p, box, hertz<double>({E, nu}), overdamped<>(drag),
+                                                        dp);
+        magnetic_interaction<model_t> magnetism(model, box, dem0.particles(), 0.5 * R);  // skin R / 2
+        stepper_t sys(std::move(dem0), std::move(magnetism), drag, dt);
+        return run_scene(sys, o, box, mp, n, seed_time, dt, E, f_max, R);
+      },
+      magnet);
 }

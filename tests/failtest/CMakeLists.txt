@@ -15,3 +15,5 @@ mrfluid_add_failtest(NAME failtest_stepper_psm_without_particles SOURCE stepper_
   REGEX "a PSM collision needs particles")
 mrfluid_add_failtest(NAME failtest_stepper_overdamped_resolved SOURCE stepper_overdamped_in_resolved_fluid.cpp
   REGEX "overdamped integrator is for free-draining scenes")
+mrfluid_add_failtest(NAME failtest_respa_without_opening_kick SOURCE respa_without_opening_kick.cpp
+  REGEX "the inner integrator needs an opening half kick")

@@ -3,30 +3,39 @@
 //
 //   coupled_stepper<Lattice, Collision, Contact, Magnetic, Integrator, Hydrodynamics, Real, Streaming>
 //
-// (the choices of each slot: coupling/scene_policies.hpp). One step (seed Section 4) is n_s DEM
-// sub-steps of dt / n_s (n_s = 1 without a fluid); each sub-step moves the particles
-// (integrator.pre_force), then evaluates the forces at the new positions: contacts (dem_system),
-// magnetic moments and forces over the pairs within the magnetic cutoff, and the hydrodynamic
-// forces. With resolved_lattice, the force evaluation of the first sub-step also advances the
-// fluid: it maps the particles onto the lattice (solid fractions and solid velocities, SI ->
-// lattice units), runs one LB step (PSM collide + stream) and sums the momentum exchange into a
-// force and torque per particle, which every sub-step of this fluid step then adds (held fixed).
-// Free draining adds the Stokes drag, unless the overdamped integrator carries it.
+// (the choices of each slot: coupling/scene_policies.hpp). It owns the components, each built by
+// the user exactly as it would be used alone and handed over:
+//   fluid       lattice_fluid                       (lbm/fluid.hpp)
+//   dem         dem_system: particles, contacts, integrator, walls   (dem/dem_system.hpp)
+//   magnetism   magnetic_interaction: the model and its neighbour list (magnetic/magnetic_interaction.hpp)
+//   exchange    psm_exchange: coverage map, SI <-> lattice, hydrodynamic loads (coupling/psm_exchange.hpp)
+//   hydro       free-draining drag (coupling/stokes_drag.hpp)
+// and step() is the schedule of seed Section 4, written out in order (docs/architecture.md):
 //
-// Why the fluid steps inside the force evaluation: with the central-difference (leapfrog)
+//   for each of the n_s DEM sub-steps of dt / n_s (n_s = 1 without a fluid):
+//     dem.advance           integrator, first half: positions to t + dt (respa: sub-stepped contacts)
+//     dem.evaluate_contacts forces cleared; pair and wall contact forces
+//     magnetism.update      moments, then magnetic forces
+//     on the first sub-step, the fluid:
+//       exchange.map_particles   particles -> coverage map (lattice units)
+//       fluid.step               PSM collide + stream
+//       exchange.collect_loads   momentum exchange summed per particle
+//     exchange.add_loads    the fluid step's loads, held over its sub-steps (SI)
+//     hydro.add_forces      free-draining drag (unless the overdamped integrator carries it)
+//     dem.finish_step       integrator, second half; blow-up checks
+//
+// Before the first step the forces at the initial state are evaluated once (contacts, magnetism,
+// free-draining drag; no hydrodynamic loads, the fluid has not acted yet).
+//
+// Why the fluid steps after the first sub-step's drift: with the central-difference (leapfrog)
 // integrator each force evaluation enters the velocities exactly once, over the next sub-step, so
 // every impulse the fluid gives up reaches the particles exactly once, one sub-step later. Fluid
 // plus particle momentum is then conserved to round-off, up to the one held sub-step impulse still
-// pending (tests/unit/stepper). The forces at the initial state (evaluated before the first
-// sub-step) carry no hydrodynamic part: the fluid has not yet acted.
+// pending (tests/unit/stepper).
 //
 // A slot that names a "no_..." policy compiles to nothing: the member is an empty type, the code
-// path an `if constexpr` that is never instantiated. Components are built by the user exactly as
-// they would be used alone (a lattice_fluid, a dem_system) and handed over, so the stepper with
-// no particles IS the plain fluid solver and the stepper with no fluid IS the DEM core.
-//
-// The stepper owns the solid-coverage map the PSM collision reads; it is held by pointer so the
-// collision's binding survives a move of the stepper.
+// path an `if constexpr` that is never instantiated. So the stepper with no particles IS the plain
+// fluid solver and the stepper with no fluid IS the DEM core (tests/unit/stepper, bit for bit).
 #pragma once
 
 #include <algorithm>
@@ -43,17 +52,15 @@
 #include "mrfluid/concepts/magnetic_model.hpp"
 #include "mrfluid/core/errors.hpp"
 #include "mrfluid/core/units.hpp"
-#include "mrfluid/coupling/coupling_units.hpp"
-#include "mrfluid/coupling/hydrodynamic_force.hpp"
+#include "mrfluid/coupling/psm_exchange.hpp"
 #include "mrfluid/coupling/scene_policies.hpp"
-#include "mrfluid/coupling/solid_fraction.hpp"
 #include "mrfluid/coupling/stokes_drag.hpp"
 #include "mrfluid/coupling/subcycling.hpp"
 #include "mrfluid/dem/dem_system.hpp"
-#include "mrfluid/dem/verlet_list.hpp"
 #include "mrfluid/integrate/overdamped.hpp"
 #include "mrfluid/io/checkpoint.hpp"
 #include "mrfluid/lbm/fluid.hpp"
+#include "mrfluid/magnetic/magnetic_interaction.hpp"
 #include "mrfluid/observe/observers.hpp"
 
 namespace mrfluid {
@@ -80,6 +87,14 @@ struct dem_slot {
 template <int Dim, class Law, class Integ>
 struct dem_slot<true, Dim, Law, Integ> {
   using type = dem_system<Dim, Law, Integ>;
+};
+template <bool Has, class M>
+struct magnetic_slot {
+  using type = absent<2>;
+};
+template <class M>
+struct magnetic_slot<true, M> {
+  using type = magnetic_interaction<M>;
 };
 }  // namespace detail
 
@@ -144,7 +159,9 @@ class coupled_stepper {
   using fluid_type = typename detail::fluid_slot<has_fluid, LatticeT, Collision, Real, Streaming>::type;
   using dem_type = typename detail::dem_slot<has_particles, dimension, Contact, Integ>::type;
   using magnetic_type = std::conditional_t<has_magnetism, Magnetic, detail::absent<2>>;
+  using magnetism_type = typename detail::magnetic_slot<has_magnetism, Magnetic>::type;
   using hydro_type = std::conditional_t<free_draining, Hydro, detail::absent<3>>;
+  using exchange_type = std::conditional_t<resolved, psm_exchange<dimension, Real>, detail::absent<4>>;
   using particles_type = particle_set<dimension, Real>;
   using vector = Eigen::Matrix<Real, dimension, 1>;
 
@@ -156,27 +173,37 @@ class coupled_stepper {
   coupled_stepper(dem_type dem, magnetic_type magnetic, hydro_type hydro,
                   Real dt) requires(!has_fluid && has_particles)
       : dem_(std::move(dem)),
-        magnetic_(std::move(magnetic)),
+        magnetism_(make_magnetism(std::move(magnetic), dem_)),
         hydro_(std::move(hydro)),
         dem_dt_(dt),
         step_dt_(dt) {
     require(dt > Real(0) && std::isfinite(dt), "dt", dt, "must be positive and finite");
-    init_magnetism();
+  }
+
+  /// The same with the magnetic component built by the caller (e.g. for another neighbour-list skin).
+  coupled_stepper(dem_type dem, magnetism_type magnetism, hydro_type hydro,
+                  Real dt) requires(!has_fluid && has_particles && has_magnetism)
+      : dem_(std::move(dem)),
+        magnetism_(std::move(magnetism)),
+        hydro_(std::move(hydro)),
+        dem_dt_(dt),
+        step_dt_(dt) {
+    require(dt > Real(0) && std::isfinite(dt), "dt", dt, "must be positive and finite");
   }
 
   /// Particles in a resolved fluid. The fluid step dt comes from `units`; each fluid step runs
   /// n_s DEM sub-steps, the smallest n_s with dt / n_s <= max_dem_dt (coupling/subcycling.hpp).
+  /// The fluid, `units` and the particle box must describe the same scene (psm_exchange checks).
   coupled_stepper(fluid_type fluid, const unit_converter& units, dem_type dem, magnetic_type magnetic,
                   Real max_dem_dt) requires(has_fluid&& has_particles&& resolved)
       : fluid_(std::move(fluid)),
         dem_(std::move(dem)),
-        magnetic_(std::move(magnetic)),
-        units_(std::make_unique<coupling_units<dimension>>(units)),
+        magnetism_(make_magnetism(std::move(magnetic), dem_)),
+        exchange_(fluid_, units, dem_.box(), dem_.particles().size()),
         substeps_(subcycle_count(units.time_step(), static_cast<double>(max_dem_dt))),
         dem_dt_(static_cast<Real>(units.time_step() / substeps_)),
         step_dt_(static_cast<Real>(units.time_step())) {
-    init_coverage(units);
-    init_magnetism();
+    fluid_.collision().bind(exchange_.coverage());
   }
 
   coupled_stepper(const coupled_stepper&) = delete;
@@ -184,12 +211,22 @@ class coupled_stepper {
   coupled_stepper(coupled_stepper&&) noexcept = default;
   coupled_stepper& operator=(coupled_stepper&&) noexcept = default;
 
-  /// Advances the whole system by one step (one fluid step, or one DEM step without a fluid).
+  /// Advances the whole system by one step (one fluid step, or one DEM step without a fluid): the
+  /// schedule of the header comment.
   void step() {
     if constexpr (has_particles) {
-      fluid_pending_ = true;
+      if (!dem_.forces_ready()) initial_forces();
+      auto& p = dem_.particles();
       for (int s = 0; s < substeps_; ++s) {
-        dem_.step(dem_dt_, [this](particles_type& p) { particle_forces(p); });
+        dem_.advance(dem_dt_);
+        dem_.evaluate_contacts();
+        if constexpr (has_magnetism) magnetism_.update(p, dem_.box());
+        if constexpr (resolved) {
+          if (s == 0) fluid_step();
+          exchange_.add_loads(p);
+        }
+        if constexpr (free_draining && !overdamped_motion) hydro_.add_forces(p);
+        dem_.finish_step(dem_dt_);
       }
     } else {
       fluid_.step();
@@ -218,13 +255,9 @@ class coupled_stepper {
     checkpoint_writer w;
     w.add_scalar("stepper.signature", signature());
     w.add_scalar("stepper.steps", static_cast<std::uint64_t>(steps_));
-    w.add_scalar("stepper.magnetic_iterations", static_cast<std::int64_t>(iterations_));
-    w.add_scalar("stepper.last_iterations", static_cast<std::int64_t>(report_.iterations));
-    w.add_scalar("stepper.last_residual", report_.residual);
-    w.add_scalar("stepper.initial_forces_done", std::uint8_t{initial_forces_done_});
     if constexpr (has_fluid) fluid_.save(w, "fluid.");
     if constexpr (has_particles) dem_.save(w, "dem.");
-    if constexpr (has_magnetism) mag_pairs_->save(w, "magnetic_pairs.");
+    if constexpr (has_magnetism) magnetism_.save(w, "magnetism.");
     w.write(path);
   }
 
@@ -239,12 +272,8 @@ class coupled_stepper {
       throw io_error("mrfluid: checkpoint '" + path.string() + "' was written by another kind of stepper");
     if constexpr (has_fluid) fluid_.load(r, "fluid.");
     if constexpr (has_particles) dem_.load(r, "dem.");
-    if constexpr (has_magnetism) mag_pairs_->load(r, "magnetic_pairs.");
+    if constexpr (has_magnetism) magnetism_.load(r, "magnetism.");
     steps_ = static_cast<std::size_t>(r.scalar<std::uint64_t>("stepper.steps"));
-    iterations_ = r.scalar<std::int64_t>("stepper.magnetic_iterations");
-    report_.iterations = static_cast<int>(r.scalar<std::int64_t>("stepper.last_iterations"));
-    report_.residual = r.scalar<double>("stepper.last_residual");
-    initial_forces_done_ = r.scalar<std::uint8_t>("stepper.initial_forces_done") != 0;
   }
 
   // ---- access ---------------------------------------------------------------------------------------
@@ -268,18 +297,26 @@ class coupled_stepper {
   [[nodiscard]] const particles_type& particles() const noexcept requires has_particles {
     return dem_.particles();
   }
-  [[nodiscard]] const magnetic_type& magnetic() const noexcept requires has_magnetism { return magnetic_; }
+  [[nodiscard]] const magnetic_type& magnetic() const noexcept requires has_magnetism {
+    return magnetism_.model();
+  }
+  [[nodiscard]] const magnetism_type& magnetism() const noexcept requires has_magnetism { return magnetism_; }
   /// What the last moment update reported (iterations, residual, fall-back).
-  [[nodiscard]] const magnetic_report& last_magnetic_report() const noexcept { return report_; }
+  [[nodiscard]] const magnetic_report& last_magnetic_report() const noexcept requires has_magnetism {
+    return magnetism_.last_report();
+  }
   /// Solver iterations summed over every moment update so far.
-  [[nodiscard]] long long magnetic_iterations() const noexcept { return iterations_; }
+  [[nodiscard]] long long magnetic_iterations() const noexcept requires has_magnetism {
+    return magnetism_.iterations();
+  }
+  [[nodiscard]] const exchange_type& exchange() const noexcept requires resolved { return exchange_; }
   /// The hydrodynamic loads of the last fluid step, lattice units (2D: per unit depth).
   [[nodiscard]] const hydrodynamic_loads<dimension, Real>& hydrodynamic_loads_lattice()
       const noexcept requires resolved {
-    return loads_;
+    return exchange_.loads();
   }
   [[nodiscard]] const solid_coverage<dimension, Real>& coverage() const noexcept requires resolved {
-    return *coverage_;
+    return exchange_.coverage();
   }
 
  private:
@@ -289,75 +326,33 @@ class coupled_stepper {
            (std::uint64_t(has_particles) << 8) | (std::uint64_t(has_magnetism) << 4) | sizeof(Real);
   }
 
-  void init_magnetism() {
+  static magnetism_type make_magnetism(magnetic_type model, const dem_type& dem) {
     if constexpr (has_magnetism) {
-      const auto& p = dem_.particles();
-      const Real rc = magnetic_.cutoff(p);
-      const Real r_max = *std::max_element(p.radius.begin(), p.radius.end());
-      mag_pairs_ = std::make_unique<verlet_list<dimension, Real>>(dem_.box(), rc, Real(0.25) * r_max);
+      return magnetism_type(std::move(model), dem.box(), dem.particles(),
+                            magnetism_type::default_skin(dem.max_radius()));
+    } else {
+      return {};
     }
   }
 
-  void init_coverage(const unit_converter& units) {
-    lattice_extent<dimension> lat;
-    const auto& ext = fluid_.extent();
-    const auto& box = dem_.box();
-    h_ = static_cast<Real>(units.lattice_spacing());
-    for (std::size_t a = 0; a < static_cast<std::size_t>(dimension); ++a) {
-      lat.n[a] = static_cast<int>(ext[a]);
-      lat.periodic[a] = !fluid_.parameters().boundary[a].walls;
-      const Real length = h_ * static_cast<Real>(ext[a]);
-      const auto ia = static_cast<Eigen::Index>(a);
-      require(std::abs(length - box.length()[ia]) <= Real(1e-9) * box.length()[ia], "box.length",
-              box.length()[ia],
-              "must equal the lattice extent times h (" + detail::to_text(length) + " m) along axis " +
-                  std::to_string(a));
-      require(lat.periodic[a] == box.periodic(static_cast<int>(a)), "box.periodic", a,
-              "the particle box and the fluid lattice must be periodic along the same axes");
-    }
-    coverage_ = std::make_unique<solid_coverage<dimension, Real>>(lat);
-    fluid_.collision().bind(*coverage_);
-    const std::size_t n = dem_.particles().size();
-    x_.resize(n), r_.resize(n), v_.resize(n), w_.resize(n);
-    loads_.resize(n);
-  }
-
-  // SI particle state -> lattice units, then the coverage map (no allocation once warm).
-  void map_particles() {
-    const auto& p = dem_.particles();
-    const Real inv_h = Real(1) / h_;
-    const Real inv_c = static_cast<Real>(step_dt_) * inv_h;  // 1 / (h / dt)
-    const vector lower = dem_.box().lower();
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      x_[i] = (p.position[i] - lower) * inv_h;
-      r_[i] = p.radius[i] * inv_h;
-      v_[i] = p.velocity[i] * inv_c;
-      w_[i] = p.omega[i] * static_cast<Real>(step_dt_);
-    }
-    coverage_->build(x_, r_, v_, w_);
-  }
-
-  void particle_forces(particles_type& p) {
-    const bool initial = !initial_forces_done_;  // dem_system's evaluation before its first step
-    initial_forces_done_ = true;
+  // The forces at the initial state (or after dem().reset()): contacts, magnetism, the loads of the
+  // last fluid step if there was one, free-draining drag.
+  void initial_forces() {
+    auto& p = dem_.particles();
+    dem_.evaluate_initial_contacts();
+    if constexpr (has_magnetism) magnetism_.update(p, dem_.box());
     if constexpr (resolved) {
-      if (fluid_pending_ && !initial) {
-        map_particles();
-        fluid_.step();
-        sum_hydrodynamic_loads(*coverage_, p.size(), loads_);
-        fluid_pending_ = false;
-      }
-    }
-    if constexpr (has_magnetism) {
-      mag_pairs_->update(p.position);
-      report_ = magnetic_.update_moments(p, dem_.box(), mag_pairs_->pairs());
-      iterations_ += report_.iterations;
-      magnetic_.accumulate_forces(p, dem_.box(), mag_pairs_->pairs());
-    }
-    if constexpr (resolved) {
-      if (!initial) add_hydrodynamic_loads(loads_, *units_, p);
+      if (steps_ > 0) exchange_.add_loads(p);
     }
     if constexpr (free_draining && !overdamped_motion) hydro_.add_forces(p);
+    dem_.complete_initial_forces();
+  }
+
+  // One fluid step at the particles' current state: map, PSM collide + stream, momentum exchange.
+  void fluid_step() {
+    exchange_.map_particles(dem_.particles());
+    fluid_.step();
+    exchange_.collect_loads();
   }
 
   template <class O>
@@ -371,22 +366,12 @@ class coupled_stepper {
 
   [[no_unique_address]] fluid_type fluid_;
   [[no_unique_address]] dem_type dem_;
-  [[no_unique_address]] magnetic_type magnetic_;
+  [[no_unique_address]] magnetism_type magnetism_;
   [[no_unique_address]] hydro_type hydro_;
-  std::unique_ptr<coupling_units<dimension>> units_;
-  std::unique_ptr<solid_coverage<dimension, Real>> coverage_;
-  std::unique_ptr<verlet_list<dimension, Real>> mag_pairs_;
-  hydrodynamic_loads<dimension, Real> loads_;
-  std::vector<vector> x_, v_;
-  std::vector<Real> r_;
-  std::vector<typename particles_type::angular_vector> w_;
-  magnetic_report report_{};
-  long long iterations_ = 0;
-  bool fluid_pending_ = false;
-  bool initial_forces_done_ = false;
+  [[no_unique_address]] exchange_type exchange_;
   std::size_t steps_ = 0;
   int substeps_ = 1;
-  Real dem_dt_ = 0, step_dt_ = 1, h_ = 1;
+  Real dem_dt_ = 0, step_dt_ = 1;
 };
 
 }  // namespace mrfluid

@@ -1,21 +1,27 @@
 // A lean DEM driver: particles + box + flat walls + a contact law + an integrator + a Verlet
-// neighbour list, advanced by step(dt). Policy-templated (no virtual call); no allocation in
-// step() once the neighbour list has reached its capacity.
+// neighbour list. Policy-templated (no virtual call); no allocation in a step once the neighbour
+// list has reached its capacity.
 //
-// One step (the Integrator contract, concepts/integrator.hpp):
-//     integrator.pre_force(dt); walls move; positions wrapped into the box;
-//     neighbour list updated (rebuilt only past half the skin); forces cleared;
-//     pair contact forces; wall contact forces; extra_forces(particles) (magnetic, fluid, ...);
-//     integrator.post_force(dt); instability checks.
-// The forces at the initial state are evaluated once, before the first step.
+// One step is four phases, which a driver (coupled_stepper, or step(dt) for contacts alone) calls
+// in this order, adding its own forces (magnetic, fluid, external) between the last two:
+//     advance(dt)          the integrator's first half: positions to t + dt (integrator.pre_force);
+//                          walls move; positions wrapped into the box. With respa (a
+//                          MultipleTimeStepIntegrator) the opening slow kick and the sub-stepped
+//                          contacts instead.
+//     evaluate_contacts()  neighbour list updated (rebuilt only past half the skin); forces cleared;
+//                          pair and wall contact forces (respa: the forces cleared, contacts held).
+//     ...the driver adds its forces to particles.force / torque (never clears them)...
+//     finish_step(dt)      integrator.post_force; the clock; instability checks.
+// Before the first step (forces_ready() false) the forces at the initial state are evaluated
+// once: evaluate_initial_contacts(), the driver's forces, complete_initial_forces().
 //
 // Safety (docs/dem.md):
 //  - the constructor validates the particles (positive radius, mass, inertia; finite state),
 //    rejects particles outside the box and pairs (or walls) overlapping by more than
 //    params.max_initial_overlap of the smaller radius, naming the indices and the value;
-//  - step(dt) refuses dt above the critical step of Eq. 2.10 (critical_time_step.hpp) unless
-//    params.allow_above_critical_time_step; for Hertz the step is re-estimated with the largest
-//    overlap seen;
+//  - advance(dt) refuses dt above the critical step of Eq. 2.10 (critical_time_step.hpp) unless
+//    params.allow_above_critical_time_step (with respa the check applies to dt / M); for Hertz the
+//    step is re-estimated with the largest overlap seen;
 //  - every params.check_interval steps: a non-finite kinetic energy, or a kinetic energy above
 //    params.energy_growth_limit times the reference energy (the larger of the initial
 //    mechanical energy and params.energy_scale), throws instability_error with the step; so does
@@ -36,7 +42,6 @@
 #include "mrfluid/core/box.hpp"
 #include "mrfluid/core/errors.hpp"
 #include "mrfluid/dem/cell_list.hpp"
-#include "mrfluid/dem/collision_substepping.hpp"
 #include "mrfluid/dem/contact_forces.hpp"
 #include "mrfluid/dem/minimum_image.hpp"
 #include "mrfluid/dem/particles.hpp"
@@ -104,8 +109,23 @@ void check_initial_configuration(const particle_set<Dim, Real>& p, const periodi
   }
 }
 
+/// Parameters of a dem_system (the same for every integrator).
+template <class Real>
+struct dem_params {
+  Real skin_fraction = Real(0.2);  ///< Verlet skin / R_max (0: search every step)
+  Real max_initial_overlap = Real(default_max_initial_overlap);  ///< δ / min(R_i, R_j) allowed at start
+  Real max_overlap = Real(0.5);  ///< δ / min(R_i, R_j) treated as a blow-up during the run
+  /// δ / R_max at which the Hertz stiffness sets the critical step (ignored by linear laws).
+  Real characteristic_overlap = Real(0.01);
+  bool allow_above_critical_time_step = false;
+  Real energy_growth_limit = Real(1e6);  ///< kinetic energy / reference energy treated as a blow-up
+  Real energy_scale = Real(0);           ///< floor of the reference energy [J]
+  std::size_t check_interval = 1;        ///< steps between the kinetic-energy checks
+};
+
 template <int Dim, ContactLaw Law, class Integ = central_difference>
-requires Integrator<Integ, particle_set<Dim, typename Law::real>>
+requires DemIntegrator<bound_integrator_t<Integ, Dim, typename Law::real>,
+                       particle_set<Dim, typename Law::real>>
 class dem_system {
  public:
   using real = typename Law::real;
@@ -113,22 +133,12 @@ class dem_system {
   using box_type = periodic_box<Dim, real>;
   using wall_type = flat_wall<Dim, real>;
   using law_type = Law;
-  using integrator_type = Integ;
+  /// The integrator held: Integ bound to Dim and real (concepts/integrator.hpp).
+  using integrator_type = bound_integrator_t<Integ, Dim, real>;
+  /// Whether the integrator sub-steps the contacts itself (r-RESPA, integrate/respa.hpp).
+  static constexpr bool substeps_contacts = MultipleTimeStepIntegrator<integrator_type, particles_type>;
 
-  struct params {
-    real skin_fraction = real(0.2);  ///< Verlet skin / R_max (0: search every step)
-    real max_initial_overlap = real(default_max_initial_overlap);  ///< δ / min(R_i, R_j) allowed at start
-    real max_overlap = real(0.5);  ///< δ / min(R_i, R_j) treated as a blow-up during the run
-    /// δ / R_max at which the Hertz stiffness sets the critical step (ignored by linear laws).
-    real characteristic_overlap = real(0.01);
-    bool allow_above_critical_time_step = false;
-    real energy_growth_limit = real(1e6);  ///< kinetic energy / reference energy treated as a blow-up
-    real energy_scale = real(0);           ///< floor of the reference energy [J]
-    std::size_t check_interval = 1;        ///< steps between the kinetic-energy checks
-    /// Velocity-Verlet sub-steps per step for the particles in or near contact (1: none; see
-    /// collision_substepping.hpp). The critical-step check then applies to dt / substeps.
-    std::size_t collision_substeps = 1;
-  };
+  using params = dem_params<real>;
 
   /// Without walls.
   dem_system(particles_type particles, const box_type& box, const Law& law, Integ integrator = {},
@@ -143,42 +153,86 @@ class dem_system {
         pair_law_(pair_law),
         wall_law_(wall_law),
         integrator_(std::move(integrator)),
-        prm_(checked(prm)),
+        prm_(checked(prm, integrator_)),
         r_max_(extreme_radius()),
-        neighbours_(box, real(2) * r_max_, prm_.skin_fraction * r_max_),
-        substepping_(prm_.collision_substeps) {
+        neighbours_(box, real(2) * r_max_, prm_.skin_fraction * r_max_) {
     check_initial_configuration<Dim, real>(p_, box, walls_, prm_.max_initial_overlap);
     m_min_ = *std::min_element(p_.mass.begin(), p_.mass.end());
   }
 
-  /// One step of size dt with contact forces only.
+  /// One step of size dt with contact forces only: the phases below, in order.
   void step(real dt) {
-    step(dt, [](particles_type&) {});
+    if (!forces_ready_) {
+      evaluate_initial_contacts();
+      complete_initial_forces();
+    }
+    advance(dt);
+    evaluate_contacts();
+    finish_step(dt);
   }
 
-  /// One step; extra_forces(particles) adds further forces and torques after the contact forces
-  /// (it must not clear them).
-  template <class ExtraForces>
-  void step(real dt, ExtraForces&& extra_forces) {
-    const auto substeps = static_cast<real>(substepping_.substeps());
-    check_time_step(dt / substeps, critical_time_step(), prm_.allow_above_critical_time_step);
-    if (!forces_ready_) {
-      evaluate_forces(extra_forces);
-      reference_energy_ = std::max(p_.kinetic_energy() + potential_energy(), prm_.energy_scale);
-      forces_ready_ = true;
+  // ---- the phases of a step (see the header comment) ---------------------------------------------
+  /// Whether the forces at the current state have been evaluated (false before the first step and
+  /// after reset()): then a driver calls evaluate_initial_contacts(), adds its forces and calls
+  /// complete_initial_forces() before the next advance().
+  [[nodiscard]] bool forces_ready() const noexcept { return forces_ready_; }
+
+  /// The contact forces at the current state, into cleared forces (respa: held apart, forces cleared).
+  void evaluate_initial_contacts() {
+    compute_contacts();
+    if constexpr (substeps_contacts) {
+      integrator_.hold_contacts(p_);
+      p_.clear_forces();
     }
-    if (substepping_.enabled()) {
-      substepped_step(dt, extra_forces);
+  }
+  /// After the driver's forces at the initial state: the reference energy of the blow-up check.
+  void complete_initial_forces() {
+    if constexpr (substeps_contacts) integrator_.complete_initial_forces(p_);
+    reference_energy_ = std::max(p_.kinetic_energy() + potential_energy(), prm_.energy_scale);
+    forces_ready_ = true;
+  }
+
+  /// Phase 1: checks dt, then the integrator's first half to t + dt, walls, wrap.
+  void advance(real dt) {
+    require(forces_ready_, "forces_ready", forces_ready_,
+            "dem_system::advance needs the forces at the current state (evaluate_initial_contacts, then "
+            "complete_initial_forces)");
+    check_time_step(dt / static_cast<real>(contact_substeps()), critical_time_step(),
+                    prm_.allow_above_critical_time_step);
+    if constexpr (substeps_contacts) {
+      real v_max = integrator_.pre_force(p_, dt);
+      for (const auto& w : walls_) v_max = std::max(v_max, w.velocity.norm());
+      const real lookahead = real(2) * v_max * dt;
+      if (!(lookahead < real(0.5) * neighbours_.skin())) {
+        throw_invalid("dt", dt,
+                      "moves a particle (speed " + detail::to_text(v_max) +
+                          ") more than a quarter of the Verlet skin in one step, too far for collision "
+                          "sub-stepping; raise skin_fraction or lower dt");
+      }
+      neighbours_.update(p_.position, lookahead);
+      integrator_.advance_contacts(p_, std::span<const index_pair>(neighbours_.pairs()), box(),
+                                   std::span<wall_type>(walls_), pair_law_, wall_law_, r_max_, dt, stats_);
+      // no update at x_{n+1}: the lookahead kept the list complete through the step
     } else {
       integrator_.pre_force(p_, dt);
       advance_walls(std::span<wall_type>(walls_), dt);
-      {
-        const detail::image_folder<Dim, real> fold(box());
-        for (auto& x : p_.position) x = fold.wrap(x);
-      }
-      evaluate_forces(extra_forces);
-      integrator_.post_force(p_, dt);
+      const detail::image_folder<Dim, real> fold(box());
+      for (auto& x : p_.position) x = fold.wrap(x);
     }
+  }
+
+  /// Phase 2: forces cleared, contact forces at the new positions (respa: held by the integrator).
+  void evaluate_contacts() {
+    if constexpr (substeps_contacts) {
+      p_.clear_forces();
+    } else {
+      compute_contacts();
+    }
+  }
+
+  /// Phase 3, after the driver's forces: the integrator's second half, the clock, the checks.
+  void finish_step(real dt) {
+    integrator_.post_force(p_, dt);
     ++steps_;
     time_ += dt;
     if (prm_.max_overlap > real(0) && stats_.max_overlap_ratio > prm_.max_overlap) {
@@ -222,6 +276,14 @@ class dem_system {
   [[nodiscard]] real recommended_time_step() const {
     return real(default_safety_factor) * critical_time_step();
   }
+  /// Contact sub-steps per step (1 unless the integrator sub-steps the contacts).
+  [[nodiscard]] std::size_t contact_substeps() const noexcept {
+    if constexpr (substeps_contacts) {
+      return integrator_.substeps();
+    } else {
+      return 1;
+    }
+  }
 
   /// Kinetic energy (with CD, of the mid-step velocities).
   [[nodiscard]] real kinetic_energy() const noexcept { return p_.kinetic_energy(); }
@@ -234,15 +296,17 @@ class dem_system {
   [[nodiscard]] particles_type& particles() noexcept { return p_; }
   [[nodiscard]] const particles_type& particles() const noexcept { return p_; }
   [[nodiscard]] const box_type& box() const noexcept { return neighbours_.box(); }
+  /// The largest particle radius (it sized the contact neighbour list).
+  [[nodiscard]] real max_radius() const noexcept { return r_max_; }
   [[nodiscard]] std::vector<wall_type>& walls() noexcept { return walls_; }
   [[nodiscard]] const std::vector<wall_type>& walls() const noexcept { return walls_; }
   [[nodiscard]] const verlet_list<Dim, real>& neighbours() const noexcept { return neighbours_; }
   [[nodiscard]] const contact_statistics<real>& contact_stats() const noexcept { return stats_; }
-  [[nodiscard]] const collision_substepping<Dim, real>& substepping() const noexcept { return substepping_; }
   [[nodiscard]] std::size_t contacts() const noexcept { return stats_.contacts; }
   [[nodiscard]] const Law& pair_law() const noexcept { return pair_law_; }
   [[nodiscard]] const Law& wall_law() const noexcept { return wall_law_; }
-  [[nodiscard]] Integ& integrator() noexcept { return integrator_; }
+  [[nodiscard]] integrator_type& integrator() noexcept { return integrator_; }
+  [[nodiscard]] const integrator_type& integrator() const noexcept { return integrator_; }
   [[nodiscard]] const params& parameters() const noexcept { return prm_; }
   [[nodiscard]] std::size_t steps() const noexcept { return steps_; }
   [[nodiscard]] real time() const noexcept { return time_; }
@@ -259,7 +323,6 @@ class dem_system {
         w.add(prefix + "walls.force", force);
     neighbours_.save(w, prefix + "neighbours.");
     if constexpr (requires { integrator_.save(w, prefix); }) integrator_.save(w, prefix + "integrator.");
-    if (substepping_.enabled()) substepping_.save(w, prefix + "substepping.");
     w.add_scalar(prefix + "steps", static_cast<std::uint64_t>(steps_));
     w.add_scalar(prefix + "time", static_cast<double>(time_));
     w.add_scalar(prefix + "reference_energy", static_cast<double>(reference_energy_));
@@ -277,7 +340,6 @@ class dem_system {
       walls_[k].point = point[k], walls_[k].velocity = velocity[k], walls_[k].force = force[k];
     neighbours_.load(r, prefix + "neighbours.");
     if constexpr (requires { integrator_.load(r, prefix); }) integrator_.load(r, prefix + "integrator.");
-    if (substepping_.enabled()) substepping_.load(r, prefix + "substepping.");
     steps_ = static_cast<std::size_t>(r.template scalar<std::uint64_t>(prefix + "steps"));
     time_ = static_cast<real>(r.template scalar<double>(prefix + "time"));
     reference_energy_ = static_cast<real>(r.template scalar<double>(prefix + "reference_energy"));
@@ -287,7 +349,7 @@ class dem_system {
   }
 
  private:
-  static params checked(const params& p) {
+  static params checked(const params& p, const integrator_type& integrator) {
     require(p.skin_fraction >= real(0) && std::isfinite(p.skin_fraction), "skin_fraction", p.skin_fraction,
             "must be non-negative and finite");
     require(p.max_initial_overlap >= real(0), "max_initial_overlap", p.max_initial_overlap,
@@ -296,12 +358,12 @@ class dem_system {
             "must be positive");
     require(p.energy_growth_limit > real(1), "energy_growth_limit", p.energy_growth_limit, "must exceed 1");
     require(p.check_interval > 0, "check_interval", p.check_interval, "must be positive");
-    if (p.collision_substeps > 1) {
-      require(p.skin_fraction > real(0), "skin_fraction", p.skin_fraction,
-              "must be positive with collision_substeps > 1 (the pairs about to touch come from the "
-              "Verlet list)");
-      require(has_opening_kick, "collision_substeps", p.collision_substeps,
-              "needs the velocity_verlet integrator (an opening half kick); use 1 with this integrator");
+    if constexpr (substeps_contacts) {
+      if (integrator.substeps() > 1) {
+        require(p.skin_fraction > real(0), "skin_fraction", p.skin_fraction,
+                "must be positive with collision_substeps > 1 (the pairs about to touch come from the "
+                "Verlet list)");
+      }
     }
     return p;
   }
@@ -312,62 +374,14 @@ class dem_system {
     return *std::max_element(p_.radius.begin(), p_.radius.end());
   }
 
-  static constexpr bool has_opening_kick = requires(Integ & in, particles_type& q, real h) {
-    in.opening_kick(q, h);
-  };
-
-  template <class ExtraForces>
-  void evaluate_forces(ExtraForces& extra_forces) {
+  // neighbour list, cleared forces, pair and wall contact forces, statistics
+  void compute_contacts() {
     neighbours_.update(p_.position);
     p_.clear_forces();
     stats_ = {};
     accumulate_contact_forces(std::span<const index_pair>(neighbours_.pairs()), p_, box(), pair_law_, r_max_,
                               stats_);
     if (!walls_.empty()) accumulate_wall_forces(std::span<wall_type>(walls_), p_, wall_law_, stats_);
-    if (substepping_.enabled()) {  // keep the contact and the slow part apart
-      substepping_.contact_force = p_.force;
-      evaluate_slow_forces(extra_forces);
-      add_contact_forces();
-      return;
-    }
-    extra_forces(p_);
-  }
-
-  // the slow forces alone: p_.force = F_s (kept in substepping_.slow_force)
-  template <class ExtraForces>
-  void evaluate_slow_forces(ExtraForces& extra_forces) {
-    p_.clear_forces();
-    extra_forces(p_);
-    substepping_.slow_force = p_.force;
-  }
-  // p_.force += F_c: the total, for observers and checkpoints
-  void add_contact_forces() {
-    for (std::size_t i = 0; i < p_.size(); ++i) p_.force[i] += substepping_.contact_force[i];
-  }
-
-  // collision_substepping.hpp: slow kick, contact sub-steps, slow forces, slow kick
-  template <class ExtraForces>
-  void substepped_step(real dt, ExtraForces& extra_forces) {
-    if constexpr (has_opening_kick) {
-      p_.force = substepping_.slow_force;
-      integrator_.opening_kick(p_, dt);
-      real v_max = substepping_.prepare(p_, dt);
-      for (const auto& w : walls_) v_max = std::max(v_max, w.velocity.norm());
-      const real lookahead = real(2) * v_max * dt;
-      if (!(lookahead < real(0.5) * neighbours_.skin())) {
-        throw_invalid("dt", dt,
-                      "moves a particle (speed " + detail::to_text(v_max) +
-                          ") more than a quarter of the Verlet skin in one step, too far for collision "
-                          "sub-stepping; raise skin_fraction or lower dt");
-      }
-      neighbours_.update(p_.position, lookahead);
-      substepping_.advance(p_, std::span<const index_pair>(neighbours_.pairs()), box(),
-                           std::span<wall_type>(walls_), pair_law_, wall_law_, r_max_, dt, stats_);
-      // no update at x_{n+1}: the lookahead kept the list complete through the step
-      evaluate_slow_forces(extra_forces);
-      integrator_.post_force(p_, dt);  // the closing kick, slow forces alone
-      add_contact_forces();
-    }
   }
 
   void check_energy(real dt) const {
@@ -393,12 +407,11 @@ class dem_system {
   std::vector<wall_type> walls_;
   Law pair_law_;
   Law wall_law_;
-  [[no_unique_address]] Integ integrator_;
+  [[no_unique_address]] integrator_type integrator_;
   params prm_;
   real r_max_;
   real m_min_{};
   verlet_list<Dim, real> neighbours_;
-  collision_substepping<Dim, real> substepping_;
   contact_statistics<real> stats_{};
   real reference_energy_ = 0;
   std::size_t steps_ = 0;

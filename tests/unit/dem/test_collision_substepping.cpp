@@ -1,5 +1,5 @@
-// Collision sub-stepping in dem_system: bad parameters, what it selects, restart bit for bit.
-// The physics (energy, equivalence to plain velocity Verlet) is in
+// Collision sub-stepping (the respa integrator) in dem_system: bad parameters, what it selects, restart bit
+// for bit. The physics (energy, equivalence to plain velocity Verlet) is in
 // tests/validation/dem/test_collision_substepping.cpp.
 #include <doctest/doctest.h>
 
@@ -9,13 +9,14 @@
 
 #include <mrfluid/dem/contact/hertz.hpp>
 #include <mrfluid/dem/dem_system.hpp>
-#include <mrfluid/integrate/central_difference.hpp>
+#include <mrfluid/integrate/respa.hpp>
 #include <mrfluid/integrate/velocity_verlet.hpp>
 #include <mrfluid/io/checkpoint.hpp>
 
 namespace {
 using v2 = Eigen::Vector2d;
-using vv_system = mrfluid::dem_system<2, mrfluid::hertz<>, mrfluid::velocity_verlet>;
+using rs_system = mrfluid::dem_system<2, mrfluid::hertz<>, mrfluid::respa<mrfluid::velocity_verlet>>;
+using respa = mrfluid::respa<mrfluid::velocity_verlet>;
 const mrfluid::hertz<> law({.youngs_modulus = 1e5, .poisson_ratio = 0.3});
 const mrfluid::periodic_box<2> box(v2(0, 0), v2(40, 40), {true, true});
 
@@ -31,27 +32,18 @@ mrfluid::particle_set<2> gas(unsigned seed = 3) {
   return p;
 }
 
-vv_system::params substepped(std::size_t m) {
-  vv_system::params prm;
-  prm.collision_substeps = m;
-  return prm;
-}
 }  // namespace
 
 TEST_CASE("collision sub-stepping: bad parameters are refused, naming them") {
-  CHECK_THROWS_WITH_AS(vv_system(gas(), box, law, {}, substepped(0)),
-                       doctest::Contains("collision_substeps = 0"), mrfluid::invalid_parameter);
-  auto no_skin = substepped(4);
+  CHECK_THROWS_WITH_AS(rs_system(gas(), box, law, respa(0)), doctest::Contains("collision_substeps = 0"),
+                       mrfluid::invalid_parameter);
+  rs_system::params no_skin;
   no_skin.skin_fraction = 0;
-  CHECK_THROWS_WITH_AS(vv_system(gas(), box, law, {}, no_skin), doctest::Contains("skin_fraction = 0"),
+  CHECK_THROWS_WITH_AS(rs_system(gas(), box, law, respa(4), no_skin), doctest::Contains("skin_fraction = 0"),
                        mrfluid::invalid_parameter);
-  using cd_system = mrfluid::dem_system<2, mrfluid::hertz<>, mrfluid::central_difference>;
-  cd_system::params cd;
-  cd.collision_substeps = 4;
-  CHECK_THROWS_WITH_AS(cd_system(gas(), box, law, {}, cd), doctest::Contains("velocity_verlet"),
-                       mrfluid::invalid_parameter);
+  // respa around central_difference (no opening kick) does not compile: tests/failtest.
   // a step that carries a particle past a quarter of the skin cannot keep the list complete
-  vv_system sys(gas(), box, law, {}, substepped(4));
+  rs_system sys(gas(), box, law, respa(4));
   sys.particles().velocity[0] = v2(1e3, 0);
   sys.reset();
   CHECK_THROWS_WITH_AS(sys.step(sys.recommended_time_step()), doctest::Contains("quarter of the Verlet skin"),
@@ -59,15 +51,15 @@ TEST_CASE("collision sub-stepping: bad parameters are refused, naming them") {
 }
 
 TEST_CASE("collision sub-stepping: only particles near a contact are sub-stepped") {
-  auto prm = substepped(8);
+  rs_system::params prm;
   prm.skin_fraction = 0.5;  // room for the 4 dt_cr step below
-  vv_system sys(gas(), box, law, {}, prm);
+  rs_system sys(gas(), box, law, respa(8), prm);
   const double dt = sys.recommended_time_step();
   std::size_t most = 0, total = 0;
   for (int s = 0; s < 2000; ++s) {
     sys.step(dt);
-    most = std::max(most, sys.substepping().active_particles());
-    total += sys.substepping().active_particles();
+    most = std::max(most, sys.integrator().active_particles());
+    total += sys.integrator().active_particles();
   }
   MESSAGE("dilute gas: at most " << most << " of 100 particles sub-stepped, mean "
                                  << static_cast<double>(total) / 2000);
@@ -79,7 +71,7 @@ TEST_CASE("collision sub-stepping: only particles near a contact are sub-stepped
 
 TEST_CASE("collision sub-stepping: a restart continues bit for bit") {
   const auto path = std::filesystem::temp_directory_path() / "mrfluid_test_substepping.ckpt";
-  vv_system a(gas(), box, law, {}, substepped(8));
+  rs_system a(gas(), box, law, respa(8));
   const double dt = 4 * a.recommended_time_step();
   for (int s = 0; s < 300; ++s) a.step(dt);
   {
@@ -87,10 +79,10 @@ TEST_CASE("collision sub-stepping: a restart continues bit for bit") {
     a.save(w, "dem.");
     w.write(path);
   }
-  vv_system b(gas(), box, law, {}, substepped(8));
+  rs_system b(gas(), box, law, respa(8));
   b.load(mrfluid::checkpoint_reader(path), "dem.");
   for (int s = 0; s < 300; ++s) a.step(dt), b.step(dt);
-  CHECK(a.substepping().active_particles() == b.substepping().active_particles());
+  CHECK(a.integrator().active_particles() == b.integrator().active_particles());
   for (std::size_t i = 0; i < a.particles().size(); ++i) {
     CHECK(a.particles().position[i] == b.particles().position[i]);
     CHECK(a.particles().velocity[i] == b.particles().velocity[i]);

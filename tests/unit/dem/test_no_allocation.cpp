@@ -13,6 +13,7 @@
 
 #include <mrfluid/dem/contact/hertz.hpp>
 #include <mrfluid/dem/dem_system.hpp>
+#include <mrfluid/integrate/respa.hpp>
 #include <mrfluid/integrate/velocity_verlet.hpp>
 
 namespace {
@@ -29,8 +30,8 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 TEST_CASE("dem_system: no allocation inside step() after warm-up, with and without collision sub-stepping") {
   using v2 = Eigen::Vector2d;
-  for (const std::size_t substeps : {std::size_t{1}, std::size_t{8}}) {
-    CAPTURE(substeps);
+  // plain velocity Verlet, and respa with 8 contact sub-steps
+  const auto check = [](auto integ) {
     mrfluid::particle_set<2> p;
     std::mt19937 rng(4);
     std::uniform_real_distribution<double> u(-1, 1);
@@ -41,10 +42,7 @@ TEST_CASE("dem_system: no allocation inside step() after warm-up, with and witho
     std::vector<mrfluid::flat_wall<2>> walls{mrfluid::flat_wall<2>::make(v2(0, 0), v2(0, 1)),
                                              mrfluid::flat_wall<2>::make(v2(0, 50), v2(0, -1), v2(1, 0))};
     const mrfluid::hertz<> law({.youngs_modulus = 1e5, .poisson_ratio = 0.3});
-    using sys_t = mrfluid::dem_system<2, mrfluid::hertz<>, mrfluid::velocity_verlet>;
-    sys_t::params prm;
-    prm.collision_substeps = substeps;
-    sys_t sys(p, box, law, law, walls, mrfluid::velocity_verlet{}, prm);
+    mrfluid::dem_system<2, mrfluid::hertz<>, decltype(integ)> sys(p, box, law, law, walls, integ);
     const double dt = sys.recommended_time_step();
     for (int s = 0; s < 3000; ++s) sys.step(dt);  // warm-up: lists grow to their working size
     const std::size_t rebuilds = sys.neighbours().rebuilds();
@@ -54,5 +52,7 @@ TEST_CASE("dem_system: no allocation inside step() after warm-up, with and witho
     MESSAGE("rebuilds during the measured steps: " << sys.neighbours().rebuilds() - rebuilds);
     CHECK(sys.neighbours().rebuilds() > rebuilds);  // rebuilds happened and did not allocate
     CHECK(during == 0);
-  }
+  };
+  check(mrfluid::velocity_verlet{});
+  check(mrfluid::respa<mrfluid::velocity_verlet>(8));
 }

@@ -7,12 +7,15 @@
 #include <mrfluid/coupling/coupled_stepper.hpp>
 #include <mrfluid/dem/contact/hertz.hpp>
 #include <mrfluid/integrate/central_difference.hpp>
+#include <mrfluid/integrate/respa.hpp>
 #include <mrfluid/integrate/velocity_verlet.hpp>
 #include <mrfluid/lattice/D2Q9.hpp>
 #include <mrfluid/magnetic/cutoff_tabulated.hpp>
 #include <mrfluid/magnetic/fixed_dipole.hpp>
 #include <mrfluid/magnetic/mutual_dipole.hpp>
 #include <random>
+
+#include "dem_phases.hpp"
 
 using namespace mrfluid;
 using V2 = Eigen::Vector2d;
@@ -66,30 +69,30 @@ TEST_CASE("stepper without particles equals lattice_fluid bit for bit") {
   CHECK(stepper.steps() == 300);
 }
 
-// Runs the same particles through dem_system driven by hand with `magnet` (as the chain-formation
-// example does) and through the stepper without a lattice, and requires bit-identical states.
+// Drives dem_system's phases by hand with `magnet` and its own neighbour list (as a hand-written
+// loop would, tests/support/dem_phases.hpp), and the stepper without a lattice, and requires
+// bit-identical states.
 template <class Magnet, class Integ = central_difference>
 coupled_stepper<no_lattice<2>, no_collision, hertz<double>, Magnet, Integ, no_hydrodynamics>
 compare_with_hand_driven(const Magnet& magnet, const particle_set<2>& particles, const periodic_box<2>& box,
-                         int steps, std::size_t collision_substeps = 1) {
+                         int steps, Integ integrator = {}) {
   const double R = particles.radius[0], dt = 2e-9;
   const hertz<double> law({2e6, 0.29});
   using dem_t = dem_system<2, hertz<double>, Integ>;
   typename dem_t::params dp;
   dp.allow_above_critical_time_step = true;  // the comparison needs the same steps, not accuracy
-  dp.collision_substeps = collision_substeps;
-  dem_t reference(particles, box, law, Integ{}, dp);
+  dem_t reference(particles, box, law, integrator, dp);
   Magnet model = magnet;
   verlet_list<2> pairs(box, model.cutoff(particles), 0.25 * R);
+  coupled_stepper<no_lattice<2>, no_collision, hertz<double>, Magnet, Integ, no_hydrodynamics> stepper(
+      dem_t(particles, box, law, integrator, dp), magnet, {}, dt);
   auto magnetic = [&](particle_set<2>& q) {
     pairs.update(q.position);
     (void)model.update_moments(q, reference.box(), pairs.pairs());
     model.accumulate_forces(q, reference.box(), pairs.pairs());
   };
-  coupled_stepper<no_lattice<2>, no_collision, hertz<double>, Magnet, Integ, no_hydrodynamics> stepper(
-      dem_t(particles, box, law, Integ{}, dp), magnet, {}, dt);
   for (int s = 0; s < steps; ++s) {
-    reference.step(dt, magnetic);
+    test::step_with(reference, dt, magnetic);
     stepper.step();
   }
   for (std::size_t i = 0; i < particles.size(); ++i) {
@@ -128,8 +131,8 @@ TEST_CASE("collision sub-stepping runs through the stepper: magnetism is the slo
       pairs.velocity[pairs.size() - 2] = V2(0, 0.03);
       pairs.velocity[pairs.size() - 1] = V2(0, -0.03);
     }
-  const auto stepper = compare_with_hand_driven<fixed_dipole<2>, velocity_verlet>(magnet, pairs, box, 400, 8);
-  CHECK(stepper.dem().substepping().active_particles() > 0);  // the last step sub-stepped contacts
+  const auto stepper = compare_with_hand_driven(magnet, pairs, box, 400, respa<velocity_verlet>(8));
+  CHECK(stepper.dem().integrator().active_particles() > 0);  // the last step sub-stepped contacts
   CHECK(stepper.dem().contacts() > 0);  // chains formed: the contact sub-steps were exercised
 }
 

@@ -1,5 +1,5 @@
-// Collision sub-stepping (dem/collision_substepping.hpp): energy conservation of undamped
-// elastic collisions at 0.1 of the critical step (issue 3's criterion: relative drift below 1e-6
+// Collision sub-stepping (integrate/respa.hpp, dem/collision_substepping.hpp): energy conservation of
+// undamped elastic collisions at 0.1 of the critical step (issue 3's criterion: relative drift below 1e-6
 // over 1e4 steps), with pair and wall contacts and a slow external force, and exact agreement
 // with plain velocity Verlet at the sub-step where every contact is resolved the same way.
 #include <doctest/doctest.h>
@@ -8,44 +8,50 @@
 #include <cmath>
 #include <cstddef>
 #include <random>
+#include <type_traits>
 #include <vector>
+
+#include "dem_phases.hpp"
 
 #include <mrfluid/dem/contact/hertz.hpp>
 #include <mrfluid/dem/dem_system.hpp>
 #include <mrfluid/integrate/critical_time_step.hpp>
+#include <mrfluid/integrate/respa.hpp>
 #include <mrfluid/integrate/velocity_verlet.hpp>
 #include <mrfluid/observe/energy_drift.hpp>
 
 namespace {
 
 using v2 = Eigen::Vector2d;
-using gas_system = mrfluid::dem_system<2, mrfluid::hertz<>, mrfluid::velocity_verlet>;
+using respa = mrfluid::respa<mrfluid::velocity_verlet>;
+template <int Dim, class Integ>
+using gas_system = mrfluid::dem_system<Dim, mrfluid::hertz<>, Integ>;
 
 constexpr double R = 1e-3;     // 1 mm spheres
 constexpr double rho = 7.8e3;  // steel-like density
 const double m = rho * 4.0 / 3.0 * M_PI * R * R * R;
 const mrfluid::hertz<> law({.youngs_modulus = 2e8, .poisson_ratio = 0.3});
 
-// Removes the mean velocity of a gas and returns its parameters: M sub-steps, and the critical
-// step set by the stiffest contact possible, the Hertz stiffness at the maximum overlap of a
-// head-on pair at twice the fastest speed.
+// Removes the mean velocity of a gas and returns its parameters: the critical step set by the
+// stiffest contact possible, the Hertz stiffness at the maximum overlap of a head-on pair at twice
+// the fastest speed.
 template <int Dim>
-typename mrfluid::dem_system<Dim, mrfluid::hertz<>, mrfluid::velocity_verlet>::params gas_params(
-    mrfluid::particle_set<Dim>& p, std::size_t substeps) {
+mrfluid::dem_params<double> gas_params(mrfluid::particle_set<Dim>& p) {
   using vec = Eigen::Matrix<double, Dim, 1>;
   vec mean = vec::Zero();
   for (const auto& v : p.velocity) mean += v / static_cast<double>(p.size());
   double v_max = 0;
   for (auto& v : p.velocity) v -= mean, v_max = std::max(v_max, v.norm());
-  typename mrfluid::dem_system<Dim, mrfluid::hertz<>, mrfluid::velocity_verlet>::params prm;
+  mrfluid::dem_params<double> prm;
   prm.characteristic_overlap = law.max_overlap(2 * v_max, R / 2, m / 2) / R;
-  prm.collision_substeps = substeps;
   return prm;
 }
 
 // 64 spheres at 20 % area fraction between a bottom and a top wall, periodic along x, Gaussian
-// velocities (0.3 m/s per component, zero mean), the critical step of gas_params.
-gas_system make_gas(std::size_t substeps) {
+// velocities (0.3 m/s per component, zero mean), the critical step of gas_params; integrated by
+// Integ (velocity_verlet, or respa(M) for M contact sub-steps).
+template <class Integ>
+gas_system<2, Integ> make_gas(Integ integ) {
   constexpr int side = 8;
   const double L = std::sqrt(side * side * M_PI * R * R / 0.2);
   const double spacing = L / side;
@@ -60,8 +66,8 @@ gas_system make_gas(std::size_t substeps) {
   const mrfluid::periodic_box<2> box(v2(0, 0), v2(L, L), {true, false});
   std::vector<mrfluid::flat_wall<2>> walls{mrfluid::flat_wall<2>::make(v2(0, 0), v2(0, 1)),
                                            mrfluid::flat_wall<2>::make(v2(0, L), v2(0, -1))};
-  const auto prm = gas_params(p, substeps);
-  return gas_system(p, box, law, law, walls, mrfluid::velocity_verlet{}, prm);
+  const auto prm = gas_params(p);
+  return gas_system<2, Integ>(p, box, law, law, walls, integ, prm);
 }
 
 struct energy_run {
@@ -90,7 +96,8 @@ energy_run run_energy(System sys, int steps) {
 }
 
 // The 3D counterpart of make_gas: 64 spheres at 20 % volume fraction in a fully periodic cube.
-mrfluid::dem_system<3, mrfluid::hertz<>, mrfluid::velocity_verlet> make_gas_3d(std::size_t substeps) {
+template <class Integ>
+gas_system<3, Integ> make_gas_3d(Integ integ) {
   using v3 = Eigen::Vector3d;
   constexpr int side = 4;
   const double L = std::cbrt(side * side * side * (4.0 / 3.0) * M_PI * R * R * R / 0.2);
@@ -105,9 +112,8 @@ mrfluid::dem_system<3, mrfluid::hertz<>, mrfluid::velocity_verlet> make_gas_3d(s
         p.add_with_mass(v3((a + 0.5 + jitter(rng)) * spacing, (b + 0.5 + jitter(rng)) * spacing,
                            (c + 0.5 + jitter(rng)) * spacing),
                         R, m, v3(gauss(rng), gauss(rng), gauss(rng)));
-  const auto prm = gas_params(p, substeps);
-  return {p, mrfluid::periodic_box<3>(v3::Zero(), v3::Constant(L), {true, true, true}), law,
-          mrfluid::velocity_verlet{}, prm};
+  const auto prm = gas_params(p);
+  return {p, mrfluid::periodic_box<3>(v3::Zero(), v3::Constant(L), {true, true, true}), law, integ, prm};
 }
 
 }  // namespace
@@ -119,8 +125,8 @@ TEST_CASE(
   // particles are integrated at 0.1/16 dt_cr, where the error per collision is ~4e-7 rms of the
   // pair's energy (measured on a 1D model), about 1/30 of that relative to this 64-particle gas:
   // a few hundred collisions stay well below 1e-6.
-  const auto plain = run_energy(make_gas(1), 10000);
-  const auto sub = run_energy(make_gas(16), 10000);
+  const auto plain = run_energy(make_gas(mrfluid::velocity_verlet{}), 10000);
+  const auto sub = run_energy(make_gas(respa(16)), 10000);
   MESSAGE("granular gas, 1e4 steps at 0.1 dt_cr, "
           << sub.opened << " contacts opened: drift " << plain.drift << " (plain), " << sub.drift
           << " (16 sub-steps); end to end " << plain.end_to_end << " / " << sub.end_to_end);
@@ -138,15 +144,14 @@ TEST_CASE("collision sub-stepping: a ball bouncing on a wall under gravity (a sl
   const double dt = 0.1 * mrfluid::critical_time_step(law, R, m, overlap);
   const double g = 2 * v_impact / (400 * dt);  // a bounce period of 400 steps
   const double height = v_impact * v_impact / (2 * g);
-  auto run = [&](std::size_t substeps) {
+  auto run = [&](auto integ) {
     mrfluid::particle_set<2> p;
     p.add_with_mass(v2(0.05, R + height), R, m, v2::Zero());
     const mrfluid::periodic_box<2> box(v2(0, 0), v2(0.1, 0.1), {true, false});
     std::vector<mrfluid::flat_wall<2>> walls{mrfluid::flat_wall<2>::make(v2(0, 0), v2(0, 1))};
-    gas_system::params prm;
+    mrfluid::dem_params<double> prm;
     prm.characteristic_overlap = overlap / R;
-    prm.collision_substeps = substeps;
-    gas_system sys(p, box, law, law, walls, mrfluid::velocity_verlet{}, prm);
+    gas_system<2, decltype(integ)> sys(p, box, law, law, walls, integ, prm);
     const auto gravity = [&](mrfluid::particle_set<2>& q) { q.force[0].y() -= q.mass[0] * g; };
     const auto energy = [&] {
       return sys.kinetic_energy() + m * g * sys.particles().position[0].y() + sys.potential_energy();
@@ -156,14 +161,14 @@ TEST_CASE("collision sub-stepping: a ball bouncing on a wall under gravity (a sl
     int bounces = 0;
     for (int s = 0; s < 10000; ++s) {
       const double vy = sys.particles().velocity[0].y();
-      sys.step(dt, gravity);
+      mrfluid::test::step_with(sys, dt, gravity);
       if (vy < 0 && sys.particles().velocity[0].y() >= 0) ++bounces;
       drift.add(sys.time(), energy());
     }
     return std::pair{drift.relative(), bounces};
   };
-  const auto [plain, n_plain] = run(1);
-  const auto [sub, n_sub] = run(16);
+  const auto [plain, n_plain] = run(mrfluid::velocity_verlet{});
+  const auto [sub, n_sub] = run(respa(16));
   MESSAGE("bouncing ball: " << n_sub << " bounces, drift " << plain << " (plain), " << sub
                             << " (16 sub-steps)");
   CHECK(n_sub >= 20);
@@ -183,20 +188,20 @@ TEST_CASE("collision sub-stepping equals plain velocity Verlet at the sub-step: 
   const double dt_cr = mrfluid::critical_time_step(law, R / 2, m / 2, overlap);
   constexpr std::size_t M = 16;
   const double h = M * 0.1 * dt_cr;
-  auto make = [&](std::size_t substeps) {
+  auto make = [&](auto integ) {
+    constexpr bool plain = std::is_same_v<decltype(integ), mrfluid::velocity_verlet>;
     mrfluid::particle_set<2> p;
     p.add_with_mass(v2(0.01, 0.05), R, m, v2(v0, 0));
     double x = 0.01 + 2 * R + 3 * v0 * h;
     for (int k = 0; k < 4; ++k, x += 2 * R + 0.3 * v0 * h) p.add_with_mass(v2(x, 0.05), R, m, v2::Zero());
     const mrfluid::periodic_box<2> box(v2(0, 0), v2(0.1, 0.1), {});
-    gas_system::params prm;
+    mrfluid::dem_params<double> prm;
     prm.characteristic_overlap = overlap / R;
-    prm.collision_substeps = substeps;
-    prm.allow_above_critical_time_step = substeps == 1;  // only the sub-stepped run steps at 1.6 dt_cr
-    return gas_system(p, box, law, mrfluid::velocity_verlet{}, prm);
+    prm.allow_above_critical_time_step = plain;  // only the sub-stepped run steps at 1.6 dt_cr
+    return gas_system<2, decltype(integ)>(p, box, law, integ, prm);
   };
-  auto sub = make(M);
-  auto ref = make(1);
+  auto sub = make(respa(M));
+  auto ref = make(mrfluid::velocity_verlet{});
   for (int s = 0; s < 40; ++s) {
     sub.step(h);
     for (std::size_t k = 0; k < M; ++k) ref.step(h / M);
@@ -206,17 +211,17 @@ TEST_CASE("collision sub-stepping equals plain velocity Verlet at the sub-step: 
     worst = std::max(worst, (sub.particles().velocity[i] - ref.particles().velocity[i]).norm() / v0);
     worst = std::max(worst, (sub.particles().position[i] - ref.particles().position[i]).norm() / R);
   }
-  MESSAGE("cradle: steps redone " << sub.substepping().redone_steps() << ", last sphere leaves at "
+  MESSAGE("cradle: steps redone " << sub.integrator().redone_steps() << ", last sphere leaves at "
                                   << sub.particles().velocity[4].x() / v0 << " v0, worst difference "
                                   << worst);
-  CHECK(sub.substepping().redone_steps() > 0);        // the verification path ran
+  CHECK(sub.integrator().redone_steps() > 0);         // the verification path ran
   CHECK(worst < 1e-9);                                // round-off of the separate drifts only
   CHECK(sub.particles().velocity[4].x() > 0.5 * v0);  // the momentum went down the row
 }
 
 TEST_CASE("collision sub-stepping in 3D: a periodic gas of spheres conserves energy to 1e-6") {
-  const auto plain = run_energy(make_gas_3d(1), 10000);
-  const auto sub = run_energy(make_gas_3d(16), 10000);
+  const auto plain = run_energy(make_gas_3d(mrfluid::velocity_verlet{}), 10000);
+  const auto sub = run_energy(make_gas_3d(respa(16)), 10000);
   MESSAGE("3D gas: " << sub.opened << " contacts opened, drift " << plain.drift << " (plain), " << sub.drift
                      << " (16 sub-steps)");
   REQUIRE(sub.opened >= 100);

@@ -12,6 +12,8 @@
 #include <mrfluid/integrate/central_difference.hpp>
 #include <mrfluid/integrate/velocity_verlet.hpp>
 
+#include "dem_phases.hpp"
+
 namespace {
 
 using v2 = Eigen::Vector2d;
@@ -39,7 +41,7 @@ double harmonic_error(int n_steps, double wobble) {
   for (int s = 0; s < n_steps; ++s)
     sum += dts[static_cast<std::size_t>(s)] = 1 + wobble * std::sin(2 * M_PI * s / n_steps);
   const auto gravity = [&](mrfluid::particle_set<2>& q) { q.force[0].y() -= m * g; };
-  for (double dt : dts) sys.step(dt * T / sum, gravity);
+  for (double dt : dts) mrfluid::test::step_with(sys, dt * T / sum, gravity);
   const double y_exact = R - (d_eq + A * std::cos(omega * T));
   return std::abs(sys.particles().position[0].y() - y_exact);
 }
