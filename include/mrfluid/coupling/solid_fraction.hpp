@@ -68,6 +68,32 @@ MRFLUID_ALWAYS_INLINE Real disc_corner_area(Real x, Real y, Real r) noexcept {
   return sx * sy * a;
 }
 
+/// The part of disc_corner_area that depends on one coordinate: for a column x, t = min(|x|, r),
+/// q = sqrt(r^2 - t^2) and angle = atan2(t, q); for a row y, t = min(|y|, r), q = sqrt(r^2 - t^2)
+/// and angle = atan2(q, t). area(column, row, r) is disc_corner_area(x, y, r), the same
+/// operations in the same order.
+template <class Real>
+struct corner_line {
+  Real t, q, angle, sign;
+  static corner_line column(Real x, Real r) noexcept {
+    const Real t = std::min(std::abs(x), r), q = std::sqrt((r - t) * (r + t));
+    return {t, q, std::atan2(t, q), x < Real(0) ? Real(-1) : Real(1)};
+  }
+  static corner_line row(Real y, Real r) noexcept {
+    const Real t = std::min(std::abs(y), r), q = std::sqrt((r - t) * (r + t));
+    return {t, q, std::atan2(q, t), y < Real(0) ? Real(-1) : Real(1)};
+  }
+  static MRFLUID_ALWAYS_INLINE Real area(const corner_line& c, const corner_line& w, Real r) noexcept {
+    Real a;
+    if (c.t * c.t + w.t * w.t <= r * r) {
+      a = c.t * w.t;
+    } else {
+      a = w.t * w.q + Real(0.5) * (c.t * c.q - w.q * w.t) + Real(0.5) * r * r * (c.angle - w.angle);
+    }
+    return c.sign * w.sign * a;
+  }
+};
+
 /// Gauss-Legendre rule on [0, 1] with N points (nodes by Newton's method on P_N, computed once).
 template <class Real, int N>
 struct gauss_legendre_01 {
@@ -222,10 +248,10 @@ struct lattice_extent {
   }
 };
 
-/// Corners of a particle's bounding box (2D) up to which for_each_covered_cell shares the corner
-/// areas between cells (a 30 x 30 grid: radii up to ~13 lattice units); larger particles take the
-/// per-cell path.
-inline constexpr int max_shared_corners = 900;
+/// Corner lines (columns or rows) of a particle's bounding box up to which for_each_covered_cell
+/// (2D) tabulates the corner terms per line (radii up to ~30 lattice units); larger particles take
+/// the per-cell path.
+inline constexpr int max_corner_lines = 64;
 
 /// Calls f(node, offset, gamma) for every cell the particle (centre x, radius r, lattice units)
 /// overlaps with gamma > 0: `node` is the cell's index folded into the lattice (std::array<int,
@@ -253,26 +279,27 @@ void for_each_covered_cell(const lattice_extent<Dim>& lat, const Eigen::Matrix<R
     if (lo[kk] > hi[kk]) return;
   }
   if constexpr (Dim == 2) {
-    // Neighbouring cells share corners: each corner area (two atan2 outside the circle) is
-    // computed once per particle, on a grid of the bounding box's corners, instead of once per
-    // cell it bounds. Same values, same combination as cell_solid_fraction (bit for bit).
-    const int cx = hi[0] - lo[0] + 2, cy = hi[1] - lo[1] + 2;
-    if (cx * cy <= max_shared_corners) {
-      std::array<Real, max_shared_corners>
-          area;  // NOLINT(cppcoreguidelines-pro-type-member-init): set before use
-      std::array<bool, max_shared_corners> known;  // NOLINT(cppcoreguidelines-pro-type-member-init)
-      std::fill_n(known.begin(), cx * cy, false);
+    // The corner area of detail::disc_corner_area depends on x only through x, sqrt(r^2 - x^2) and
+    // atan2 of them, and on y likewise: those are computed once per column and once per row of
+    // the particle's bounding box (two atan2 per line instead of two per corner of every boundary
+    // cell), then combined per corner by the same expression: the fractions are
+    // cell_solid_fraction's bit for bit (tests/unit/coupling).
+    const int columns = hi[0] - lo[0] + 2, rows = hi[1] - lo[1] + 2;
+    if (columns <= max_corner_lines && rows <= max_corner_lines) {
+      std::array<detail::corner_line<Real>, max_corner_lines> col, row;  // NOLINT: set before use
+      for (int c = 0; c < columns; ++c)
+        col[std::size_t(c)] = detail::corner_line<Real>::column(Real(lo[0] + c) - x[0], r);
+      for (int w = 0; w < rows; ++w)
+        row[std::size_t(w)] = detail::corner_line<Real>::row(Real(lo[1] + w) - x[1], r);
       for (int j = lo[1]; j <= hi[1]; ++j) {
         for (int i = lo[0]; i <= hi[0]; ++i) {
-          const int k0 = (i - lo[0]) + cx * (j - lo[1]);
-          // corner k of the cell: 0 (i+1, j+1), 1 (i, j+1), 2 (i+1, j), 3 (i, j)
-          const std::array<int, 4> at{k0 + 1 + cx, k0 + cx, k0 + 1, k0};
+          const auto c0 = std::size_t(i - lo[0]), w0 = std::size_t(j - lo[1]);
           const Real x0 = Real(i), y0 = Real(j);
           const Real g = detail::disc_rectangle_area_from(
-              x[0], x[1], r, x0, x0 + Real(1), y0, y0 + Real(1), [&](int k, Real u, Real v) {
-                const auto slot = static_cast<std::size_t>(at[static_cast<std::size_t>(k)]);
-                if (!known[slot]) area[slot] = detail::disc_corner_area(u, v, r), known[slot] = true;
-                return area[slot];
+              x[0], x[1], r, x0, x0 + Real(1), y0, y0 + Real(1), [&](int k, Real, Real) {
+                // corner k: 0 (x1, y1), 1 (x0, y1), 2 (x1, y0), 3 (x0, y0)
+                const std::size_t ci = c0 + (k == 0 || k == 2 ? 1 : 0), wi = w0 + (k < 2 ? 1 : 0);
+                return detail::corner_line<Real>::area(col[ci], row[wi], r);
               });
           if (!(g > Real(0))) continue;
           const vec offset(Real(i) + Real(0.5) - x[0], Real(j) + Real(0.5) - x[1]);

@@ -52,6 +52,21 @@ TEST_CASE("stepper: a box whose size differs from the lattice is refused naming 
       doctest::Contains("box.length"), invalid_parameter);
 }
 
+TEST_CASE("stepper: a fluid whose tau differs from the unit converter's is refused naming both") {
+  // The fluid's relaxation time and the converter's are two sources of the same fact; the
+  // exchange component compares them (and the lattice viscosity) at construction.
+  const unit_converter units(h, tau, nu, rho_f);
+  particle_set<2> p;
+  p.add(V2(10 * h, 10 * h), R, 7000.0);
+  const periodic_box<2> box(V2(0, 0), V2(20 * h, 20 * h), {true, true});
+  auto other = periodic_fluid(20);
+  other.tau = 0.8;
+  CHECK_THROWS_WITH_AS(stepper_t(fluid_t(other), units, dem_t(p, box, hertz<double>({2e6, 0.29})), {}, 1e-10),
+                       doctest::Contains("fluid tau = 0.8"), invalid_parameter);
+  CHECK_THROWS_WITH_AS(stepper_t(fluid_t(other), units, dem_t(p, box, hertz<double>({2e6, 0.29})), {}, 1e-10),
+                       doctest::Contains("0.75"), invalid_parameter);
+}
+
 TEST_CASE("stepper: a moving particle in a periodic fluid slows down and total momentum is kept") {
   // A free sphere (R = 3 h) moving through fluid at rest in a periodic box. The fluid's momentum
   // (per unit depth, times the quasi-3D depth 2R of seed Eq. 3.13) plus the particle's momentum
