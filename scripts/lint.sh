@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
-# Static checks: clang-format (no diff), cppcheck and clang-tidy over the library headers.
+# Static checks: the folder-level include graph has no cycle (scripts/check-layout.sh),
+# clang-format (no diff), cppcheck and clang-tidy over the library headers.
 # The headers are checked through one translation unit that includes the umbrella header.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 status=0
+
+echo "lint: folder-level include graph (scripts/check-layout.sh)"
+scripts/check-layout.sh || status=1
 
 mapfile -t files < <(git ls-files 'include/*.hpp' 'tests/*.cpp' 'tests/*.hpp' 'bench/*.cpp' 'bench/*.hpp' 'examples/*.cpp')
 echo "lint: clang-format on ${#files[@]} files"

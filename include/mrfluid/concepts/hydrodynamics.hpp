@@ -4,7 +4,7 @@
 //                             to particles.force / particles.torque (never clears them).
 //
 // Two families fit: a resolved fluid (the PSM lattice Boltzmann coupling, which also needs the
-// fluid step) and a free-draining model (coupling/stokes_drag.hpp: 6 pi eta R (u - v), no fluid
+// fluid step) and a free-draining model (hydrodynamics/stokes_drag.hpp: 6 pi eta R (u - v), no fluid
 // lattice, no hydrodynamic interaction between particles). A policy that also exposes
 // translational_coefficient(R) (the drag coefficient gamma, F = -gamma v) can serve as the
 // mobility of the overdamped integrator (integrate/overdamped.hpp), which then replaces add_forces.

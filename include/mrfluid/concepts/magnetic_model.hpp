@@ -32,7 +32,7 @@
 
 #include "mrfluid/core/box.hpp"
 #include "mrfluid/core/index_pair.hpp"
-#include "mrfluid/dem/particles.hpp"
+#include "mrfluid/core/particles.hpp"
 
 namespace mrfluid {
 

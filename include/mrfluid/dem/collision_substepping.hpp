@@ -44,9 +44,9 @@
 #include "mrfluid/core/box.hpp"
 #include "mrfluid/core/errors.hpp"
 #include "mrfluid/core/index_pair.hpp"
+#include "mrfluid/core/particles.hpp"
 #include "mrfluid/dem/contact_forces.hpp"
 #include "mrfluid/dem/minimum_image.hpp"
-#include "mrfluid/dem/particles.hpp"
 #include "mrfluid/dem/walls.hpp"
 
 namespace mrfluid {

@@ -14,8 +14,8 @@
 #include "mrfluid/concepts/contact_law.hpp"
 #include "mrfluid/config.hpp"
 #include "mrfluid/core/box.hpp"
+#include "mrfluid/core/particles.hpp"
 #include "mrfluid/dem/pair_loop.hpp"
-#include "mrfluid/dem/particles.hpp"
 #include "mrfluid/dem/walls.hpp"
 
 namespace mrfluid {

@@ -35,15 +35,15 @@
 #include "mrfluid/concepts/integrator.hpp"
 #include "mrfluid/core/box.hpp"
 #include "mrfluid/core/errors.hpp"
+#include "mrfluid/core/particles.hpp"
 #include "mrfluid/dem/cell_list.hpp"
 #include "mrfluid/dem/collision_substepping.hpp"
+#include "mrfluid/dem/contact/critical_time_step.hpp"
 #include "mrfluid/dem/contact_forces.hpp"
 #include "mrfluid/dem/minimum_image.hpp"
-#include "mrfluid/dem/particles.hpp"
 #include "mrfluid/dem/verlet_list.hpp"
 #include "mrfluid/dem/walls.hpp"
 #include "mrfluid/integrate/central_difference.hpp"
-#include "mrfluid/integrate/critical_time_step.hpp"
 
 namespace mrfluid {
 

@@ -27,8 +27,8 @@
 #include "mrfluid/config.hpp"
 #include "mrfluid/core/box.hpp"
 #include "mrfluid/core/index_pair.hpp"
+#include "mrfluid/core/particles.hpp"
 #include "mrfluid/dem/minimum_image.hpp"
-#include "mrfluid/dem/particles.hpp"
 
 namespace mrfluid {
 

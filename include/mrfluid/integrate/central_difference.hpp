@@ -23,7 +23,7 @@
 #include <string>
 
 #include "mrfluid/concepts/integrator.hpp"
-#include "mrfluid/dem/particles.hpp"
+#include "mrfluid/core/particles.hpp"
 
 namespace mrfluid {
 

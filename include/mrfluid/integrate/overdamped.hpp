@@ -3,7 +3,7 @@
 // particles against milliseconds of chain formation) the velocity is the force over the drag
 // coefficient,
 //     v = F / gamma(R),   omega = T / gamma_r(R),   x(t + dt) = x(t) + dt v     (explicit Euler),
-// with gamma from a LinearDrag policy (coupling/stokes_drag.hpp by default). F is every force but
+// with gamma from a LinearDrag policy (hydrodynamics/stokes_drag.hpp by default). F is every force but
 // the drag (contact + magnetic): the drag is in gamma, so the drag policy must NOT also add its
 // force. Masses and inertias are not used; velocities are set so kinetic-energy observers work.
 //
@@ -16,8 +16,8 @@
 
 #include "mrfluid/concepts/hydrodynamics.hpp"
 #include "mrfluid/concepts/integrator.hpp"
-#include "mrfluid/coupling/stokes_drag.hpp"
-#include "mrfluid/dem/particles.hpp"
+#include "mrfluid/core/particles.hpp"
+#include "mrfluid/hydrodynamics/stokes_drag.hpp"
 
 namespace mrfluid {
 

@@ -12,7 +12,7 @@
 #include <cstddef>
 
 #include "mrfluid/concepts/integrator.hpp"
-#include "mrfluid/dem/particles.hpp"
+#include "mrfluid/core/particles.hpp"
 
 namespace mrfluid {
 

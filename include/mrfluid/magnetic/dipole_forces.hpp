@@ -9,8 +9,8 @@
 #include "mrfluid/core/box.hpp"
 #include "mrfluid/core/errors.hpp"
 #include "mrfluid/core/index_pair.hpp"
+#include "mrfluid/core/particles.hpp"
 #include "mrfluid/dem/pair_loop.hpp"
-#include "mrfluid/dem/particles.hpp"
 #include "mrfluid/magnetic/dipole.hpp"
 
 namespace mrfluid::detail {

@@ -6,12 +6,12 @@
 #include <random>
 #include <vector>
 
+#include <mrfluid/dem/contact/critical_time_step.hpp>
 #include <mrfluid/dem/contact/hertz.hpp>
 #include <mrfluid/dem/contact/linear_spring_dashpot.hpp>
 #include <mrfluid/dem/contact_forces.hpp>
 #include <mrfluid/dem/dem_system.hpp>
 #include <mrfluid/dem/verlet_list.hpp>
-#include <mrfluid/integrate/critical_time_step.hpp>
 #include <mrfluid/integrate/velocity_verlet.hpp>
 
 using v2 = Eigen::Vector2d;

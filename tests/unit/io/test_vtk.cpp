@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
-#include <mrfluid/dem/particles.hpp>
+#include <mrfluid/core/particles.hpp>
 #include <mrfluid/io/vtk.hpp>
 #include <string>
 #include <vector>

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "mrfluid/core/box.hpp"
+#include "mrfluid/core/particles.hpp"
 #include "mrfluid/dem/cell_list.hpp"
-#include "mrfluid/dem/particles.hpp"
 
 namespace mrfluid::test {
 

@@ -6,8 +6,8 @@
 
 #include "mrfluid/concepts/hydrodynamics.hpp"
 #include "mrfluid/concepts/integrator.hpp"
-#include "mrfluid/coupling/stokes_drag.hpp"
 #include "mrfluid/dem/cell_list.hpp"
+#include "mrfluid/hydrodynamics/stokes_drag.hpp"
 #include "mrfluid/integrate/overdamped.hpp"
 #include "mrfluid/magnetic/fixed_dipole.hpp"
 #include "mrfluid/observe/chains.hpp"

@@ -10,9 +10,9 @@
 #include <random>
 #include <vector>
 
+#include <mrfluid/dem/contact/critical_time_step.hpp>
 #include <mrfluid/dem/contact/hertz.hpp>
 #include <mrfluid/dem/dem_system.hpp>
-#include <mrfluid/integrate/critical_time_step.hpp>
 #include <mrfluid/integrate/velocity_verlet.hpp>
 #include <mrfluid/observe/energy_drift.hpp>
 

@@ -10,11 +10,11 @@
 #include <type_traits>
 #include <vector>
 
+#include <mrfluid/dem/contact/critical_time_step.hpp>
 #include <mrfluid/dem/contact/hertz.hpp>
 #include <mrfluid/dem/contact/linear_spring_dashpot.hpp>
 #include <mrfluid/dem/dem_system.hpp>
 #include <mrfluid/integrate/central_difference.hpp>
-#include <mrfluid/integrate/critical_time_step.hpp>
 #include <mrfluid/integrate/velocity_verlet.hpp>
 #include <mrfluid/observe/energy_drift.hpp>
 

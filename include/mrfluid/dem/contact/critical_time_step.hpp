@@ -20,7 +20,7 @@
 
 #include "mrfluid/concepts/contact_law.hpp"
 #include "mrfluid/core/errors.hpp"
-#include "mrfluid/dem/particles.hpp"
+#include "mrfluid/core/particles.hpp"
 
 namespace mrfluid {
 
