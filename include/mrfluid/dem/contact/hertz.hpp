@@ -20,6 +20,7 @@
 
 #include "mrfluid/concepts/contact_law.hpp"
 #include "mrfluid/core/errors.hpp"
+#include "mrfluid/dem/contact/restitution.hpp"
 
 namespace mrfluid {
 
@@ -50,10 +51,9 @@ class hertz {
   }
 
   /// Restitution coefficient e in (0, 1] -> the damping ratio ζ = -ln e / sqrt(π² + ln² e).
+  /// (dem/contact/restitution.hpp; kept here so that a scene can ask the law it uses).
   [[nodiscard]] static Real damping_ratio_for_restitution(Real e) {
-    require(e > Real(0) && e <= Real(1), "restitution", e, "must lie in (0, 1]");
-    const Real l = std::log(e);
-    return -l / std::sqrt(pi() * pi() + l * l);
+    return mrfluid::damping_ratio_for_restitution(e, "restitution");
   }
 
   [[nodiscard]] Real effective_modulus() const noexcept { return effective_modulus_; }
@@ -101,7 +101,6 @@ class hertz {
   }
 
  private:
-  static constexpr Real pi() { return Real(3.14159265358979323846264338327950288L); }
   [[nodiscard]] Real damping_coefficient(Real m, Real s) const noexcept {
     // 2 sqrt(5/6) ζ sqrt(m S_n)
     return damping_ratio_ > Real(0) ? Real(1.8257418583505537115L) * damping_ratio_ * std::sqrt(m * s)

@@ -1,5 +1,5 @@
 // Linear spring-dashpot normal contact (Cundall & Strack 1979):
-//     F = k δ + c δ',   c = 2 ζ sqrt(k m*),   ζ = -ln e / sqrt(π² + ln² e),
+//     F = k δ + c δ',   c = 2 ζ sqrt(k m*),   ζ = -ln e / sqrt(π² + ln² e) (restitution.hpp),
 // i.e. the damped oscillator m* δ'' + c δ' + k δ = 0 with ω0 = sqrt(k/m*), ω_d = ω0 sqrt(1-ζ²).
 // Rule used: the contact lasts while δ > 0 and the force is not clipped, so the contact time is
 // t_c = π/ω_d and the restitution coefficient is exactly e = exp(-π ζ / sqrt(1 - ζ²)).
@@ -7,9 +7,11 @@
 #pragma once
 
 #include <cmath>
+#include <numbers>
 
 #include "mrfluid/concepts/contact_law.hpp"
 #include "mrfluid/core/errors.hpp"
+#include "mrfluid/dem/contact/restitution.hpp"
 
 namespace mrfluid {
 
@@ -26,10 +28,7 @@ class linear_spring_dashpot {
   explicit linear_spring_dashpot(const params& p) : k_(p.stiffness) {
     require(p.stiffness > Real(0) && std::isfinite(p.stiffness), "linear_spring_dashpot.stiffness",
             p.stiffness, "must be positive and finite");
-    require(p.restitution > Real(0) && p.restitution <= Real(1), "linear_spring_dashpot.restitution",
-            p.restitution, "must lie in (0, 1]");
-    const Real l = std::log(p.restitution);
-    zeta_ = -l / std::sqrt(pi() * pi() + l * l);
+    zeta_ = damping_ratio_for_restitution(p.restitution, "linear_spring_dashpot.restitution");
   }
 
   [[nodiscard]] Real spring_stiffness() const noexcept { return k_; }
@@ -48,14 +47,14 @@ class linear_spring_dashpot {
 
   // ---- analytic results (shared/REFERENCES.md) ----
   [[nodiscard]] Real contact_time(Real effective_mass) const noexcept {
-    return pi() / (std::sqrt(k_ / effective_mass) * std::sqrt(Real(1) - zeta_ * zeta_));
+    return pi / (std::sqrt(k_ / effective_mass) * std::sqrt(Real(1) - zeta_ * zeta_));
   }
   [[nodiscard]] Real restitution() const noexcept {
-    return std::exp(-pi() * zeta_ / std::sqrt(Real(1) - zeta_ * zeta_));
+    return std::exp(-pi * zeta_ / std::sqrt(Real(1) - zeta_ * zeta_));
   }
 
  private:
-  static constexpr Real pi() { return Real(3.14159265358979323846264338327950288L); }
+  static constexpr Real pi = std::numbers::pi_v<Real>;
   Real k_{};
   Real zeta_{};
 };
