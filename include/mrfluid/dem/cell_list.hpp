@@ -36,7 +36,6 @@
 #include "mrfluid/core/box.hpp"
 #include "mrfluid/core/errors.hpp"
 #include "mrfluid/core/index_pair.hpp"
-#include "mrfluid/dem/minimum_image.hpp"
 
 namespace mrfluid {
 

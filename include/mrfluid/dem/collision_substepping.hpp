@@ -46,7 +46,6 @@
 #include "mrfluid/core/index_pair.hpp"
 #include "mrfluid/core/particles.hpp"
 #include "mrfluid/dem/contact_forces.hpp"
-#include "mrfluid/dem/minimum_image.hpp"
 #include "mrfluid/dem/walls.hpp"
 
 namespace mrfluid {
@@ -148,7 +147,7 @@ class collision_substepping {
     active_flag_.assign(n, 0);
     for (const index_pair& pr : pairs) {
       // gap <= reach, compared squared: r <= R_i + R_j + reach_i + reach_j
-      const Real r2 = fold.minimum_image_vector(p.position[pr.i], p.position[pr.j]).squaredNorm();
+      const Real r2 = fold.minimum_image(p.position[pr.i], p.position[pr.j]).squaredNorm();
       const Real limit = p.radius[pr.i] + p.radius[pr.j] + reach_[pr.i] + reach_[pr.j];
       if (r2 <= limit * limit) active_flag_[pr.i] = 1, active_flag_[pr.j] = 1;
     }
@@ -228,7 +227,7 @@ class collision_substepping {
           active_flag_[pr.i] ? p.position[pr.i] : vector(p.position[pr.i] + h * p.velocity[pr.i]);
       const vector xj =
           active_flag_[pr.j] ? p.position[pr.j] : vector(p.position[pr.j] + h * p.velocity[pr.j]);
-      if (fold.minimum_image_vector(xi, xj).norm() < p.radius[pr.i] + p.radius[pr.j]) {
+      if (fold.minimum_image(xi, xj).norm() < p.radius[pr.i] + p.radius[pr.j]) {
         active_flag_[pr.i] = 1, active_flag_[pr.j] = 1;
         ok = false;
       }

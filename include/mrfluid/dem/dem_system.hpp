@@ -40,7 +40,6 @@
 #include "mrfluid/dem/collision_substepping.hpp"
 #include "mrfluid/dem/contact/critical_time_step.hpp"
 #include "mrfluid/dem/contact_forces.hpp"
-#include "mrfluid/dem/minimum_image.hpp"
 #include "mrfluid/dem/verlet_list.hpp"
 #include "mrfluid/dem/walls.hpp"
 #include "mrfluid/integrate/central_difference.hpp"

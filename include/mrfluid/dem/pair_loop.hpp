@@ -28,7 +28,6 @@
 #include "mrfluid/core/box.hpp"
 #include "mrfluid/core/index_pair.hpp"
 #include "mrfluid/core/particles.hpp"
-#include "mrfluid/dem/minimum_image.hpp"
 
 namespace mrfluid {
 
@@ -76,7 +75,7 @@ void pair_loop(std::span<const index_pair> pairs, Particles& particles,
   const auto& x = particles.position;
   const detail::image_folder<Dim, Real> fold(box);
   for (const index_pair& pr : pairs) {
-    const vector d = fold.minimum_image_vector(x[pr.i], x[pr.j]);
+    const vector d = fold.minimum_image(x[pr.i], x[pr.j]);
     const Real r2 = d.squaredNorm();
     if (!(r2 < cut2) || r2 == Real(0)) continue;
     const Real r = std::sqrt(r2);

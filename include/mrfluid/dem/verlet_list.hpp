@@ -20,7 +20,6 @@
 #include "mrfluid/core/errors.hpp"
 #include "mrfluid/core/index_pair.hpp"
 #include "mrfluid/dem/cell_list.hpp"
-#include "mrfluid/dem/minimum_image.hpp"
 
 namespace mrfluid {
 

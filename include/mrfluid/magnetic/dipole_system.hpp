@@ -12,7 +12,7 @@
 // compressed-row (CSR) neighbour table holding, per directed neighbour, its index, the unit vector
 // e and s = 1 / (4 pi r^3), so each iteration applies T_ij m = s (3 e (e.m) - m) without
 // recomputing distances. Neighbours are found with the minimum image (periodic images;
-// dem/minimum_image.hpp's fast path) and kept when r < cutoff.
+// core/box.hpp's image_folder) and kept when r < cutoff.
 //
 // Residual convention, shared by every solver and reported each step: the relative residual
 // ||b - A m||_2 / ||b||_2 of the scaled system (a field, relative to sqrt(N) |H0|).
@@ -33,7 +33,6 @@
 #include "mrfluid/core/box.hpp"
 #include "mrfluid/core/errors.hpp"
 #include "mrfluid/core/index_pair.hpp"
-#include "mrfluid/dem/minimum_image.hpp"
 
 namespace mrfluid {
 
@@ -100,7 +99,7 @@ class dipole_system {
     kept_.reserve(pairs.size());
     const detail::image_folder<Dim, Real> fold(box);  // the pair driver's fast minimum image
     for (const index_pair& pr : pairs) {
-      const vector d = fold.minimum_image_vector(x[pr.i], x[pr.j]);
+      const vector d = fold.minimum_image(x[pr.i], x[pr.j]);
       const Real r2 = d.squaredNorm();
       if (!(r2 < cut2) || r2 == Real(0)) continue;
       const Real inv_r = Real(1) / std::sqrt(r2);
