@@ -232,7 +232,7 @@ int main(int argc, char** argv) {
     }
     if (tabulated) {
       const double r_t = 4.0;  // exact two-body near field below 4R, point dipoles beyond
-      two_sphere_table t = cached_table(o.table_file, static_cast<double>(mp.chi()), r_t);
+      two_sphere_table t = cached_table(o.table_file, static_cast<double>(mp.permeability_ratio()), r_t);
       f_pair = f_fixed * t(t.min_distance()).f_par;  // the value at the smallest tabulated gap
       if (o.model == "tabulated") {
         tabulated_fixed::params tp;

@@ -29,14 +29,11 @@ struct conjugate_gradient {
 
   template <int Dim, class Real>
   solve_result solve(const dipole_system<Dim, Real>& sys, std::span<Eigen::Matrix<Real, Dim, 1>> x) {
-    detail::require_control(prm, name);
+    detail::solve_start st(prm, name, 2);  // CG's residual is not monotone: twice the growth window
+    solve_result& res = st.res;
     auto& w = workspace<Dim, Real>();
     const std::size_t n = sys.size();
     w.r.resize(n), w.z.resize(n), w.p.resize(n), w.q.resize(n);
-    solve_result res;
-    solver_control c = prm;
-    c.growth_window = 2 * prm.growth_window;
-    detail::divergence_monitor monitor(c);
     const Real bn = sys.rhs_norm();
     if (!(bn > Real(0))) {  // b = 0: the solution is m = 0
       for (auto& v : x) v.setZero();
@@ -71,7 +68,7 @@ struct conjugate_gradient {
         rr += w.r[i].squaredNorm();
       }
       rel = std::sqrt(rr) / bn;
-      if (monitor.diverging(static_cast<double>(rel))) return fail(res, solver_status::diverged, rel);
+      if (st.monitor.diverging(static_cast<double>(rel))) return fail(res, solver_status::diverged, rel);
       if (rel <= Real(prm.tolerance)) {
         rel = true_residual();  // also resets r to the true residual
         res.residual = static_cast<double>(rel);

@@ -320,10 +320,9 @@ class cutoff_tabulated {
   using box_type = periodic_box<Dim, Real>;
   using vector = Eigen::Matrix<Real, Dim, 1>;
 
-  struct params {
-    magnetic_properties<Dim, Real> magnetic{};
-    Real cutoff_radii = 4;            ///< r_c (interaction range) in radii, when cutoff == 0 (Eq. 2.21)
-    Real cutoff = 0;                  ///< absolute r_c [m]; overrides cutoff_radii when > 0
+  /// magnetic, cutoff_radii, cutoff (magnetic_model_params, dipole_forces.hpp: r_c is the
+  /// interaction range) and the table's.
+  struct params : magnetic_model_params<Dim, Real> {
     Real table_cutoff_radii = 4;      ///< r_t in radii: pairs closer than r_t use the exact two-body table
     two_sphere_table_params table{};  ///< how the table is built (its table_cutoff is set to r_t)
     on_failure failure = on_failure::fall_back;  ///< mutual_moments only (see mutual_dipole)
@@ -333,12 +332,12 @@ class cutoff_tabulated {
   explicit cutoff_tabulated(const params& prm) : prm_(checked(prm)) {
     two_sphere_table_params tp = prm_.table;
     tp.table_cutoff = static_cast<double>(prm_.table_cutoff_radii);
-    table_ = two_sphere_table::build(static_cast<double>(prm_.magnetic.chi()), tp);
+    table_ = two_sphere_table::build(static_cast<double>(prm_.magnetic.permeability_ratio()), tp);
     init_mutual();
   }
   /// Uses a table built or loaded before; it must be for the scene's mu_r and reach r_t.
   cutoff_tabulated(const params& prm, two_sphere_table table) : prm_(checked(prm)), table_(std::move(table)) {
-    const double chi = static_cast<double>(prm_.magnetic.chi());
+    const double chi = static_cast<double>(prm_.magnetic.permeability_ratio());
     require(!table_.empty() && std::abs(table_.mu_r() - chi) <= 1e-9 * chi, "cutoff_tabulated.table.mu_r",
             table_.mu_r(), "must equal the scene's mu_p / mu_f = " + detail::to_text(chi));
     require(table_.max_distance() >= static_cast<double>(prm_.table_cutoff_radii) * (1 - 1e-12),
@@ -351,9 +350,7 @@ class cutoff_tabulated {
   [[nodiscard]] const two_sphere_table& table() const noexcept { return table_; }
   [[nodiscard]] const magnetic_report& last_report() const noexcept { return report_; }
 
-  [[nodiscard]] Real cutoff(const particles_type& p) const {
-    return detail::dipole_cutoff(p, prm_.cutoff, prm_.cutoff_radii);
-  }
+  [[nodiscard]] Real cutoff(const particles_type& p) const { return prm_.cutoff_for(p); }
 
   /// fixed_moments: m_i = C_p H0. mutual_moments: the mutual dipole solve (warm start).
   magnetic_report update_moments(particles_type& p, const box_type& box, std::span<const index_pair> pairs) {
@@ -438,25 +435,18 @@ class cutoff_tabulated {
   };
 
   static params checked(const params& prm) {
-    prm.magnetic.validate();
-    require(prm.cutoff >= Real(0), "cutoff_tabulated.cutoff", prm.cutoff, "must be >= 0");
-    require(prm.cutoff_radii > Real(0), "cutoff_tabulated.cutoff_radii", prm.cutoff_radii,
-            "must be positive");
+    prm.validate("cutoff_tabulated");
     require(prm.table_cutoff_radii > Real(2) + static_cast<Real>(prm.table.min_gap),
             "cutoff_tabulated.table_cutoff_radii", prm.table_cutoff_radii, "must exceed 2 + table.min_gap");
-    require(prm.magnetic.chi() != Real(1), "cutoff_tabulated.magnetic.chi", prm.magnetic.chi(),
-            "must differ from 1 (no magnetization)");
+    require(prm.magnetic.permeability_ratio() != Real(1), "cutoff_tabulated.magnetic.permeability_ratio",
+            prm.magnetic.permeability_ratio(), "must differ from 1 (no magnetization)");
     return prm;
   }
 
   void init_mutual() {
     if constexpr (detail::is_mutual_moments<Moments>::value) {
-      typename mutual_dipole<Dim, Real, typename Moments::solver_type>::params mp;
-      mp.magnetic = prm_.magnetic;
-      mp.cutoff_radii = prm_.cutoff_radii;
-      mp.cutoff = prm_.cutoff;
-      mp.failure = prm_.failure;
-      mutual_.emplace(mp);
+      using mutual_params = typename mutual_dipole<Dim, Real, typename Moments::solver_type>::params;
+      mutual_.emplace(mutual_params{prm_, prm_.failure});  // the shared magnetic_model_params part
     }
   }
 

@@ -43,6 +43,18 @@ MRFLUID_ALWAYS_INLINE Vec field(const Vec& m, const Vec& r) {
   return (inv_four_pi<Real> * inv_r3) * (Real(3) * m.dot(r) * inv_r2 * r - m);
 }
 
+/// The force of Eq. 2.18 from its prefactor pref = 3 mu / (4 pi r^4) and the unit vector e from
+/// dipole 1 to dipole 2: pref [(m1.e) m2 + (m2.e) m1 + (m1.m2 - 5 (m1.e)(m2.e)) e], the force on 2.
+/// The one place the formula is written: force() below and mutual_dipole's pass over the pair
+/// geometry of its moment solve (which has pref from 1 / (4 pi r^3)) call it.
+template <class Vec>
+MRFLUID_ALWAYS_INLINE Vec force_from_unit(typename Vec::Scalar pref, const Vec& m1, const Vec& m2,
+                                          const Vec& e) {
+  using Real = typename Vec::Scalar;
+  const Real a = m1.dot(e), b = m2.dot(e);
+  return pref * (a * m2 + b * m1 + (m1.dot(m2) - Real(5) * a * b) * e);
+}
+
 /// The force [N] on dipole m2 at x2 exerted by dipole m1 at x1, r = x2 - x1, in a medium of
 /// permeability mu (Eq. 2.18 in vector form).
 template <class Vec>
@@ -51,10 +63,8 @@ MRFLUID_ALWAYS_INLINE Vec force(typename Vec::Scalar mu, const Vec& m1, const Ve
   const Real r2 = r.squaredNorm();
   const Real inv_r = Real(1) / std::sqrt(r2);
   const Vec e = r * inv_r;
-  const Real a = m1.dot(e), b = m2.dot(e);
   const Real inv_r4 = inv_r * inv_r * inv_r * inv_r;
-  const Real pref = Real(3) * mu * inv_four_pi<Real> * inv_r4;
-  return pref * (a * m2 + b * m1 + (m1.dot(m2) - Real(5) * a * b) * e);
+  return force_from_unit(Real(3) * mu * inv_four_pi<Real> * inv_r4, m1, m2, e);
 }
 
 /// The same force with the distance |r| already known (the pair loops have it).
@@ -64,10 +74,8 @@ MRFLUID_ALWAYS_INLINE Vec force(typename Vec::Scalar mu, const Vec& m1, const Ve
   using Real = typename Vec::Scalar;
   const Real inv_r = Real(1) / r_norm;
   const Vec e = r * inv_r;
-  const Real a = m1.dot(e), b = m2.dot(e);
   const Real inv_r2 = inv_r * inv_r;
-  const Real pref = Real(3) * mu * inv_four_pi<Real> * inv_r2 * inv_r2;
-  return pref * (a * m2 + b * m1 + (m1.dot(m2) - Real(5) * a * b) * e);
+  return force_from_unit(Real(3) * mu * inv_four_pi<Real> * inv_r2 * inv_r2, m1, m2, e);
 }
 
 /// The interaction energy [J] U = -mu m2 . H_1(r) of two dipoles, r = x2 - x1.

@@ -1,5 +1,6 @@
-// Shared by the point-dipole models: the cutoff, its check against the box, and the force and
-// energy loops (dem/pair_loop.hpp with the dipole evaluator of dipole.hpp).
+// Shared by the point-dipole models: their common parameters (magnetics and cutoff), the cutoff's
+// check against the box, and the force and energy loops (dem/pair_loop.hpp with the dipole
+// evaluator of dipole.hpp).
 #pragma once
 
 #include <algorithm>
@@ -12,17 +13,37 @@
 #include "mrfluid/core/particles.hpp"
 #include "mrfluid/dem/pair_loop.hpp"
 #include "mrfluid/magnetic/dipole.hpp"
+#include "mrfluid/magnetic/magnetic_properties.hpp"
+
+namespace mrfluid {
+
+/// The parameters every magnetic model shares (fixed_dipole's are exactly these; mutual_dipole
+/// and cutoff_tabulated add their own): the magnetics and the interaction range r_c.
+template <int Dim, class Real = double>
+struct magnetic_model_params {
+  magnetic_properties<Dim, Real> magnetic{};
+  Real cutoff_radii = 4;  ///< r_c in units of the largest radius (Eq. 2.21), when cutoff == 0
+  Real cutoff = 0;        ///< absolute r_c [m]; overrides cutoff_radii when > 0
+
+  /// r_c: `cutoff` when > 0, else `cutoff_radii` times the largest particle radius (Eq. 2.21: 4 R).
+  [[nodiscard]] Real cutoff_for(const particle_set<Dim, Real>& p) const {
+    if (cutoff > Real(0)) return cutoff;
+    Real rmax = 0;
+    for (Real r : p.radius) rmax = std::max(rmax, r);
+    return cutoff_radii * rmax;
+  }
+
+  /// Throws invalid_parameter naming the first bad value (`who`.cutoff, `who`.cutoff_radii).
+  void validate(const char* who) const {
+    magnetic.validate();
+    require(cutoff >= Real(0), std::string(who) + ".cutoff", cutoff, "must be >= 0");
+    require(cutoff_radii > Real(0), std::string(who) + ".cutoff_radii", cutoff_radii, "must be positive");
+  }
+};
+
+}  // namespace mrfluid
 
 namespace mrfluid::detail {
-
-/// r_c: `absolute` when > 0, else `radii` times the largest particle radius (Eq. 2.21: 4 R).
-template <int Dim, class Real>
-Real dipole_cutoff(const particle_set<Dim, Real>& p, Real absolute, Real radii) {
-  if (absolute > Real(0)) return absolute;
-  Real rmax = 0;
-  for (Real r : p.radius) rmax = std::max(rmax, r);
-  return radii * rmax;
-}
 
 template <int Dim, class Real>
 void require_cutoff_fits(const periodic_box<Dim, Real>& box, Real cutoff) {

@@ -239,34 +239,6 @@ std::span<Eigen::Matrix<Real, Dim, 1>> solver_scratch(std::size_t n) {
   return w;
 }
 
-/// The stopping rule of the sweep solvers (Gauss-Seidel, Jacobi) after sweep k, given the squared
-/// update du2 and squared new moments m2: diverged (the update relative to the fixed start
-/// `scale` grows or blows up: the relative update of a geometrically growing iterate tends to a
-/// constant), converged (relative update within the tolerance and confirm() too), or stalled at
-/// the iteration limit. Returns true when the solve ends, with `res` filled; `full()` is the true
-/// relative residual.
-template <class Confirm, class Full>
-bool sweep_ends(int k, double du2, double m2, double scale, const solver_control& c,
-                divergence_monitor& monitor, solve_result& res, Confirm&& confirm, Full&& full) {
-  res.iterations = k;
-  if (monitor.diverging(std::sqrt(du2) / scale)) {
-    res.status = solver_status::diverged;
-    res.residual = full();
-    return true;
-  }
-  const double update = m2 > 0 ? std::sqrt(du2 / m2) : 0.0;
-  if (update <= c.tolerance) {
-    res.residual = confirm();
-    if (res.residual <= c.tolerance) return true;
-  }
-  if (k >= c.max_iterations) {
-    res.status = solver_status::stalled;
-    res.residual = full();
-    return true;
-  }
-  return false;
-}
-
 inline void require_control(const solver_control& c, const char* who) {
   require(c.tolerance > 0 && std::isfinite(c.tolerance), std::string(who) + ".tolerance", c.tolerance,
           "must be positive");
@@ -274,6 +246,60 @@ inline void require_control(const solver_control& c, const char* who) {
   require(c.growth_window >= 2, std::string(who) + ".growth_window", c.growth_window, "must be >= 2");
   require(c.blowup > 1, std::string(who) + ".blowup", c.blowup, "must be > 1");
 }
+
+/// What every iterative solve starts with: its control checked (invalid_parameter naming `who`),
+/// an empty result, and the divergence monitor, whose growth window is `growth_factor` times the
+/// control's (CG: 2, its residual is not monotone).
+struct solve_start {
+  solve_result res;
+  divergence_monitor monitor;
+  solve_start(const solver_control& c, const char* who, int growth_factor = 1)
+      : monitor(checked(c, who, growth_factor)) {}
+
+ private:
+  static solver_control checked(const solver_control& c, const char* who, int growth_factor) {
+    require_control(c, who);
+    solver_control m = c;
+    m.growth_window = growth_factor * c.growth_window;
+    return m;
+  }
+};
+
+/// The start and the stopping rule of the sweep solvers (Gauss-Seidel, Jacobi).
+struct sweep_start : solve_start {
+  double scale;  ///< the fixed norm of the divergence monitor (start_scale)
+
+  template <int Dim, class Real>
+  sweep_start(const solver_control& c, const char* who, const dipole_system<Dim, Real>& sys,
+              std::span<const Eigen::Matrix<Real, Dim, 1>> m)
+      : solve_start(c, who), scale(start_scale(sys, m)) {}
+
+  /// After sweep k, given the squared update du2 and squared new moments m2: diverged (the
+  /// update relative to the fixed start `scale` grows or blows up: the relative update of a
+  /// geometrically growing iterate tends to a constant), converged (relative update within the
+  /// tolerance and confirm() too), or stalled at the iteration limit. Returns true when the
+  /// solve ends, with `res` filled; `full()` is the true relative residual.
+  template <class Confirm, class Full>
+  bool ends(int k, double du2, double m2, const solver_control& c, Confirm&& confirm, Full&& full) {
+    res.iterations = k;
+    if (monitor.diverging(std::sqrt(du2) / scale)) {
+      res.status = solver_status::diverged;
+      res.residual = full();
+      return true;
+    }
+    const double update = m2 > 0 ? std::sqrt(du2 / m2) : 0.0;
+    if (update <= c.tolerance) {
+      res.residual = confirm();
+      if (res.residual <= c.tolerance) return true;
+    }
+    if (k >= c.max_iterations) {
+      res.status = solver_status::stalled;
+      res.residual = full();
+      return true;
+    }
+    return false;
+  }
+};
 
 }  // namespace detail
 }  // namespace mrfluid

@@ -24,23 +24,13 @@ class fixed_dipole {
   using particles_type = particle_set<Dim, Real>;
   using box_type = periodic_box<Dim, Real>;
 
-  struct params {
-    magnetic_properties<Dim, Real> magnetic{};
-    Real cutoff_radii = 4;  ///< r_c in units of the largest radius (Eq. 2.21), when cutoff == 0
-    Real cutoff = 0;        ///< absolute r_c [m]; overrides cutoff_radii when > 0
-  };
+  using params = magnetic_model_params<Dim, Real>;  ///< magnetics and cutoff (dipole_forces.hpp)
 
   fixed_dipole() { prm_.magnetic.validate(); }
-  explicit fixed_dipole(const params& prm) : prm_(prm) {
-    prm_.magnetic.validate();
-    require(prm_.cutoff >= Real(0), "fixed_dipole.cutoff", prm_.cutoff, "must be >= 0");
-    require(prm_.cutoff_radii > Real(0), "fixed_dipole.cutoff_radii", prm_.cutoff_radii, "must be positive");
-  }
+  explicit fixed_dipole(const params& prm) : prm_(prm) { prm_.validate("fixed_dipole"); }
 
   [[nodiscard]] const params& parameters() const noexcept { return prm_; }
-  [[nodiscard]] Real cutoff(const particles_type& p) const {
-    return detail::dipole_cutoff(p, prm_.cutoff, prm_.cutoff_radii);
-  }
+  [[nodiscard]] Real cutoff(const particles_type& p) const { return prm_.cutoff_for(p); }
 
   /// m_i = C_p,i H0.
   magnetic_report update_moments(particles_type& p, const box_type& box, std::span<const index_pair>) {

@@ -7,7 +7,7 @@
 // Stopping rule: after each sweep the relative update ||m^{k+1} - m^k|| / ||m^{k+1}|| is
 // compared with the tolerance; when it is below, the true relative residual ||b - A m|| / ||b||
 // is computed and must be below the tolerance too (from the last update, half a pass:
-// dipole_system::gauss_seidel_residual). The update sequence feeds
+// dipole_system::gauss_seidel_residual; detail::sweep_start::ends). The update sequence feeds
 // the divergence monitor (solver_control): consecutive growth or blow-up stops the solve as
 // `diverged`, the iteration limit as `stalled`; either is reported, never returned as converged.
 // Convergence is guaranteed when A is symmetric positive definite.
@@ -29,11 +29,8 @@ struct gauss_seidel {
   template <int Dim, class Real>
   solve_result solve(const dipole_system<Dim, Real>& sys, std::span<Eigen::Matrix<Real, Dim, 1>> m) {
     using vector = Eigen::Matrix<Real, Dim, 1>;
-    detail::require_control(prm, name);
-    solve_result res;
-    detail::divergence_monitor monitor(prm);
+    detail::sweep_start st(prm, name, sys, std::span<const vector>(m.data(), m.size()));
     const vector H0 = sys.H0();
-    const double scale = detail::start_scale(sys, std::span<const vector>(m.data(), m.size()));
     const auto dm = detail::solver_scratch<gauss_seidel, 0, Dim, Real>(sys.size());  // the last update
     const auto r = detail::solver_scratch<gauss_seidel, 1, Dim, Real>(sys.size());
     const auto confirm = [&] { return static_cast<double>(sys.gauss_seidel_residual(dm, r)); };
@@ -49,9 +46,7 @@ struct gauss_seidel {
         dm[i] = d;
         mm[i] = mi;
       }
-      if (detail::sweep_ends(k, static_cast<double>(du2), static_cast<double>(m2), scale, prm, monitor, res,
-                             confirm, full))
-        return res;
+      if (st.ends(k, static_cast<double>(du2), static_cast<double>(m2), prm, confirm, full)) return st.res;
     }
   }
 };

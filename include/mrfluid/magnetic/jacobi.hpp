@@ -7,7 +7,7 @@
 // eigenvalue of the coupling below -1 (with a cutoff long enough to see the layer), and Jacobi
 // diverges where Gauss-Seidel converges (tests/validation/magnetic/test_solvers.cpp).
 //
-// Stopping rule and divergence detection: detail::sweep_ends (dipole_system.hpp), as Gauss-Seidel.
+// Stopping rule and divergence detection: detail::sweep_start (dipole_system.hpp), as Gauss-Seidel.
 #pragma once
 
 #include <algorithm>
@@ -27,12 +27,9 @@ struct jacobi {
   template <int Dim, class Real>
   solve_result solve(const dipole_system<Dim, Real>& sys, std::span<Eigen::Matrix<Real, Dim, 1>> m) {
     using vector = Eigen::Matrix<Real, Dim, 1>;
-    detail::require_control(prm, name);
+    detail::sweep_start st(prm, name, sys, std::span<const vector>(m.data(), m.size()));
     const auto next = detail::solver_scratch<jacobi, 0, Dim, Real>(sys.size());
-    solve_result res;
-    detail::divergence_monitor monitor(prm);
     const vector H0 = sys.H0();
-    const double scale = detail::start_scale(sys, std::span<const vector>(m.data(), m.size()));
     const auto full = [&] { return static_cast<double>(sys.relative_residual(m)); };
     for (int k = 1;; ++k) {
       Real du2 = 0, m2 = 0;
@@ -43,9 +40,7 @@ struct jacobi {
         m2 += next[i].squaredNorm();
       }
       std::copy(next.begin(), next.end(), m.begin());
-      if (detail::sweep_ends(k, static_cast<double>(du2), static_cast<double>(m2), scale, prm, monitor, res,
-                             full, full))
-        return res;
+      if (st.ends(k, static_cast<double>(du2), static_cast<double>(m2), prm, full, full)) return st.res;
     }
   }
 };

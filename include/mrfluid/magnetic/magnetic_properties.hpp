@@ -5,8 +5,9 @@
 // field H(m, r) = (3 (m.r^) r^ - m) / (4 pi r^3) is in A/m, the flux density B = mu_f H, and
 // the force F = grad(m_2 . B_1) = mu_f grad(m_2 . H_1) is in newtons (N/A^2 * A m^2 * A/m / m).
 //
-//   chi   = mu_p / mu_f                       relative permeability of the particles
-//   chi_e = 3 (chi - 1) / (chi + 2)           effective susceptibility (= 3 beta, Clausius-Mossotti)
+//   mu_r  = mu_p / mu_f                       permeability ratio (relative permeability of the
+//                                             particles in the fluid; not a susceptibility)
+//   chi_e = 3 (mu_r - 1) / (mu_r + 2)         effective susceptibility (= 3 beta, Clausius-Mossotti)
 //   C_p   = V_p chi_e = 4 pi R^3 beta         V_p = 4 pi R^3 / 3                          (Eq. 2.15)
 //
 // The applied field H0 is a Dim-vector of any direction. In a 2D (monolayer) scene the particles
@@ -39,12 +40,22 @@ struct magnetic_properties {
     return p;
   }
 
-  /// Relative permeability chi = mu_p / mu_f.
-  [[nodiscard]] Real chi() const noexcept { return mu_p / mu_f; }
-  /// Effective susceptibility chi_e = 3 (chi - 1) / (chi + 2) (in (-3/2, 3)).
-  [[nodiscard]] Real chi_e() const noexcept { return Real(3) * (chi() - Real(1)) / (chi() + Real(2)); }
-  /// Clausius-Mossotti factor beta = (chi - 1) / (chi + 2) = chi_e / 3.
-  [[nodiscard]] Real beta() const noexcept { return (chi() - Real(1)) / (chi() + Real(2)); }
+  /// The permeability ratio mu_r = mu_p / mu_f (the particles' permeability relative to the
+  /// fluid's; the two_sphere solver's mu_r).
+  [[nodiscard]] Real permeability_ratio() const noexcept { return mu_p / mu_f; }
+  /// Deprecated name of permeability_ratio(): it is not a susceptibility.
+  [[nodiscard, deprecated("use permeability_ratio(): mu_p / mu_f is not a susceptibility")]] Real chi()
+      const noexcept {
+    return permeability_ratio();
+  }
+  /// Effective susceptibility chi_e = 3 (mu_r - 1) / (mu_r + 2) (in (-3/2, 3)).
+  [[nodiscard]] Real chi_e() const noexcept {
+    return Real(3) * (permeability_ratio() - Real(1)) / (permeability_ratio() + Real(2));
+  }
+  /// Clausius-Mossotti factor beta = (mu_r - 1) / (mu_r + 2) = chi_e / 3.
+  [[nodiscard]] Real beta() const noexcept {
+    return (permeability_ratio() - Real(1)) / (permeability_ratio() + Real(2));
+  }
   /// C_p = V_p chi_e [m^3] of a sphere of radius R (Eq. 2.15).
   [[nodiscard]] Real C_p(Real R) const noexcept {
     return Real(4) / Real(3) * std::numbers::pi_v<Real> * R * R * R * chi_e();

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "mrfluid/concepts/magnetic_model.hpp"
+#include "mrfluid/magnetic/dipole.hpp"
 #include "mrfluid/magnetic/dipole_forces.hpp"
 #include "mrfluid/magnetic/dipole_system.hpp"
 #include "mrfluid/magnetic/gauss_seidel.hpp"
@@ -45,20 +46,16 @@ class mutual_dipole {
   using box_type = periodic_box<Dim, Real>;
   using vector = Eigen::Matrix<Real, Dim, 1>;
 
-  struct params {
-    magnetic_properties<Dim, Real> magnetic{};
-    Real cutoff_radii = 4;  ///< r_c in units of the largest radius (Eq. 2.21), when cutoff == 0
-    Real cutoff = 0;        ///< absolute r_c [m]; overrides cutoff_radii when > 0
+  /// magnetic, cutoff_radii, cutoff (magnetic_model_params, dipole_forces.hpp) and the failure policy.
+  struct params : magnetic_model_params<Dim, Real> {
     on_failure failure = on_failure::fall_back;
   };
 
   mutual_dipole() { prm_.magnetic.validate(); }
   explicit mutual_dipole(const params& prm, Solver solver = {}) : prm_(prm), solver_(solver) {
-    prm_.magnetic.validate();
-    require(prm_.cutoff >= Real(0), "mutual_dipole.cutoff", prm_.cutoff, "must be >= 0");
-    require(prm_.cutoff_radii > Real(0), "mutual_dipole.cutoff_radii", prm_.cutoff_radii, "must be positive");
-    require(prm_.magnetic.chi_e() != Real(0), "mutual_dipole.magnetic.chi", prm_.magnetic.chi(),
-            "must differ from 1 (no magnetization)");
+    prm_.validate("mutual_dipole");
+    require(prm_.magnetic.chi_e() != Real(0), "mutual_dipole.magnetic.permeability_ratio",
+            prm_.magnetic.permeability_ratio(), "must differ from 1 (no magnetization)");
   }
 
   [[nodiscard]] const params& parameters() const noexcept { return prm_; }
@@ -69,9 +66,7 @@ class mutual_dipole {
   /// How many updates needed the fall-back solver so far.
   [[nodiscard]] std::size_t fall_backs() const noexcept { return fall_backs_; }
 
-  [[nodiscard]] Real cutoff(const particles_type& p) const {
-    return detail::dipole_cutoff(p, prm_.cutoff, prm_.cutoff_radii);
-  }
+  [[nodiscard]] Real cutoff(const particles_type& p) const { return prm_.cutoff_for(p); }
 
   /// Solves the mutual moments into p.moment (warm start: the moments found there).
   magnetic_report update_moments(particles_type& p, const box_type& box, std::span<const index_pair> pairs) {
@@ -128,10 +123,7 @@ class mutual_dipole {
     vector* MRFLUID_RESTRICT f = p.force.data();
     for (const auto& k : sys_.kept_pairs()) {
       // force on j from i (dipole.hpp) with e from i to j; 3 mu / (4 pi r^4) = 3 mu s / r
-      const vector& mi = m[k.pr.i];
-      const vector& mj = m[k.pr.j];
-      const Real a = mi.dot(k.e), b = mj.dot(k.e);
-      const vector fj = (three_mu * k.s * k.inv_r) * (a * mj + b * mi + (mi.dot(mj) - Real(5) * a * b) * k.e);
+      const vector fj = dipole::force_from_unit(three_mu * k.s * k.inv_r, m[k.pr.i], m[k.pr.j], k.e);
       f[k.pr.j] += fj;
       f[k.pr.i] -= fj;
     }

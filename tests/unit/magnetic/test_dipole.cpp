@@ -18,7 +18,7 @@ TEST_CASE("magnetic_properties: chi, chi_e, C_p (Eq. 2.15)") {
   mp.mu_f = mu0;
   mp.mu_p = 2000 * mu0;
   mp.H0 = V3(0, 0, 1.33e4);
-  CHECK(mp.chi() == doctest::Approx(2000).epsilon(1e-14));
+  CHECK(mp.permeability_ratio() == doctest::Approx(2000).epsilon(1e-14));
   CHECK(mp.chi_e() == doctest::Approx(3.0 * 1999 / 2002).epsilon(1e-14));
   const double R = 1.5e-6;
   CHECK(mp.C_p(R) == doctest::Approx(4 * pi * R * R * R / 3 * mp.chi_e()).epsilon(1e-14));
