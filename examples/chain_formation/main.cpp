@@ -262,7 +262,7 @@ int main(int argc, char** argv) {
   stokes_drag<> drag({eta});
   const double gamma = drag.translational_coefficient(R);
   const double dt = 0.075 * 2 * gamma / k_contact;  // 0.15 gamma / k, see the header
-  const double t_relax = drag.relaxation_time(p, 0);
+  const double t_relax = drag.response_time(p, 0);
 
   dem_system<2, hertz<double>, overdamped<>>::params dp;
   dp.allow_above_critical_time_step =

@@ -61,9 +61,11 @@ class unit_converter {
   }
 
   // ---- the scales ----------------------------------------------------------------------------
-  [[nodiscard]] double lattice_spacing() const noexcept { return h_; }            ///< h [m]
-  [[nodiscard]] double time_step() const noexcept { return dt_; }                 ///< dt [s]
-  [[nodiscard]] double relaxation_time() const noexcept { return tau_; }          ///< tau [-]
+  [[nodiscard]] double lattice_spacing() const noexcept { return h_; }  ///< h [m]
+  [[nodiscard]] double time_step() const noexcept { return dt_; }       ///< dt [s]
+  [[nodiscard]] double tau() const noexcept { return tau_; }  ///< BGK relaxation time tau [-] (lattice units)
+  /// Deprecated name of tau().
+  [[nodiscard, deprecated("use tau()")]] double relaxation_time() const noexcept { return tau_; }
   [[nodiscard]] double density() const noexcept { return rho_; }                  ///< rho [kg/m^3]
   [[nodiscard]] double kinematic_viscosity() const noexcept { return nu_; }       ///< nu [m^2/s]
   [[nodiscard]] double dynamic_viscosity() const noexcept { return rho_ * nu_; }  ///< eta [Pa s]

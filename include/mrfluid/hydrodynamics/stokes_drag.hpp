@@ -45,10 +45,17 @@ class stokes_drag {
   [[nodiscard]] Real rotational_coefficient(Real R) const noexcept {
     return Real(8) * std::numbers::pi_v<Real> * prm_.viscosity * R * R * R;
   }
-  /// The inertial relaxation time m / gamma of particle i [s].
+  /// The inertial response time m / gamma of particle i [s]: the time its velocity takes to relax
+  /// to the fluid's (not the lattice BGK relaxation time tau, which is dimensionless).
   template <int Dim>
-  [[nodiscard]] Real relaxation_time(const particle_set<Dim, Real>& p, std::size_t i) const {
+  [[nodiscard]] Real response_time(const particle_set<Dim, Real>& p, std::size_t i) const {
     return p.mass[i] / translational_coefficient(p.radius[i]);
+  }
+  /// Deprecated name of response_time().
+  template <int Dim>
+  [[nodiscard, deprecated("use response_time()")]] Real relaxation_time(const particle_set<Dim, Real>& p,
+                                                                        std::size_t i) const {
+    return response_time(p, i);
   }
 
   /// Adds -gamma v and -gamma_r omega (quiescent fluid).

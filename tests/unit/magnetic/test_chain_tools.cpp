@@ -24,7 +24,7 @@ TEST_CASE("stokes_drag: 6 pi eta R, 8 pi eta R^3, the seed particle's relaxation
         doctest::Approx(8 * pi * 0.1 * std::pow(1.5e-6, 3)).epsilon(1e-15));
   particle_set<2> p;
   p.add(V2(0, 0), 1.5e-6, 7000);
-  CHECK(d.relaxation_time(p, 0) == doctest::Approx(3.5e-8).epsilon(1e-2));
+  CHECK(d.response_time(p, 0) == doctest::Approx(3.5e-8).epsilon(1e-2));
   p.velocity[0] = V2(1e-3, -2e-3);
   p.omega[0] = 5.0;
   d.add_forces(p);

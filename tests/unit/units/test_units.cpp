@@ -31,8 +31,8 @@ TEST_CASE("seed numbers: dt = 2.0833e-10 s, c = 2400 m/s (REFERENCES.md, seed Se
   CHECK(u.lattice_viscosity() == doctest::Approx(1.0 / 12.0));
   // Eq. 3.10 in both of its forms: nu = (tau - 1/2) h^2 / (3 dt) = (tau - 1/2) c h / 3.
   const double h = u.lattice_spacing();
-  CHECK((u.relaxation_time() - 0.5) * h * h / (3.0 * u.time_step()) == doctest::Approx(1e-4).epsilon(1e-12));
-  CHECK((u.relaxation_time() - 0.5) * u.lattice_speed() * h / 3.0 == doctest::Approx(1e-4).epsilon(1e-12));
+  CHECK((u.tau() - 0.5) * h * h / (3.0 * u.time_step()) == doctest::Approx(1e-4).epsilon(1e-12));
+  CHECK((u.tau() - 0.5) * u.lattice_speed() * h / 3.0 == doctest::Approx(1e-4).epsilon(1e-12));
   CHECK(u.kinematic_viscosity_to_lattice(1e-4) == doctest::Approx(1.0 / 12.0).epsilon(1e-12));
   // The seed's domain 0.237 mm x 0.1 mm is 474 x 200 spacings (475 x 201 nodes).
   CHECK(u.length_to_lattice(0.237e-3) == doctest::Approx(474.0).epsilon(1e-12));
@@ -42,7 +42,7 @@ TEST_CASE("seed numbers: dt = 2.0833e-10 s, c = 2400 m/s (REFERENCES.md, seed Se
 TEST_CASE("from_time_step inverts the tau form") {
   const auto u = seed();
   const auto v = mrfluid::unit_converter::from_time_step(0.5e-6, u.time_step(), 1e-4, 1000.0);
-  CHECK(v.relaxation_time() == doctest::Approx(0.75).epsilon(1e-12));
+  CHECK(v.tau() == doctest::Approx(0.75).epsilon(1e-12));
   CHECK(v.time_step() == doctest::Approx(u.time_step()).epsilon(1e-12));
 }
 
