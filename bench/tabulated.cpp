@@ -157,7 +157,7 @@ BENCHMARK_TEMPLATE(BM_mutual, 3)->Name("magnetic/3D/mutual_gs")->Apply(args);
 BENCHMARK_TEMPLATE(BM_tabulated, 3)->Name("magnetic/3D/tabulated")->Apply(args);
 BENCHMARK_TEMPLATE(BM_tabulated_mutual, 3)->Name("magnetic/3D/tabulated_mutual")->Apply(args);
 
-// ---- many-body error on short chains (the table of tests/validation/two_sphere) ------------------
+// ---- many-body error on short chains (tests/validation/magnetic/test_many_body.cpp's table) -----
 template <class Model>
 std::vector<Eigen::Vector3d> chain_forces(Model& m, const std::vector<double>& z) {
   mrfluid::particle_set<3> p;

@@ -6,7 +6,7 @@
 //     source at +D along the axis:  (-1)^(n-m) (n+k)! / ((n-m)! (k+m)!) (a/D)^(n+k+1)
 //     source at -D:                 (-1)^(k-m) (n+k)! / ((n-m)! (k+m)!) (a/D)^(n+k+1)
 // and the boundary conditions A_k = -alpha_k C_k give one dense (N L) x (N L) system per order.
-// The reference for the many-body error of the pairwise models (tests/validation/two_sphere,
+// The reference for the many-body error of the pairwise models (tests/validation/magnetic/test_many_body.cpp,
 // docs/two_sphere.md). Only collinear configurations: a general cluster needs the full
 // (rotated) translation operators and is not implemented.
 //

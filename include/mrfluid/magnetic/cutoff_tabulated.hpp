@@ -26,7 +26,8 @@
 //     pair in H0 (Keaveny & Maxey 2008, Sec. 5). Far field many-body, near field exact two-body.
 // Both are exact for an isolated pair (up to the table's interpolation error). Their many-body
 // error is measured against the exact collinear N-sphere solver (collinear_spheres.hpp) in
-// tests/validation/two_sphere and docs/two_sphere.md. No magnetic torque (isotropic spheres).
+// tests/validation/magnetic/test_many_body.cpp and docs/two_sphere.md. No magnetic torque (isotropic
+// spheres).
 #pragma once
 
 #include <Eigen/Core>

@@ -1,1 +1,2 @@
 mrfluid_add_test(NAME unit_coupling SOURCES test_solid_fraction.cpp test_subcycling_units.cpp test_psm_collision.cpp LABELS unit)
+mrfluid_add_test(NAME unit_stepper SOURCES test_stepper_equivalence.cpp test_stepper_coupled.cpp test_stepper_restart.cpp)

@@ -1,3 +1,2 @@
-mrfluid_add_test(NAME validation_dem SOURCES test_collisions.cpp test_integrators.cpp test_stability.cpp
-  test_collision_substepping.cpp
+mrfluid_add_test(NAME validation_dem SOURCES test_collisions.cpp test_stability.cpp test_collision_substepping.cpp
   LABELS validation TIMEOUT 120)

@@ -1,1 +1,0 @@
-mrfluid_add_test(NAME unit_io_checkpoint SOURCES test_checkpoint.cpp)

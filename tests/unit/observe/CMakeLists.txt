@@ -1,0 +1,1 @@
+mrfluid_add_test(NAME unit_observe SOURCES test_chains.cpp test_energy_drift.cpp TIMEOUT 60)

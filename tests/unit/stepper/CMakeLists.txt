@@ -1,1 +1,0 @@
-mrfluid_add_test(NAME unit_stepper SOURCES test_stepper_equivalence.cpp test_stepper_coupled.cpp test_stepper_restart.cpp)

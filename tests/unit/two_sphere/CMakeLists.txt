@@ -1,2 +1,0 @@
-mrfluid_add_test(NAME test_two_sphere SOURCES test_two_sphere.cpp LABELS unit TIMEOUT 120)
-mrfluid_add_test(NAME test_cutoff_tabulated SOURCES test_cutoff_tabulated.cpp LABELS unit TIMEOUT 120)
