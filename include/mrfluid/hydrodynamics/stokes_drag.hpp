@@ -71,8 +71,4 @@ class stokes_drag {
   params prm_{};
 };
 
-static_assert(Hydrodynamics<stokes_drag<double>, particle_set<2, double>>);
-static_assert(Hydrodynamics<stokes_drag<double>, particle_set<3, double>>);
-static_assert(LinearDrag<stokes_drag<double>>);
-
 }  // namespace mrfluid

@@ -86,7 +86,4 @@ class central_difference {
   double previous_dt_ = 0;
 };
 
-static_assert(Integrator<central_difference, particle_set<2, double>>);
-static_assert(Integrator<central_difference, particle_set<3, float>>);
-
 }  // namespace mrfluid

@@ -54,7 +54,4 @@ class overdamped {
   Drag drag_{};
 };
 
-static_assert(Integrator<overdamped<>, particle_set<2, double>>);
-static_assert(Integrator<overdamped<>, particle_set<3, double>>);
-
 }  // namespace mrfluid

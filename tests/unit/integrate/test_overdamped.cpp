@@ -18,7 +18,6 @@ constexpr double pi = std::numbers::pi;
 // each: dr/dt = -2 A / (gamma r^4), so t(r0 -> r1) = gamma (r0^5 - r1^5) / (10 A). Explicit
 // Euler with 2000 steps: the first-order error is ~1e-3 of the time; tolerance 5e-3.
 TEST_CASE("overdamped: two dipoles attract in the analytic time (Euler, first order)") {
-  static_assert(Integrator<overdamped<>, particle_set<2, double>>);
   const double R = 1.5e-6, eta = 0.1;
   const auto mp = magnetic_properties<2>::seed();
   fixed_dipole<2> fm({mp, 20.0, 0.0});

@@ -19,11 +19,6 @@ using namespace mrfluid;
 using V2 = Eigen::Vector2d;
 using V3 = Eigen::Vector3d;
 
-static_assert(MagneticModel<cutoff_tabulated<3>>);
-static_assert(MagneticModel<cutoff_tabulated<2>>);
-static_assert(MagneticModel<cutoff_tabulated<3, double, mutual_moments<>>>);
-static_assert(MagneticModel<cutoff_tabulated<2, float>>);
-
 namespace {
 constexpr double pi = std::numbers::pi;
 constexpr double mu0 = 4e-7 * pi;

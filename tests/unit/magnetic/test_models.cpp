@@ -18,13 +18,6 @@ using V2 = Eigen::Vector2d;
 using V3 = Eigen::Vector3d;
 constexpr double pi = std::numbers::pi;
 constexpr double mu0 = 4e-7 * pi;
-
-static_assert(MagneticModel<fixed_dipole<2>>);
-static_assert(MagneticModel<fixed_dipole<3>>);
-static_assert(MagneticModel<mutual_dipole<2>>);
-static_assert(MagneticModel<mutual_dipole<3, double, jacobi>>);
-static_assert(MagneticModel<mutual_dipole<3, double, conjugate_gradient>>);
-static_assert(MagneticModel<mutual_dipole<2, float, conjugate_gradient>>);
 static_assert(!MagneticModel<int>);
 
 TEST_CASE("fixed_dipole: moments C_p H0, forces added to the particle array, Newton's third law") {

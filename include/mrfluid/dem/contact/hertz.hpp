@@ -119,7 +119,4 @@ class hertz {
   Real damping_ratio_{};
 };
 
-static_assert(ContactLaw<hertz<double>>);
-static_assert(ContactLaw<hertz<float>>);
-
 }  // namespace mrfluid

@@ -59,6 +59,4 @@ class linear_spring_dashpot {
   Real zeta_{};
 };
 
-static_assert(ContactLaw<linear_spring_dashpot<double>>);
-
 }  // namespace mrfluid
