@@ -1,25 +1,25 @@
 // Cutoff-tabulated magnetic model: the exact two-sphere forces (two_sphere.hpp), solved once for
 // the scene's mu_r, tabulated over the centre distance and interpolated, so that a pair costs
-// little more than a fixed point-dipole pair (measured 2-3x, docs/performance.md). Method, measured errors
-// and advice: docs/two_sphere.md.
+// little more than a fixed point-dipole pair. Method, measured errors and costs, and advice:
+// docs/two_sphere.md (costs also in docs/performance.md).
 //
 // The table (two_sphere_table). Nodes uniform in the stretched coordinate u = ln((d - 2a)/a)
 // from the smallest gap delta_min (default 1e-3 a) to the table cutoff r_t (default 4a): dense
 // near contact, where the functions vary fast. Columns f_par, f_perp, f_gamma, m_par, m_perp
 // (two_sphere_result). Between nodes: cubic Hermite in u with fourth-order finite-difference
-// slopes (error O(h^4); measured below 2e-6 relative at the default 48 nodes for mu_r = 5..2000; see the
-// tests and docs). Outside the table: d > r_t is the caller's business (the model switches to point dipoles);
-// d < 2a + delta_min (near contact, and overlapping spheres under a Hertz contact) takes the values at
-// delta_min. Files: save()/load() a text file whose header states mu_r, delta_min, r_t, the grid and the
-// solver tolerance; a bad file throws io_error.
+// slopes (error O(h^4); the measured error at the default nodes is in docs/two_sphere.md). Outside the table:
+// d > r_t is the caller's business (the model switches to point dipoles); d < 2a + delta_min (near contact,
+// and overlapping spheres under a Hertz contact) takes the values at delta_min. Files: save()/load() a text
+// file whose header states mu_r, delta_min, r_t, the grid and the solver tolerance; a bad file throws
+// io_error.
 //
 // The model (cutoff_tabulated<Dim, Real, Moments>, a MagneticModel). Identical spheres only (the
 // table is for two equal radii; a mixed-radius particle_set is refused). For a pair at distance
 // d with d = x_j - x_i:
-//   Moments = fixed_moments (default; 2-3x the cost of fixed_dipole, 1.1-1.8x less than mutual):
+//   Moments = fixed_moments (default; between fixed_dipole and mutual_dipole in cost):
 //     moments m_i = C_p H0; d < r_t: the exact two-body force from the table; r_t <= d < r_c:
 //     the point-dipole force of m_0 (fixed_dipole). Pure pairwise superposition.
-//   Moments = mutual_moments<Solver> (the cost of mutual_dipole plus 40-70 %):
+//   Moments = mutual_moments<Solver> (the cost of mutual_dipole plus the table lookups):
 //     moments from the mutual dipole system (mutual_dipole with Solver, warm-started);
 //     every pair within r_c gets the point-dipole force of those moments, and pairs with d < r_t
 //     add the two-body near-field correction F_exact2(d) - F_mutual2(d), both for an isolated
@@ -329,7 +329,7 @@ class cutoff_tabulated {
     on_failure failure = on_failure::fall_back;  ///< mutual_moments only (see mutual_dipole)
   };
 
-  /// Builds the table for the scene's mu_r (seconds at large mu_r; save() it to reuse).
+  /// Builds the table for the scene's mu_r (slow at large mu_r, docs/two_sphere.md; save() it to reuse).
   explicit cutoff_tabulated(const params& prm) : prm_(checked(prm)) {
     two_sphere_table_params tp = prm_.table;
     tp.table_cutoff = static_cast<double>(prm_.table_cutoff_radii);

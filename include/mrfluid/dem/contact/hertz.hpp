@@ -9,8 +9,8 @@
 //     F_d = c(δ) δ',   c(δ) = 2 sqrt(5/6) ζ sqrt(m* S_n(δ)),   S_n = dF_el/dδ = 2 E* sqrt(R* δ),
 // with ζ = -ln e / sqrt(π² + ln² e) for a target restitution e. This makes the restitution
 // coefficient independent of the impact velocity (the damped Hertz problem is scale-free); it is
-// not an exact identity for Hertz (it is for the linear law), but the measured e is within 0.4 %
-// of the target for e = 0.2-0.9 (tests/validation/dem/test_collisions.cpp). The total normal
+// not an exact identity for Hertz (it is for the linear law); how close the measured e comes to
+// the target is in docs/dem.md (tests/validation/dem/test_collisions.cpp). The total normal
 // force F_el + F_d is not clipped: the contact ends when the overlap returns to zero (docs/dem.md).
 #pragma once
 
