@@ -1,4 +1,4 @@
-// Accuracy against cost of collision sub-stepping (integrate/respa.hpp): an elastic
+// Accuracy against cost of collision sub-stepping (dem/respa.hpp): an elastic
 // granular gas run over the time of 1e4 steps at 0.1 of the critical step, either with M = 1 ... 32
 // contact sub-steps (args M:k = M:1), or plain velocity Verlet with the whole step refined k times
 // (1:k, 1e4 k steps): the same physical time, so the costs compare directly. One benchmark
@@ -26,7 +26,7 @@
 
 #include <mrfluid/dem/contact/hertz.hpp>
 #include <mrfluid/dem/dem_system.hpp>
-#include <mrfluid/integrate/respa.hpp>
+#include <mrfluid/dem/respa.hpp>
 #include <mrfluid/integrate/velocity_verlet.hpp>
 #include <mrfluid/observe/energy_drift.hpp>
 

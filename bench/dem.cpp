@@ -33,7 +33,7 @@
 #include <mrfluid/dem/contact/hertz.hpp>
 #include <mrfluid/dem/dem_system.hpp>
 #include <mrfluid/integrate/central_difference.hpp>
-#include <mrfluid/integrate/respa.hpp>
+#include <mrfluid/dem/respa.hpp>
 #include <mrfluid/integrate/velocity_verlet.hpp>
 
 namespace {
@@ -173,7 +173,7 @@ void BM_dem_step(benchmark::State& state) {
   state.counters["rebuilds_per_step"] = double(sys.neighbours().rebuilds() - rebuilds0) / steps;
 }
 
-// Collision sub-stepping (integrate/respa.hpp) on the 2D gas around velocity Verlet:
+// Collision sub-stepping (dem/respa.hpp) on the 2D gas around velocity Verlet:
 // the price of integrating the colliding particles at dt / M. active_fraction = particles
 // sub-stepped per step / N.
 void BM_collision_substeps(benchmark::State& state) {

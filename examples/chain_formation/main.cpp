@@ -362,7 +362,7 @@ int main(int argc, char** argv) {
     }
     if (tabulated) {
       const double r_t = 4.0;  // exact two-body near field below 4R, point dipoles beyond
-      two_sphere_table t = cached_table(o.table_file, static_cast<double>(mp.chi()), r_t);
+      two_sphere_table t = cached_table(o.table_file, static_cast<double>(mp.permeability_ratio()), r_t);
       f_pair = f_fixed * t(t.min_distance()).f_par;  // the value at the smallest tabulated gap
       if (o.model == "tabulated") {
         tabulated_fixed::params tp;
@@ -392,7 +392,7 @@ int main(int argc, char** argv) {
   stokes_drag<> drag({eta});
   const double gamma = drag.translational_coefficient(R);
   const double dt = 0.075 * 2 * gamma / k_contact;  // 0.15 gamma / k, see the header
-  const double t_relax = drag.relaxation_time(p, 0);
+  const double t_relax = drag.response_time(p, 0);
 
   dem_params<double> dp;
   dp.allow_above_critical_time_step =

@@ -20,11 +20,11 @@
 //
 // Binding. A policy may be a configuration that the driver binds to its dimension and float type,
 // like an allocator's rebind: when I::bound<Dim, Real> exists, dem_system<Dim, Law, I> holds a
-// bound_integrator_t<I, Dim, Real> built from the I it is given (integrate/respa.hpp); otherwise
+// bound_integrator_t<I, Dim, Real> built from the I it is given (dem/respa.hpp); otherwise
 // it holds I itself.
 //
 // Multiple time stepping (MultipleTimeStepIntegrator). A bound integrator that sub-steps the
-// contact forces itself (r-RESPA, integrate/respa.hpp) has, instead of the plain pre_force:
+// contact forces itself (r-RESPA, dem/respa.hpp) has, instead of the plain pre_force:
 //     Real pre_force(particles, dt);         // opening kick with the slow forces; largest speed
 //     advance_contacts(particles, pairs, box, walls, pair_law, wall_law, max_radius, dt, stats);
 //     hold_contacts(particles);              // keep the initial contact forces apart

@@ -9,7 +9,7 @@
 //   dem         dem_system: particles, contacts, integrator, walls   (dem/dem_system.hpp)
 //   magnetism   magnetic_interaction: the model and its neighbour list (magnetic/magnetic_interaction.hpp)
 //   exchange    psm_exchange: coverage map, SI <-> lattice, hydrodynamic loads (coupling/psm_exchange.hpp)
-//   hydro       free-draining drag (coupling/stokes_drag.hpp)
+//   hydro       free-draining drag (hydrodynamics/stokes_drag.hpp)
 // and step() is the schedule of seed Section 4, written out in order (docs/architecture.md):
 //
 //   for each of the n_s DEM sub-steps of dt / n_s (n_s = 1 without a fluid):
@@ -54,9 +54,9 @@
 #include "mrfluid/core/units.hpp"
 #include "mrfluid/coupling/psm_exchange.hpp"
 #include "mrfluid/coupling/scene_policies.hpp"
-#include "mrfluid/coupling/stokes_drag.hpp"
 #include "mrfluid/coupling/subcycling.hpp"
 #include "mrfluid/dem/dem_system.hpp"
+#include "mrfluid/hydrodynamics/stokes_drag.hpp"
 #include "mrfluid/integrate/overdamped.hpp"
 #include "mrfluid/io/checkpoint.hpp"
 #include "mrfluid/lbm/fluid.hpp"

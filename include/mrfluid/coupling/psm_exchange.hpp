@@ -29,11 +29,11 @@
 
 #include "mrfluid/core/box.hpp"
 #include "mrfluid/core/errors.hpp"
+#include "mrfluid/core/particles.hpp"
 #include "mrfluid/core/units.hpp"
 #include "mrfluid/coupling/coupling_units.hpp"
 #include "mrfluid/coupling/hydrodynamic_force.hpp"
 #include "mrfluid/coupling/solid_fraction.hpp"
-#include "mrfluid/dem/particles.hpp"
 
 namespace mrfluid {
 
@@ -60,8 +60,7 @@ class psm_exchange {
         dt_(static_cast<Real>(units.time_step())),
         lower_(box.lower()) {
     static_assert(Fluid::d == Dim, "psm_exchange: the fluid's dimension differs from the particles'");
-    agree("fluid tau", static_cast<double>(fluid.tau()), "the unit converter's relaxation time",
-          units.relaxation_time());
+    agree("fluid tau", static_cast<double>(fluid.tau()), "the unit converter's relaxation time", units.tau());
     agree("fluid lattice viscosity", static_cast<double>(fluid.viscosity()),
           "the unit converter's nu dt / h^2", units.lattice_viscosity());
     lattice_extent<Dim> lat;

@@ -41,14 +41,13 @@
 #include "mrfluid/concepts/integrator.hpp"
 #include "mrfluid/core/box.hpp"
 #include "mrfluid/core/errors.hpp"
+#include "mrfluid/core/particles.hpp"
 #include "mrfluid/dem/cell_list.hpp"
+#include "mrfluid/dem/contact/critical_time_step.hpp"
 #include "mrfluid/dem/contact_forces.hpp"
-#include "mrfluid/dem/minimum_image.hpp"
-#include "mrfluid/dem/particles.hpp"
 #include "mrfluid/dem/verlet_list.hpp"
 #include "mrfluid/dem/walls.hpp"
 #include "mrfluid/integrate/central_difference.hpp"
-#include "mrfluid/integrate/critical_time_step.hpp"
 
 namespace mrfluid {
 
@@ -135,7 +134,7 @@ class dem_system {
   using law_type = Law;
   /// The integrator held: Integ bound to Dim and real (concepts/integrator.hpp).
   using integrator_type = bound_integrator_t<Integ, Dim, real>;
-  /// Whether the integrator sub-steps the contacts itself (r-RESPA, integrate/respa.hpp).
+  /// Whether the integrator sub-steps the contacts itself (r-RESPA, dem/respa.hpp).
   static constexpr bool substeps_contacts = MultipleTimeStepIntegrator<integrator_type, particles_type>;
 
   using params = dem_params<real>;

@@ -23,7 +23,7 @@
 #include <string>
 
 #include "mrfluid/concepts/integrator.hpp"
-#include "mrfluid/dem/particles.hpp"
+#include "mrfluid/core/particles.hpp"
 
 namespace mrfluid {
 
@@ -85,8 +85,5 @@ class central_difference {
   bool started_ = false;
   double previous_dt_ = 0;
 };
-
-static_assert(Integrator<central_difference, particle_set<2, double>>);
-static_assert(Integrator<central_difference, particle_set<3, float>>);
 
 }  // namespace mrfluid

@@ -1,32 +1,33 @@
 // Cutoff-tabulated magnetic model: the exact two-sphere forces (two_sphere.hpp), solved once for
 // the scene's mu_r, tabulated over the centre distance and interpolated, so that a pair costs
-// little more than a fixed point-dipole pair (measured 2-3x, docs/performance.md). Method, measured errors
-// and advice: docs/two_sphere.md.
+// little more than a fixed point-dipole pair. Method, measured errors and costs, and advice:
+// docs/two_sphere.md (costs also in docs/performance.md).
 //
 // The table (two_sphere_table). Nodes uniform in the stretched coordinate u = ln((d - 2a)/a)
 // from the smallest gap delta_min (default 1e-3 a) to the table cutoff r_t (default 4a): dense
 // near contact, where the functions vary fast. Columns f_par, f_perp, f_gamma, m_par, m_perp
 // (two_sphere_result). Between nodes: cubic Hermite in u with fourth-order finite-difference
-// slopes (error O(h^4); measured below 2e-6 relative at the default 48 nodes for mu_r = 5..2000; see the
-// tests and docs). Outside the table: d > r_t is the caller's business (the model switches to point dipoles);
-// d < 2a + delta_min (near contact, and overlapping spheres under a Hertz contact) takes the values at
-// delta_min. Files: save()/load() a text file whose header states mu_r, delta_min, r_t, the grid and the
-// solver tolerance; a bad file throws io_error.
+// slopes (error O(h^4); the measured error at the default nodes is in docs/two_sphere.md). Outside the table:
+// d > r_t is the caller's business (the model switches to point dipoles); d < 2a + delta_min (near contact,
+// and overlapping spheres under a Hertz contact) takes the values at delta_min. Files: save()/load() a text
+// file whose header states mu_r, delta_min, r_t, the grid and the solver tolerance; a bad file throws
+// io_error.
 //
 // The model (cutoff_tabulated<Dim, Real, Moments>, a MagneticModel). Identical spheres only (the
 // table is for two equal radii; a mixed-radius particle_set is refused). For a pair at distance
 // d with d = x_j - x_i:
-//   Moments = fixed_moments (default; 2-3x the cost of fixed_dipole, 1.1-1.8x less than mutual):
+//   Moments = fixed_moments (default; between fixed_dipole and mutual_dipole in cost):
 //     moments m_i = C_p H0; d < r_t: the exact two-body force from the table; r_t <= d < r_c:
 //     the point-dipole force of m_0 (fixed_dipole). Pure pairwise superposition.
-//   Moments = mutual_moments<Solver> (the cost of mutual_dipole plus 40-70 %):
+//   Moments = mutual_moments<Solver> (the cost of mutual_dipole plus the table lookups):
 //     moments from the mutual dipole system (mutual_dipole with Solver, warm-started);
 //     every pair within r_c gets the point-dipole force of those moments, and pairs with d < r_t
 //     add the two-body near-field correction F_exact2(d) - F_mutual2(d), both for an isolated
 //     pair in H0 (Keaveny & Maxey 2008, Sec. 5). Far field many-body, near field exact two-body.
 // Both are exact for an isolated pair (up to the table's interpolation error). Their many-body
 // error is measured against the exact collinear N-sphere solver (collinear_spheres.hpp) in
-// tests/validation/two_sphere and docs/two_sphere.md. No magnetic torque (isotropic spheres).
+// tests/validation/magnetic/test_many_body.cpp and docs/two_sphere.md. No magnetic torque (isotropic
+// spheres).
 #pragma once
 
 #include <Eigen/Core>
@@ -320,25 +321,24 @@ class cutoff_tabulated {
   using box_type = periodic_box<Dim, Real>;
   using vector = Eigen::Matrix<Real, Dim, 1>;
 
-  struct params {
-    magnetic_properties<Dim, Real> magnetic{};
-    Real cutoff_radii = 4;            ///< r_c (interaction range) in radii, when cutoff == 0 (Eq. 2.21)
-    Real cutoff = 0;                  ///< absolute r_c [m]; overrides cutoff_radii when > 0
+  /// magnetic, cutoff_radii, cutoff (magnetic_model_params, dipole_forces.hpp: r_c is the
+  /// interaction range) and the table's.
+  struct params : magnetic_model_params<Dim, Real> {
     Real table_cutoff_radii = 4;      ///< r_t in radii: pairs closer than r_t use the exact two-body table
     two_sphere_table_params table{};  ///< how the table is built (its table_cutoff is set to r_t)
     on_failure failure = on_failure::fall_back;  ///< mutual_moments only (see mutual_dipole)
   };
 
-  /// Builds the table for the scene's mu_r (seconds at large mu_r; save() it to reuse).
+  /// Builds the table for the scene's mu_r (slow at large mu_r, docs/two_sphere.md; save() it to reuse).
   explicit cutoff_tabulated(const params& prm) : prm_(checked(prm)) {
     two_sphere_table_params tp = prm_.table;
     tp.table_cutoff = static_cast<double>(prm_.table_cutoff_radii);
-    table_ = two_sphere_table::build(static_cast<double>(prm_.magnetic.chi()), tp);
+    table_ = two_sphere_table::build(static_cast<double>(prm_.magnetic.permeability_ratio()), tp);
     init_mutual();
   }
   /// Uses a table built or loaded before; it must be for the scene's mu_r and reach r_t.
   cutoff_tabulated(const params& prm, two_sphere_table table) : prm_(checked(prm)), table_(std::move(table)) {
-    const double chi = static_cast<double>(prm_.magnetic.chi());
+    const double chi = static_cast<double>(prm_.magnetic.permeability_ratio());
     require(!table_.empty() && std::abs(table_.mu_r() - chi) <= 1e-9 * chi, "cutoff_tabulated.table.mu_r",
             table_.mu_r(), "must equal the scene's mu_p / mu_f = " + detail::to_text(chi));
     require(table_.max_distance() >= static_cast<double>(prm_.table_cutoff_radii) * (1 - 1e-12),
@@ -351,9 +351,7 @@ class cutoff_tabulated {
   [[nodiscard]] const two_sphere_table& table() const noexcept { return table_; }
   [[nodiscard]] const magnetic_report& last_report() const noexcept { return report_; }
 
-  [[nodiscard]] Real cutoff(const particles_type& p) const {
-    return detail::dipole_cutoff(p, prm_.cutoff, prm_.cutoff_radii);
-  }
+  [[nodiscard]] Real cutoff(const particles_type& p) const { return prm_.cutoff_for(p); }
 
   /// fixed_moments: m_i = C_p H0. mutual_moments: the mutual dipole solve (warm start).
   magnetic_report update_moments(particles_type& p, const box_type& box, std::span<const index_pair> pairs) {
@@ -438,25 +436,18 @@ class cutoff_tabulated {
   };
 
   static params checked(const params& prm) {
-    prm.magnetic.validate();
-    require(prm.cutoff >= Real(0), "cutoff_tabulated.cutoff", prm.cutoff, "must be >= 0");
-    require(prm.cutoff_radii > Real(0), "cutoff_tabulated.cutoff_radii", prm.cutoff_radii,
-            "must be positive");
+    prm.validate("cutoff_tabulated");
     require(prm.table_cutoff_radii > Real(2) + static_cast<Real>(prm.table.min_gap),
             "cutoff_tabulated.table_cutoff_radii", prm.table_cutoff_radii, "must exceed 2 + table.min_gap");
-    require(prm.magnetic.chi() != Real(1), "cutoff_tabulated.magnetic.chi", prm.magnetic.chi(),
-            "must differ from 1 (no magnetization)");
+    require(prm.magnetic.permeability_ratio() != Real(1), "cutoff_tabulated.magnetic.permeability_ratio",
+            prm.magnetic.permeability_ratio(), "must differ from 1 (no magnetization)");
     return prm;
   }
 
   void init_mutual() {
     if constexpr (detail::is_mutual_moments<Moments>::value) {
-      typename mutual_dipole<Dim, Real, typename Moments::solver_type>::params mp;
-      mp.magnetic = prm_.magnetic;
-      mp.cutoff_radii = prm_.cutoff_radii;
-      mp.cutoff = prm_.cutoff;
-      mp.failure = prm_.failure;
-      mutual_.emplace(mp);
+      using mutual_params = typename mutual_dipole<Dim, Real, typename Moments::solver_type>::params;
+      mutual_.emplace(mutual_params{prm_, prm_.failure});  // the shared magnetic_model_params part
     }
   }
 

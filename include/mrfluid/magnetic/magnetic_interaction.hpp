@@ -16,7 +16,7 @@
 
 #include "mrfluid/concepts/magnetic_model.hpp"
 #include "mrfluid/core/box.hpp"
-#include "mrfluid/dem/particles.hpp"
+#include "mrfluid/core/particles.hpp"
 #include "mrfluid/dem/verlet_list.hpp"
 
 namespace mrfluid {

@@ -13,7 +13,7 @@
 
 #include <mrfluid/dem/contact/hertz.hpp>
 #include <mrfluid/dem/dem_system.hpp>
-#include <mrfluid/integrate/respa.hpp>
+#include <mrfluid/dem/respa.hpp>
 #include <mrfluid/integrate/velocity_verlet.hpp>
 
 namespace {

@@ -1,4 +1,4 @@
-// Collision sub-stepping (integrate/respa.hpp, dem/collision_substepping.hpp): energy conservation of
+// Collision sub-stepping (dem/respa.hpp, dem/collision_substepping.hpp): energy conservation of
 // undamped elastic collisions at 0.1 of the critical step (issue 3's criterion: relative drift below 1e-6
 // over 1e4 steps), with pair and wall contacts and a slow external force, and exact agreement
 // with plain velocity Verlet at the sub-step where every contact is resolved the same way.
@@ -13,10 +13,10 @@
 
 #include "dem_phases.hpp"
 
+#include <mrfluid/dem/contact/critical_time_step.hpp>
 #include <mrfluid/dem/contact/hertz.hpp>
 #include <mrfluid/dem/dem_system.hpp>
-#include <mrfluid/integrate/critical_time_step.hpp>
-#include <mrfluid/integrate/respa.hpp>
+#include <mrfluid/dem/respa.hpp>
 #include <mrfluid/integrate/velocity_verlet.hpp>
 #include <mrfluid/observe/energy_drift.hpp>
 

@@ -32,7 +32,7 @@
 #include "mrfluid/core/index_pair.hpp"
 #include "mrfluid/dem/collision_substepping.hpp"
 #include "mrfluid/dem/contact_forces.hpp"
-#include "mrfluid/dem/particles.hpp"
+#include "mrfluid/core/particles.hpp"
 #include "mrfluid/dem/walls.hpp"
 #include "mrfluid/integrate/velocity_verlet.hpp"
 
