@@ -31,11 +31,12 @@
 // integrator each force evaluation enters the velocities exactly once, over the next sub-step, so
 // every impulse the fluid gives up reaches the particles exactly once, one sub-step later. Fluid
 // plus particle momentum is then conserved to round-off, up to the one held sub-step impulse still
-// pending (tests/unit/stepper).
+// pending (tests/unit/coupling/test_stepper_coupled.cpp).
 //
 // A slot that names a "no_..." policy compiles to nothing: the member is an empty type, the code
 // path an `if constexpr` that is never instantiated. So the stepper with no particles IS the plain
-// fluid solver and the stepper with no fluid IS the DEM core (tests/unit/stepper, bit for bit).
+// fluid solver and the stepper with no fluid IS the DEM core (tests/unit/coupling/test_stepper_*.cpp, bit for
+// bit).
 #pragma once
 
 #include <algorithm>
