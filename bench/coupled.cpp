@@ -31,7 +31,7 @@ constexpr double R = 1.5e-6, rho_p = 7000.0, E_iron = 200e9, nu_iron = 0.29;
 constexpr std::size_t nx = 475, ny = 201, n_particles = 341;
 constexpr double u_wall_lattice = 0.01;  // lattice Mach 0.017
 
-using psm_t = psm<psm_weighting::noble_torczynski, psm_solid::noble_torczynski, 2, double>;
+using psm_t = psm<bgk, psm_weighting::noble_torczynski, psm_solid::noble_torczynski>;
 using fluid_t = lattice_fluid<D2Q9, psm_t, double>;
 using dem_t = dem_system<2, hertz<double>, central_difference>;
 
@@ -121,7 +121,6 @@ void BM_hand_composed(benchmark::State& state) {
   fixed_dipole<2> magnet({seed_magnetism()});
   const coupling_units<2> cu(units());
   solid_coverage<2> coverage(lattice_extent<2>{{int(nx), int(ny)}, {true, false}});
-  fluid.collision().bind(coverage);
   verlet_list<2> pairs(dem.box(), magnet.cutoff(dem.particles()), 0.25 * R);
   const double dt = units().time_step();
   const int ns = subcycle_count(dt, dem.recommended_time_step());
@@ -140,7 +139,7 @@ void BM_hand_composed(benchmark::State& state) {
         w[i] = p.omega[i] * dt;
       }
       coverage.build(x, r, v, w);
-      fluid.step();
+      fluid.step(coverage);
       sum_hydrodynamic_loads(coverage, p.size(), loads);
       pending = false;
     }

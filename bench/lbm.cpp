@@ -4,7 +4,8 @@
 // Counters: MLUPS        million lattice-node updates per second;
 //           roofline_pct MLUPS as a percentage of B / (2 Q sizeof(Real)), B the best of a STREAM
 //                        copy and an in-place update measured in this process at start-up.
-// Grids: 475x201 (the seed's shear lattice), 2048x2048 (D2Q9), 128^3 (D3Q19); periodic, BGK.
+// Grids: 475x201 (the seed's shear lattice), 2048x2048 (D2Q9), 128^3 (D3Q19); periodic, BGK, and
+// the library with TRT (mrfluid::trt, Lambda = 3/16: the *_trt cases) beside each BGK library case.
 //
 // Reproduce (docs/performance.md):
 //   cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DMRFLUID_NATIVE=ON
@@ -26,6 +27,7 @@
 #include <mrfluid/lbm/bgk.hpp>
 #include <mrfluid/lbm/fluid.hpp>
 #include <mrfluid/lbm/streaming.hpp>
+#include <mrfluid/lbm/trt.hpp>
 
 #include "reference_lbm.hpp"
 #include "roofline.hpp"
@@ -129,12 +131,12 @@ void BM_reference_D3Q19(benchmark::State& state) {
   set_counters(state, 2.0 * double(state.iterations()) * double(nx * ny * nz), lbm_bytes_per_node<Real>(19));
 }
 
-// ---- the library: mrfluid::lattice_fluid<L, bgk, Real, Streaming>, periodic, no body force.
+// ---- the library: mrfluid::lattice_fluid<L, Collision, Real, Streaming>, periodic, no body force.
 // The density check is switched off (check_interval = 0) so that the kernel alone is timed; with
 // the default (every 100 steps) it adds one read of the populations per 100 steps (~1 %).
-template <class L, class Real, class Streaming>
+template <class L, class Real, class Streaming, class Collision = mrfluid::bgk>
 void BM_library(benchmark::State& state) {
-  using fluid_t = mrfluid::lattice_fluid<L, mrfluid::bgk, Real, Streaming>;
+  using fluid_t = mrfluid::lattice_fluid<L, Collision, Real, Streaming>;
   typename fluid_t::params p;
   std::size_t nodes = 1;
   for (std::size_t a = 0; a < fluid_t::D; ++a) {
@@ -171,13 +173,20 @@ void register_cases(const char* real) {
   for (const auto& [nx, ny] : {std::pair<std::int64_t, std::int64_t>{475, 201}, {2048, 2048}}) {
     add("D2Q9_pull_reference", BM_reference_D2Q9_pull<Real>, {nx, ny});
     add("D2Q9_pull_library", BM_library<mrfluid::D2Q9, Real, mrfluid::two_lattice>, {nx, ny});
+    add("D2Q9_pull_library_trt", BM_library<mrfluid::D2Q9, Real, mrfluid::two_lattice, mrfluid::trt>,
+        {nx, ny});
     add("D2Q9_aa_reference", BM_reference_D2Q9_aa<Real>, {nx, ny});
     add("D2Q9_aa_library", BM_library<mrfluid::D2Q9, Real, mrfluid::aa_pattern>, {nx, ny});
+    add("D2Q9_aa_library_trt", BM_library<mrfluid::D2Q9, Real, mrfluid::aa_pattern, mrfluid::trt>, {nx, ny});
   }
   add("D3Q19_pull_reference", BM_reference_D3Q19<Real, false>, {128, 128, 128});
   add("D3Q19_pull_library", BM_library<mrfluid::D3Q19, Real, mrfluid::two_lattice>, {128, 128, 128});
+  add("D3Q19_pull_library_trt", BM_library<mrfluid::D3Q19, Real, mrfluid::two_lattice, mrfluid::trt>,
+      {128, 128, 128});
   add("D3Q19_aa_reference", BM_reference_D3Q19<Real, true>, {128, 128, 128});
   add("D3Q19_aa_library", BM_library<mrfluid::D3Q19, Real, mrfluid::aa_pattern>, {128, 128, 128});
+  add("D3Q19_aa_library_trt", BM_library<mrfluid::D3Q19, Real, mrfluid::aa_pattern, mrfluid::trt>,
+      {128, 128, 128});
 }
 
 }  // namespace

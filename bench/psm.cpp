@@ -1,6 +1,7 @@
 // PSM update throughput: the fluid step with mrfluid::psm (particles covering ~10 % of the
 // lattice) against the same lattice with mrfluid::bgk, single-threaded, and the cost of rebuilding
-// the coverage map and summing the per-particle loads each step.
+// the coverage map and summing the per-particle loads each step; each with BGK and with TRT
+// (mrfluid::trt, Lambda = 3/16) as the fluid collision (psm<bgk> vs psm<trt>: the TRT variants).
 //
 // Counters: MLUPS        million lattice-node updates per second (every node, fluid or covered);
 //           roofline_pct MLUPS as a percentage of B / (2 Q sizeof(Real)), B the bandwidth measured
@@ -13,12 +14,12 @@
 // square lattice.
 //   step        the fluid step alone (coverage built once, particles fixed)
 //   no_particles the psm policy with an empty map (no covered run: every row is one vectorised
-//               BGK run, so this should match D2Q9_bgk)
+//               fluid run, so this should match D2Q9_bgk / D2Q9_trt)
 //   coupled     coverage rebuilt from moving particles + fluid step + load sums (one fluid step of a
 //               coupled run, without the DEM part)
-// lattice_fluid splits each row at the map's covered runs (the covered-runs hook of
-// concepts/collision.hpp): plain nodes run the inlined, vectorised BGK loop, covered nodes psm's
-// solid collision; coverage_build includes finding those runs.
+// lattice_fluid::step(coverage) splits each row at the map's covered runs (the covered-runs hook
+// of concepts/collision.hpp): plain nodes run the inlined, vectorised fluid loop, covered nodes
+// psm's solid collision; coverage_build includes finding those runs.
 //
 // Reproduce (docs/performance.md):
 //   cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DMRFLUID_NATIVE=ON
@@ -35,6 +36,7 @@
 #include <mrfluid/lbm/bgk.hpp>
 #include <mrfluid/lbm/fluid.hpp>
 #include <mrfluid/lbm/psm.hpp>
+#include <mrfluid/lbm/trt.hpp>
 #include <numbers>
 #include <random>
 #include <string>
@@ -104,9 +106,10 @@ scene scene_for(const benchmark::State& state) {
   return make_scene(nx, ny, state.range(2) != 0, static_cast<std::size_t>(state.range(3)));
 }
 
-void BM_bgk(benchmark::State& state) {
+template <class Collision>
+void BM_fluid(benchmark::State& state) {
   const scene s = scene_for(state);
-  mrfluid::lattice_fluid<mrfluid::D2Q9, mrfluid::bgk> fluid(fluid_params<mrfluid::bgk>(s));
+  mrfluid::lattice_fluid<mrfluid::D2Q9, Collision> fluid(fluid_params<Collision>(s));
   for (auto _ : state) {
     fluid.step();
     benchmark::ClobberMemory();
@@ -119,9 +122,9 @@ void BM_psm_step(benchmark::State& state) {
   const scene s = scene_for(state);
   mrfluid::solid_coverage<2> cov(mrfluid::lattice_extent<2>{{int(s.nx), int(s.ny)}, {true, !s.walls}});
   cov.build(s.x, s.r, s.v, s.w);
-  mrfluid::lattice_fluid<mrfluid::D2Q9, Policy> fluid(fluid_params<Policy>(s), Policy(cov));
+  mrfluid::lattice_fluid<mrfluid::D2Q9, Policy> fluid(fluid_params<Policy>(s));
   for (auto _ : state) {
-    fluid.step();
+    fluid.step(cov);
     benchmark::ClobberMemory();
   }
   set_counters(state, double(state.iterations()) * double(s.nx * s.ny), s.x.size());
@@ -131,11 +134,11 @@ template <class Policy>
 void BM_psm_coupled(benchmark::State& state) {
   scene s = scene_for(state);
   mrfluid::solid_coverage<2> cov(mrfluid::lattice_extent<2>{{int(s.nx), int(s.ny)}, {true, !s.walls}});
-  mrfluid::lattice_fluid<mrfluid::D2Q9, Policy> fluid(fluid_params<Policy>(s), Policy(cov));
+  mrfluid::lattice_fluid<mrfluid::D2Q9, Policy> fluid(fluid_params<Policy>(s));
   mrfluid::hydrodynamic_loads<2, double> loads;
   for (auto _ : state) {
     cov.build(s.x, s.r, s.v, s.w);
-    fluid.step();
+    fluid.step(cov);
     mrfluid::sum_hydrodynamic_loads(cov, s.x.size(), loads);
     for (std::size_t k = 0; k < s.x.size(); ++k) s.x[k] += s.v[k];  // the particles move a little
     benchmark::ClobberMemory();
@@ -159,19 +162,28 @@ void BM_coverage_build(benchmark::State& state) {
 void register_cases() {
   namespace W = mrfluid::psm_weighting;
   namespace S = mrfluid::psm_solid;
-  using seed = mrfluid::psm<W::noble_torczynski, S::noble_torczynski>;
-  using superposition = mrfluid::psm<W::noble_torczynski, S::superposition>;
+  using seed = mrfluid::psm<mrfluid::bgk, W::noble_torczynski, S::noble_torczynski>;
+  using superposition = mrfluid::psm<mrfluid::bgk, W::noble_torczynski, S::superposition>;
+  using seed_trt = mrfluid::psm<mrfluid::trt, W::noble_torczynski, S::noble_torczynski>;
+  using superposition_trt = mrfluid::psm<mrfluid::trt, W::noble_torczynski, S::superposition>;
   for (const auto& args :
        {std::vector<std::int64_t>{475, 201, 1, 341}, std::vector<std::int64_t>{2048, 2048, 0, 14836}}) {
     const auto add = [&](const char* name, auto fn) {
       benchmark::RegisterBenchmark(name, fn)->Args(args)->Unit(benchmark::kMillisecond);
     };
-    add("D2Q9_bgk", BM_bgk);
+    add("D2Q9_bgk", BM_fluid<mrfluid::bgk>);
+    add("D2Q9_trt", BM_fluid<mrfluid::trt>);
     add("D2Q9_psm_seed_step", BM_psm_step<seed>);
+    add("D2Q9_psm_trt_seed_step", BM_psm_step<seed_trt>);
     add("D2Q9_psm_superposition_step", BM_psm_step<superposition>);
+    add("D2Q9_psm_trt_superposition_step", BM_psm_step<superposition_trt>);
     add("D2Q9_psm_seed_coupled", BM_psm_coupled<seed>);
-    // No particle at all: the psm policy's overhead over BGK when nothing is covered.
+    add("D2Q9_psm_trt_seed_coupled", BM_psm_coupled<seed_trt>);
+    // No particle at all: the psm policy's overhead over its fluid collision when nothing is covered.
     benchmark::RegisterBenchmark("D2Q9_psm_no_particles_step", BM_psm_step<seed>)
+        ->Args({args[0], args[1], args[2], 0})
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("D2Q9_psm_trt_no_particles_step", BM_psm_step<seed_trt>)
         ->Args({args[0], args[1], args[2], 0})
         ->Unit(benchmark::kMillisecond);
     add("coverage_build", BM_coverage_build);

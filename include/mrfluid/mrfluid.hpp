@@ -39,6 +39,7 @@
 #include "mrfluid/lbm/bgk.hpp"
 #include "mrfluid/lbm/fluid.hpp"
 #include "mrfluid/lbm/psm.hpp"
+#include "mrfluid/lbm/trt.hpp"
 #include "mrfluid/magnetic/collinear_spheres.hpp"
 #include "mrfluid/magnetic/conjugate_gradient.hpp"
 #include "mrfluid/magnetic/cutoff_tabulated.hpp"

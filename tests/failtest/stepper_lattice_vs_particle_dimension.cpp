@@ -6,7 +6,8 @@
 
 int main() {
   using namespace mrfluid;
-  using stepper = coupled_stepper<D2Q9, psm<psm_weighting::noble_torczynski, psm_solid::noble_torczynski, 2>,
-                                  hertz<double>, fixed_dipole<3>, central_difference, resolved_lattice>;
+  using stepper =
+      coupled_stepper<D2Q9, psm<bgk, psm_weighting::noble_torczynski, psm_solid::noble_torczynski>,
+                      hertz<double>, fixed_dipole<3>, central_difference, resolved_lattice>;
   return sizeof(stepper) > 0 ? 0 : 1;
 }

@@ -129,16 +129,8 @@ class coupled_stepper {
   static_assert(magnetic_dimension_matches<Magnetic, has_magnetism>(),
                 "coupled_stepper: the magnetic model's dimension differs from the lattice's (e.g. a D2Q9 "
                 "lattice with 3D particles)");
-  template <class C>
-  static constexpr bool psm_dimension_matches() {
-    if constexpr (detail::is_psm_v<C>) {
-      return C::dimension == dimension;
-    } else {
-      return true;
-    }
-  }
-  static_assert(psm_dimension_matches<Collision>(),
-                "coupled_stepper: the psm collision's Dim differs from the lattice's dimension");
+  // (psm has no dimension of its own: its coverage map, solid_coverage<dimension, Real>, is the
+  // lattice's, and lbm/psm.hpp checks it against the lattice at compile time.)
 
   // ---- component types ------------------------------------------------------------------------------
   using fluid_type = typename detail::fluid_slot<has_fluid, LatticeT, Collision, Real, Streaming>::type;
@@ -316,7 +308,6 @@ class coupled_stepper {
               "the particle box and the fluid lattice must be periodic along the same axes");
     }
     coverage_ = std::make_unique<solid_coverage<dimension, Real>>(lat);
-    fluid_.collision().bind(*coverage_);
     const std::size_t n = dem_.particles().size();
     x_.resize(n), r_.resize(n), v_.resize(n), w_.resize(n);
     loads_.resize(n);
@@ -343,7 +334,7 @@ class coupled_stepper {
     if constexpr (resolved) {
       if (fluid_pending_ && !initial) {
         map_particles();
-        fluid_.step();
+        fluid_.step(*coverage_);
         sum_hydrodynamic_loads(*coverage_, p.size(), loads_);
         fluid_pending_ = false;
       }

@@ -43,8 +43,8 @@ inline constexpr bool is_no_lattice_v<no_lattice<Dim>> = true;
 
 template <class T>
 inline constexpr bool is_psm_v = false;
-template <class W, class S, int D, class R>
-inline constexpr bool is_psm_v<psm<W, S, D, R>> = true;
+template <class C, class W, class S>
+inline constexpr bool is_psm_v<psm<C, W, S>> = true;
 
 /// An empty stand-in for a component the scene does not have (distinct tags, so several absent
 /// members of one class can share its address under [[no_unique_address]]).

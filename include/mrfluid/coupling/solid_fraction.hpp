@@ -273,8 +273,10 @@ void for_each_covered_cell(const lattice_extent<Dim>& lat, const Eigen::Matrix<R
 /// linked per node through `head` (one int per lattice node, -1 for pure fluid). Rebuilding costs
 /// O(covered cells): only the heads of the previous entries are cleared.
 ///
-/// Also kept: the covered nodes as sorted runs along x, per row (`runs`), which lbm/psm.hpp hands
-/// to lattice_fluid's row loop so that the uncovered nodes take the vectorised BGK path
+/// The map is a node field (concepts/collision.hpp): lattice_fluid::step(coverage) hands each
+/// covered node's cell(node) to the collision (mrfluid::psm) and splits its rows at runs().
+/// Also kept: the covered nodes as sorted runs along x, per row (`runs`), which lattice_fluid's row
+/// loop uses so that the uncovered nodes take the vectorised fluid path
 /// (concepts/collision.hpp, covered runs). build() finds them from a bit per node (rows padded to
 /// 64-bit words, scanned a word at a time for 0/1 transitions: O(nodes / 64 + runs)); no
 /// allocation once the capacity of the largest map so far is reached.
@@ -310,6 +312,19 @@ class solid_coverage {
   [[nodiscard]] const lattice_extent<Dim>& extent() const noexcept { return lat_; }
   [[nodiscard]] const std::vector<entry>& entries() const noexcept { return entries_; }
   [[nodiscard]] std::vector<entry>& entries() noexcept { return entries_; }
+  /// One node's view for lbm/psm.hpp, handed to the collision in its context (concepts/collision.hpp,
+  /// NodeField): the map's entries and the node's first entry. Valid until the next build().
+  struct cell_view {
+    using index = solid_coverage::index;
+    using real = Real;
+    static constexpr int dimension = Dim;
+    static constexpr index none = solid_coverage::none;
+    entry* entries;  ///< the map's entries, linked per node by entry::next
+    index head;      ///< the node's first entry, none for a pure fluid node
+  };
+  /// The node field's cell (lattice_fluid::step(coverage) calls it at the nodes of the runs).
+  [[nodiscard]] cell_view cell(std::size_t node) noexcept { return {entries_.data(), head_[node]}; }
+
   /// First entry of a node (none for a pure fluid node); follow entry::next.
   [[nodiscard]] index head(std::size_t node) const noexcept { return head_[node]; }
   [[nodiscard]] const std::vector<index>& heads() const noexcept { return head_; }

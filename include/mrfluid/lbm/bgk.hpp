@@ -15,6 +15,7 @@
 #include "mrfluid/concepts/collision.hpp"
 #include "mrfluid/config.hpp"
 #include "mrfluid/core/errors.hpp"
+#include "mrfluid/lattice/unroll.hpp"
 #include "mrfluid/lbm/equilibrium.hpp"
 #include "mrfluid/lbm/forcing.hpp"
 
@@ -22,8 +23,8 @@ namespace mrfluid {
 
 struct bgk {
   /// The CollisionModel entry point (body force ctx.force applied).
-  template <Lattice L, class Real>
-  MRFLUID_ALWAYS_INLINE void collide(const collision_context<L, Real>& ctx,
+  template <Lattice L, class Real, class Cell>
+  MRFLUID_ALWAYS_INLINE void collide(const collision_context<L, Real, Cell>& ctx,
                                      population_array<L, Real>& f) const noexcept {
     collide(ctx, f, std::true_type{});
   }
@@ -31,8 +32,9 @@ struct bgk {
   /// The optional entry point of the CollisionModel contract: with std::false_type the solver
   /// promises ctx.force == 0, and the force terms vanish at compile time (x * 0.0 cannot be folded
   /// away by the compiler under IEEE rules, so this saves real arithmetic in the unforced kernel).
-  template <Lattice L, class Real, bool Forced>
-  MRFLUID_ALWAYS_INLINE void collide(const collision_context<L, Real>& ctx, population_array<L, Real>& f,
+  template <Lattice L, class Real, class Cell, bool Forced>
+  MRFLUID_ALWAYS_INLINE void collide(const collision_context<L, Real, Cell>& ctx,
+                                     population_array<L, Real>& f,
                                      std::bool_constant<Forced>) const noexcept {
     constexpr auto d = static_cast<std::size_t>(L::d);
     Real usq = sum_start<Real>, uF = sum_start<Real>;
@@ -52,21 +54,48 @@ struct bgk {
     if constexpr (Forced) f[0] += (Real(1) - Real(0.5) * omega) * guo_source<L, 0>(ctx.u, ctx.force, uF);
   }
 
+  /// The lattice kinematic viscosity of relaxation time tau, (tau - 1/2)/3 (seed Eq. 3.10).
+  template <class Real>
+  [[nodiscard]] static constexpr Real viscosity(Real tau) noexcept {
+    return (tau - Real(0.5)) / Real(3);
+  }
+
+  /// The weighted hook of the CollisionModel contract (used by mrfluid::psm for its fluid part):
+  /// relax_i = (weight omega)(feq_i - f_i), source_i = (weight (1 - omega/2)) S_i.
+  template <Lattice L, class Real, class Cell, bool Forced>
+  MRFLUID_ALWAYS_INLINE void weighted_collision(const collision_context<L, Real, Cell>& ctx,
+                                                const population_array<L, Real>& f,
+                                                const population_array<L, Real>& feq, Real weight,
+                                                population_array<L, Real>& relax,
+                                                population_array<L, Real>& source,
+                                                std::bool_constant<Forced>) const noexcept {
+    constexpr auto q = static_cast<std::size_t>(L::q);
+    const Real omega = ctx.omega;
+    const Real r = weight * omega;
+    unroll<q>([&](auto i) { relax[i] = r * (feq[i] - f[i]); });
+    if constexpr (Forced) {
+      Real uF(0);
+      unroll<static_cast<std::size_t>(L::d)>([&](auto a) { uF += ctx.u[a] * ctx.force[a]; });
+      const Real s = weight * (Real(1) - Real(0.5) * omega);
+      unroll<q>([&](auto i) { source[i] = s * guo_source<L, i>(ctx.u, ctx.force, uF); });
+    }
+  }
+
  private:
   // Direction loops as fold expressions over always-inline function templates (not lambdas):
   // gcc does not always inline a generic lambda called 19 times, and one call per direction and
   // node costs a factor of 3 in the D3Q19 kernel.
-  template <bool Forced, Lattice L, class Real, std::size_t... J>
-  MRFLUID_ALWAYS_INLINE static void relax_moving(const collision_context<L, Real>& ctx,
+  template <bool Forced, Lattice L, class Real, class Cell, std::size_t... J>
+  MRFLUID_ALWAYS_INLINE static void relax_moving(const collision_context<L, Real, Cell>& ctx,
                                                  population_array<L, Real>& f, Real usq15, Real uF,
                                                  Real& feq_rest, std::index_sequence<J...>) noexcept {
-    (relax_pair<Forced, L, J + 1>(ctx, f, usq15, uF, feq_rest), ...);
+    (relax_pair<Forced, L, J + 1, Real, Cell>(ctx, f, usq15, uF, feq_rest), ...);
   }
   // Directions come in opposite pairs (c_o = -c_i): the even part w rho (1 + 4.5 (c.u)^2 - 1.5 u.u)
   // and the odd part 3 w rho c.u of the equilibrium (and of the Guo source) are computed once per
   // pair, which saves about a third of the arithmetic (D3Q19 is compute-bound).
-  template <bool Forced, Lattice L, std::size_t I, class Real>
-  MRFLUID_ALWAYS_INLINE static void relax_pair(const collision_context<L, Real>& ctx,
+  template <bool Forced, Lattice L, std::size_t I, class Real, class Cell>
+  MRFLUID_ALWAYS_INLINE static void relax_pair(const collision_context<L, Real, Cell>& ctx,
                                                population_array<L, Real>& f, Real usq15, Real uF,
                                                Real& feq_rest) noexcept {
     constexpr auto O = static_cast<std::size_t>(L::opposite[I]);

@@ -11,12 +11,15 @@
 //   auto m = f.macroscopic();                                           // rho, u on every node
 //
 // Template parameters: the lattice (D2Q9, D3Q19: mrfluid::Lattice), the per-node collision policy
-// (mrfluid::bgk, mrfluid::psm: mrfluid::CollisionModel), the floating-point type, and the streaming
-// scheme (mrfluid::two_lattice or the in-place mrfluid::aa_pattern, lbm/streaming.hpp).
-// A policy with the covered-runs hook (mrfluid::SplitCollisionModel, concepts/collision.hpp; psm)
-// has each row split into runs: its plain nodes go through the policy's plain_collision in the
-// vectorised loop, its covered runs through the policy's collide; other policies get the single
-// loop unchanged.
+// (mrfluid::bgk, mrfluid::trt, mrfluid::psm: mrfluid::CollisionModel), the floating-point type, and
+// the streaming scheme (mrfluid::two_lattice or the in-place mrfluid::aa_pattern, lbm/streaming.hpp).
+//
+// A policy that needs per-node data (psm: the particles covering each node) is stepped with a node
+// field, step(field) (mrfluid::NodeField, concepts/collision.hpp; e.g. a solid_coverage): each node
+// the policy's collide sees gets field.cell(node) in its context. With the covered-runs hook
+// (mrfluid::SplitCollisionModel; psm) each row is split at field.runs(...): the nodes outside them
+// go through the policy's plain() collision in the vectorised loop, the runs through its collide;
+// other policies, and a plain step(), get the single loop unchanged.
 //
 // One step() is one fused stream-collide sweep over all nodes (no allocation, no virtual call),
 // then the momentum-exchange wall forces of that step are summed over the wall rows, and every
@@ -24,7 +27,8 @@
 // [min_density_ratio, max_density_ratio] * rho0 (this also catches NaN and infinity); otherwise
 // mrfluid::instability_error names the step, the node and the value.
 //
-// Lattice units throughout: h = dt = 1, c_s^2 = 1/3, nu = (tau - 1/2)/3 (seed Eq. 3.10).
+// Lattice units throughout: h = dt = 1, c_s^2 = 1/3; the viscosity is the collision's,
+// collision.viscosity(tau) (BGK and TRT: nu = (tau - 1/2)/3, seed Eq. 3.10).
 // Time convention: after n steps the macroscopic fields are the moments of the populations that
 // the (n+1)-th collision will see (streamed, bounced back), with the Guo velocity
 // u = (sum f c + F/2) / rho. The initial state sets the post-collision populations to equilibrium.
@@ -63,7 +67,7 @@ namespace mrfluid {
 template <int D, class Real>
 struct fluid_params {
   std::array<std::size_t, D> extent{};               ///< nodes along each axis (>= 1)
-  Real tau = Real(1);                                ///< BGK relaxation time (> 1/2)
+  Real tau = Real(1);                                ///< relaxation time (> 1/2; TRT: tau+)
   Real rho0 = Real(1);                               ///< reference density (> 0), used by moving walls
   std::array<Real, D> body_force{};                  ///< body-force density F (force per volume)
   std::array<axis_boundary<D, Real>, D> boundary{};  ///< per axis: periodic or walls; x is periodic
@@ -159,23 +163,27 @@ class lattice_fluid {
   // ---- time stepping ------------------------------------------------------------------------
   /// One fused stream-collide step (plus wall-force sums, and the stability check when due).
   void step() {
-    if constexpr (in_place) {
-      if (swapped_) {
-        sweep_rows<stream_kind::aa_stream>();
-      } else {
-        local_sweep();
-      }
-      swapped_ = !swapped_;
-    } else {
-      sweep_rows<stream_kind::pull>();
-      std::swap(a_, b_);
-    }
-    ++t_;
-    if (has_walls_) measure_wall_forces();
-    if (p_.check_interval != 0 && t_ % p_.check_interval == 0) check_stability();
+    no_field none;
+    advance(none);
+  }
+  /// One step with a node field (concepts/collision.hpp): the collision sees field.cell(node) in
+  /// ctx.cell, and a policy with the covered-runs hook has the rows split at field.runs(...).
+  template <class Field>
+  void step(Field& nodes) {
+    static_assert(NodeField<Field>,
+                  "mrfluid::lattice_fluid::step(field): the field does not satisfy mrfluid::NodeField "
+                  "(cell(node), runs(first, count); concepts/collision.hpp)");
+    static_assert(CollisionModelFor<Collision, L, Real, Field>,
+                  "mrfluid::lattice_fluid::step(field): the collision does not accept this field's cells");
+    advance(nodes);
   }
   void run(std::size_t steps) {
     for (std::size_t s = 0; s < steps; ++s) step();
+  }
+  /// `steps` steps with the same node field (e.g. fixed particles).
+  template <class Field>
+  void run(std::size_t steps, Field& nodes) {
+    for (std::size_t s = 0; s < steps; ++s) step(nodes);
   }
 
   // ---- queries ------------------------------------------------------------------------------
@@ -184,7 +192,8 @@ class lattice_fluid {
   [[nodiscard]] std::size_t steps_done() const noexcept { return t_; }
   [[nodiscard]] const params& parameters() const noexcept { return p_; }
   [[nodiscard]] Real tau() const noexcept { return p_.tau; }
-  [[nodiscard]] Real viscosity() const noexcept { return (p_.tau - Real(0.5)) / Real(3); }
+  /// The lattice kinematic viscosity, as the collision reports it for tau.
+  [[nodiscard]] Real viscosity() const noexcept { return Real(collision_.viscosity(p_.tau)); }
   [[nodiscard]] Collision& collision() noexcept { return collision_; }
   [[nodiscard]] const Collision& collision() const noexcept { return collision_; }
   /// Bytes of population storage (for the roofline: 2 Q sizeof(Real) are moved per node update).
@@ -302,6 +311,26 @@ class lattice_fluid {
 
  private:
   enum class stream_kind { pull, aa_stream, aa_local };
+  /// The node field of a plain step(): the contexts carry no_cell.
+  struct no_field {};
+
+  template <class Field>
+  void advance(Field& nodes) {
+    if constexpr (in_place) {
+      if (swapped_) {
+        sweep_rows<stream_kind::aa_stream>(nodes);
+      } else {
+        local_sweep(nodes);
+      }
+      swapped_ = !swapped_;
+    } else {
+      sweep_rows<stream_kind::pull>(nodes);
+      std::swap(a_, b_);
+    }
+    ++t_;
+    if (has_walls_) measure_wall_forces();
+    if (p_.check_interval != 0 && t_ % p_.check_interval == 0) check_stability();
+  }
 
   static params validated(const params& p) {
     static constexpr const char* axis_names[3] = {"x", "y", "z"};
@@ -409,9 +438,8 @@ class lattice_fluid {
   }
 
   /// The policy's unforced entry point when the force is zero and it has one, else collide(ctx, f).
-  template <bool Force, class C>
-  MRFLUID_ALWAYS_INLINE static void apply(C& c, const collision_context<L, Real>& ctx,
-                                          std::array<Real, Q>& f) {
+  template <bool Force, class C, class Ctx>
+  MRFLUID_ALWAYS_INLINE static void apply(C& c, const Ctx& ctx, std::array<Real, Q>& f) {
     if constexpr (!Force && requires { c.collide(ctx, f, std::false_type{}); }) {
       c.collide(ctx, f, std::false_type{});  // optional unforced entry point
     } else {
@@ -419,15 +447,29 @@ class lattice_fluid {
     }
   }
 
-  /// Moments, Guo velocity and the collision policy at one node (Plain: the policy's
-  /// plain_collision, at a node outside its covered runs).
-  template <bool Force, bool Plain = false>
-  MRFLUID_ALWAYS_INLINE void collide_node(std::size_t node, std::array<Real, Q>& f, const vector& force,
-                                          Real omega) {
+  /// The context's cell type: the field's cells, or no_cell (plain step, or a plain stretch).
+  template <class Field, bool Plain>
+  static auto cell_type_of() {
+    if constexpr (Plain || std::is_same_v<Field, no_field>) {
+      return no_cell{};
+    } else {
+      return field_cell_t<Field>{};
+    }
+  }
+  template <class Field, bool Plain>
+  using cell_t = decltype(cell_type_of<Field, Plain>());
+
+  /// Moments, Guo velocity and the collision policy `coll` at one node (Plain: coll is the policy's
+  /// plain() collision, at a node outside the field's runs).
+  template <bool Force, bool Plain, class C, class Field>
+  MRFLUID_ALWAYS_INLINE void collide_node(C& coll, std::size_t node, std::array<Real, Q>& f,
+                                          const vector& force, Real omega, Field& nodes) {
     Real rho;
     vector j;
     moments<L>(f, rho, j);
-    collision_context<L, Real> ctx{node, rho, {}, {}, omega};
+    using cell = cell_t<Field, Plain>;
+    collision_context<L, Real, cell> ctx{node, rho, {}, {}, omega, {}};
+    if constexpr (!std::is_same_v<cell, no_cell>) ctx.cell = nodes.cell(node);
     const Real inv = Real(1) / rho;
     if constexpr (Force) {
       ctx.force = force;
@@ -435,12 +477,7 @@ class lattice_fluid {
     } else {
       unroll<D>([&](auto a) { ctx.u[a] = j[a] * inv; });
     }
-    if constexpr (Plain) {
-      typename Collision::plain_collision plain{};
-      apply<Force>(plain, ctx, f);
-    } else {
-      apply<Force>(collision_, ctx, f);
-    }
+    apply<Force>(coll, ctx, f);
   }
 
   /// Per-row addressing: f_i = src_i[x - cx_i] (+ radd_i), dst_i[x + cx_i] = f_i* (+ wadd_i), with
@@ -457,8 +494,11 @@ class lattice_fluid {
   // lambdas) is inlined into the loop, which then vectorises across x. With the covered-runs hook
   // the interior [x0, x1) is cut at the policy's runs: plain stretches run the same loop with the
   // plain collision (vectorised), covered runs with the policy's collide.
-  template <bool ReadShift, bool WriteShift, bool Wall, bool Force>
-  [[gnu::flatten]] void run_row(const row_plan& plan, std::size_t offset, std::size_t length) {
+  // The policy (and its plain() collision) is copied into locals for the row: the compiler then
+  // knows the population stores cannot change it, and hoists what it computes from its parameters
+  // (e.g. TRT's tau-) out of the loop.
+  template <bool ReadShift, bool WriteShift, bool Wall, bool Force, class Field>
+  [[gnu::flatten]] void run_row(const row_plan& plan, std::size_t offset, std::size_t length, Field& nodes) {
     // In place (AA), direction i is written where direction opp(i) is read: dst_i == src_opp(i).
     // Using that identity halves the pointers the loop keeps live (9 instead of 18 for D2Q9).
     const std::array<Real*, Q> src = plan.src;
@@ -476,6 +516,15 @@ class lattice_fluid {
     const auto len = std::ptrdiff_t(length);
     constexpr bool shifts = ReadShift || WriteShift;
     const std::ptrdiff_t x0 = shifts ? 1 : 0, x1 = shifts ? len - 1 : len;
+    constexpr bool split = split_rows && !std::is_same_v<Field, no_field>;
+    Collision coll = collision_;
+    auto plain_coll = [&] {
+      if constexpr (split) {
+        return collision_.plain();
+      } else {
+        return no_cell{};
+      }
+    }();
     const auto span = [&](auto plain, std::ptrdiff_t begin, std::ptrdiff_t end) {
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC ivdep
@@ -487,7 +536,11 @@ class lattice_fluid {
           f[i] = src[i][x - cx];
           if constexpr (Wall) f[i] += radd[i];
         });
-        collide_node<Force, decltype(plain)::value>(offset + std::size_t(x), f, force, omega);
+        if constexpr (decltype(plain)::value) {
+          collide_node<Force, true>(plain_coll, offset + std::size_t(x), f, force, omega, nodes);
+        } else {
+          collide_node<Force, false>(coll, offset + std::size_t(x), f, force, omega, nodes);
+        }
         unroll<Q>([&](auto i) {
           constexpr int cx = WriteShift ? L::c[i][0] : 0;
           if constexpr (Wall && WriteShift) {
@@ -498,8 +551,8 @@ class lattice_fluid {
         });
       }
     };
-    if constexpr (split_rows) {
-      const std::span<const node_run> runs = collision_.covered_runs(offset, length);
+    if constexpr (split) {
+      const std::span<const node_run> runs = nodes.runs(offset, length);
       const auto off = std::ptrdiff_t(offset);
       std::ptrdiff_t x = x0;
       for (const node_run& r : runs) {
@@ -526,7 +579,7 @@ class lattice_fluid {
           f[i] = src[i][xs];
           if constexpr (Wall) f[i] += radd[i];
         });
-        collide_node<Force>(offset + std::size_t(x), f, force, omega);
+        collide_node<Force, false>(coll, offset + std::size_t(x), f, force, omega, nodes);
         unroll<Q>([&](auto i) {
           constexpr int cx = L::c[i][0];
           const std::ptrdiff_t xd =
@@ -541,26 +594,26 @@ class lattice_fluid {
     }
   }
 
-  template <bool ReadShift, bool WriteShift>
-  void dispatch_row(const row_plan& plan, bool wall, std::size_t offset, std::size_t length) {
+  template <bool ReadShift, bool WriteShift, class Field>
+  void dispatch_row(const row_plan& plan, bool wall, std::size_t offset, std::size_t length, Field& nodes) {
     if (wall) {
       if (force_on_) {
-        run_row<ReadShift, WriteShift, true, true>(plan, offset, length);
+        run_row<ReadShift, WriteShift, true, true>(plan, offset, length, nodes);
       } else {
-        run_row<ReadShift, WriteShift, true, false>(plan, offset, length);
+        run_row<ReadShift, WriteShift, true, false>(plan, offset, length, nodes);
       }
     } else {
       if (force_on_) {
-        run_row<ReadShift, WriteShift, false, true>(plan, offset, length);
+        run_row<ReadShift, WriteShift, false, true>(plan, offset, length, nodes);
       } else {
-        run_row<ReadShift, WriteShift, false, false>(plan, offset, length);
+        run_row<ReadShift, WriteShift, false, false>(plan, offset, length, nodes);
       }
     }
   }
 
   /// The streaming sweeps (two_lattice pull, AA streaming step), row by row.
-  template <stream_kind Kind>
-  void sweep_rows() {
+  template <stream_kind Kind, class Field>
+  void sweep_rows(Field& nodes) {
     row_plan plan{};
     for (std::size_t z = 0; z < nz_; ++z)
       for (std::size_t y = 0; y < ny_; ++y) {
@@ -591,21 +644,22 @@ class lattice_fluid {
           for (std::size_t i = 0; i < Q; ++i) assert(plan.dst[i] == plan.src[std::size_t(L::opposite[i])]);
         }
         if constexpr (Kind == stream_kind::pull) {
-          dispatch_row<true, false>(plan, wall, off, nx_);
+          dispatch_row<true, false>(plan, wall, off, nx_, nodes);
         } else {
-          dispatch_row<true, true>(plan, wall, off, nx_);
+          dispatch_row<true, true>(plan, wall, off, nx_, nodes);
         }
       }
   }
 
   /// AA local step: no streaming, so the whole domain is one contiguous loop.
-  void local_sweep() {
+  template <class Field>
+  void local_sweep(Field& nodes) {
     row_plan plan{};
     for (std::size_t i = 0; i < Q; ++i) {
       plan.src[i] = a_[i];
       plan.dst[i] = a_[std::size_t(L::opposite[i])];
     }
-    dispatch_row<false, false>(plan, false, 0, n_);
+    dispatch_row<false, false>(plan, false, 0, n_, nodes);
   }
 
   /// Momentum exchange over every wall link of the last step (see lbm/boundaries.hpp).

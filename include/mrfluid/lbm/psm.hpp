@@ -1,40 +1,52 @@
 // The partially saturated method (PSM) of Noble & Torczynski (Int. J. Mod. Phys. C 9:1189, 1998),
-// seed Eqs. 3.11-3.13, as a CollisionModel beside mrfluid::bgk.
+// seed Eqs. 3.11-3.13, as a CollisionModel on top of any fluid collision (mrfluid::bgk, mrfluid::trt).
 //
 // At a node whose cell is covered by particles p (fractions gamma_p, total gamma = min(1, sum),
 // see coupling/solid_fraction.hpp), with B = B(gamma, tau) and each particle's share
 // B_p = B gamma_p / sum_p gamma_p:
 //
-//   f_i* = f_i - (1 - B) (1/tau) (f_i - f_i^eq(rho, u)) + sum_p B_p Omega_i^p + (1 - B)(1 - 1/(2 tau)) S_i
+//   f_i* = f_i + (1 - B) C_i(f) + sum_p B_p Omega_i^p
 //
-// (seed Eq. 3.11 plus Guo forcing S_i, lbm/forcing.hpp, weighted like the fluid collision, as in
-// waLBerla's PSM sweep), and the particle p receives from this node the force
+// where C_i(f) is the fluid collision's change of f_i with its forcing (BGK: -(1/tau)(f_i -
+// f_i^eq(rho, u)) + (1 - 1/(2 tau)) S_i, S_i the Guo source of lbm/forcing.hpp: seed Eq. 3.11 plus
+// the forcing weighted like the fluid collision, as in waLBerla's PSM sweep; TRT: lbm/trt.hpp), and
+// the particle p receives from this node the force
 //
 //   F_p = - sum_i B_p Omega_i^p c_i            (lattice units; per unit depth in 2D)
 //
 // the momentum the solid term removed from the fluid (seed Eq. 3.13 before its factor 2R c h; the
 // seed prints it with the opposite sign). Mass: sum_i Omega_i = 0 for every operator below, and
-// sum_i (f_i - f_i^eq) = 0, so PSM conserves mass exactly; the fluid's momentum change plus
-// sum_p F_p equals the body force added, so fluid + particles conserve momentum to round-off.
+// the fluid collision conserves mass, so PSM conserves mass exactly; the fluid's momentum change
+// plus sum_p F_p equals the body force the fluid share receives, (1 - B) F, so fluid + particles
+// conserve momentum to round-off.
 //
-// Two compile-time choices, each a named type:
-//   weighting B(gamma, tau):  psm_weighting::noble_torczynski  gamma (tau - 1/2) / ((1 - gamma) + (tau -
-//   1/2))  (seed Eq. 3.12)
+// With TRT (psm<trt>) B(gamma, tau) and the Holdych operator's 1/tau take tau = tau+ (the fluid's
+// tau, which sets the viscosity); the fluid share relaxes with both TRT rates.
+//
+// Three compile-time choices, each a named type:
+//   fluid collision:          bgk (default), trt, or any CollisionModel (lbm/bgk.hpp, lbm/trt.hpp)
+//   weighting B(gamma, tau):  psm_weighting::noble_torczynski  gamma (tau - 1/2) / ((1 - gamma) +
+//                             (tau - 1/2))  (seed Eq. 3.12)
 //                             psm_weighting::solid_fraction    gamma
 //   solid operator Omega_i (i-bar the opposite direction, u_s = V + omega x (x - X) of the particle):
-//     psm_solid::noble_torczynski  f_ibar - f_ibar^eq(rho, u) + f_i^eq(rho, u_s) - f_i         (seed
-//     Eq. 3.12) psm_solid::holdych           f_i^eq(rho, u_s) - f_i + (1 - 1/tau)(f_i - f_i^eq(rho, u))
+//     psm_solid::noble_torczynski  f_ibar - f_ibar^eq(rho, u) + f_i^eq(rho, u_s) - f_i  (seed Eq. 3.12)
+//     psm_solid::holdych           f_i^eq(rho, u_s) - f_i + (1 - 1/tau)(f_i - f_i^eq(rho, u))
 //     psm_solid::superposition     f_ibar - f_ibar^eq(rho, u_s) + f_i^eq(rho, u_s) - f_i
-// The default is the seed's pair. Which pair is most accurate at coarse resolution is measured in
-// tests/validation/psm and reported in docs/coupling.md: at the seed's R = 3 lattice units the
-// seed's pair is 4-11 % low on the Sangani-Acrivos drag (tau = 0.75), while
-// psm<psm_weighting::noble_torczynski, psm_solid::superposition> is within 1 % (also in 3D): use it
-// at low resolution, and keep tau <= 1 (every pair degrades as tau grows).
+// The default is BGK with the seed's pair. Which pair is most accurate at coarse resolution is
+// measured in tests/validation/psm and reported in docs/coupling.md: at the seed's R = 3 lattice
+// units the seed's pair is 4-11 % low on the Sangani-Acrivos drag (tau = 0.75), while
+// psm<bgk, psm_weighting::noble_torczynski, psm_solid::superposition> is within 1 % (also in 3D):
+// use it at low resolution. With BGK every pair degrades as tau grows (docs/coupling.md).
 //
-// Cost: psm declares the covered-runs hook of the CollisionModel contract (plain_collision = bgk,
-// covered_runs from the coverage map's per-row runs), so lattice_fluid runs the uncovered nodes
-// through its inlined, vectorised BGK loop and only the covered ones (~15 % of the lattice at 10 %
-// solid area, R = 3) through collide(); an empty map runs at the BGK rate (docs/performance.md).
+// The particles reach the policy through the node field (concepts/collision.hpp): lattice_fluid::
+// step(coverage) with a solid_coverage (coupling/solid_fraction.hpp) hands each node's cell view
+// (its covering particles) to collide() in ctx.cell; this header does not include coupling/. In a
+// plain step() (no field) psm is its fluid collision everywhere.
+//
+// Cost: psm declares the covered-runs hook of the CollisionModel contract (plain_collision = the
+// fluid collision), so lattice_fluid runs the nodes outside the coverage's runs through the inlined,
+// vectorised fluid loop and only the covered ones (~15 % of the lattice at 10 % solid area, R = 3)
+// through collide(); an empty map runs at the fluid collision's rate (docs/performance.md).
 #pragma once
 
 #include <algorithm>
@@ -43,10 +55,10 @@
 #include <cstddef>
 #include <span>
 #include <type_traits>
+#include <utility>
 
 #include "mrfluid/concepts/collision.hpp"
 #include "mrfluid/config.hpp"
-#include "mrfluid/coupling/solid_fraction.hpp"
 #include "mrfluid/lattice/D2Q9.hpp"
 #include "mrfluid/lattice/unroll.hpp"
 #include "mrfluid/lbm/bgk.hpp"
@@ -128,91 +140,118 @@ concept PsmSolidOperator = requires(const population_array<D2Q9, double>& f) {
   { S::template term<D2Q9, 1, double>(f, f, f, 1.0) } -> std::same_as<double>;
 };
 
-/// The PSM collision policy. It reads the coverage map (which nodes particles cover, their
-/// fractions and solid velocities) and writes, for each covered node, the force on each covering
-/// particle into the map's entries (solid_coverage::entry::force); coupling/hydrodynamic_force.hpp
-/// sums them per particle. At a node no particle covers it is exactly mrfluid::bgk.
-///
-/// The map is held by pointer and read at every node, so it may be rebuilt between steps (the
-/// particles move) without touching the solver's copy of the policy.
-template <PsmWeighting Weighting = psm_weighting::noble_torczynski,
-          PsmSolidOperator SolidOperator = psm_solid::noble_torczynski, int Dim = 2, class Real = double>
+/// The cell data psm reads from ctx.cell (coupling/solid_fraction.hpp's solid_coverage::cell_view):
+/// the node's first entry (head, none for a fluid node) into an array of entries linked by next,
+/// each with the particle's fraction gamma of the cell, its velocity at the node (indexable by
+/// std::ptrdiff_t) and the force the node exerts on it (written by psm).
+template <class C>
+concept PsmCell = requires(const C& c) {
+  { C::dimension } -> std::convertible_to<int>;
+  { C::none } -> std::convertible_to<typename C::index>;
+  { c.head } -> std::convertible_to<typename C::index>;
+  c.entries[0].gamma;
+  c.entries[0].velocity[std::ptrdiff_t(0)];
+  c.entries[0].force[std::ptrdiff_t(0)];
+  { c.entries[0].next } -> std::convertible_to<typename C::index>;
+};
+
+/// The PSM collision policy. It reads the node's covering particles (their fractions and solid
+/// velocities) from the collision context's cell and writes, for each covered node, the force on
+/// each covering particle into the cell's entries (solid_coverage::entry::force);
+/// coupling/hydrodynamic_force.hpp sums them per particle. At a node no particle covers, and in a
+/// step without a node field, it is exactly its fluid collision.
+template <class FluidCollision = bgk, PsmWeighting Weighting = psm_weighting::noble_torczynski,
+          PsmSolidOperator SolidOperator = psm_solid::noble_torczynski>
 class psm {
  public:
+  using fluid_collision = FluidCollision;
   using weighting = Weighting;
   using solid_operator = SolidOperator;
-  using coverage_type = solid_coverage<Dim, Real>;
   /// What collide() does at a node no particle covers (the covered-runs hook, concepts/collision.hpp).
-  using plain_collision = bgk;
-  static constexpr int dimension = Dim;
+  using plain_collision = FluidCollision;
 
-  psm() = default;  ///< unbound: every node is fluid (BGK)
-  explicit psm(coverage_type& coverage) noexcept : coverage_(&coverage) {}
+  psm() = default;
+  explicit psm(FluidCollision fluid) noexcept(std::is_nothrow_move_constructible_v<FluidCollision>)
+      : fluid_(std::move(fluid)) {}
 
-  void bind(coverage_type& coverage) noexcept { coverage_ = &coverage; }
-  [[nodiscard]] coverage_type* coverage() const noexcept { return coverage_; }
+  [[nodiscard]] const FluidCollision& plain() const noexcept { return fluid_; }
+  [[nodiscard]] const FluidCollision& fluid() const noexcept { return fluid_; }
 
-  /// The covered nodes of the rows holding nodes first .. first + count - 1, as sorted runs (the
-  /// covered-runs hook: every other node is plain BGK). Empty when unbound.
-  [[nodiscard]] std::span<const node_run> covered_runs(std::size_t first, std::size_t count) const noexcept {
-    if (coverage_ == nullptr) return {};
-    return coverage_->runs(first, count);
+  /// The fluid collision's viscosity (the solid term does not change it).
+  template <class Real>
+  [[nodiscard]] Real viscosity(Real tau) const noexcept {
+    return fluid_.viscosity(tau);
   }
 
-  template <Lattice L, class R>
-  MRFLUID_ALWAYS_INLINE void collide(const collision_context<L, R>& ctx,
+  template <Lattice L, class R, class Cell>
+  MRFLUID_ALWAYS_INLINE void collide(const collision_context<L, R, Cell>& ctx,
                                      population_array<L, R>& f) const noexcept {
-    static_assert(L::d == Dim,
-                  "mrfluid::psm: the lattice dimension must match the psm's Dim template argument");
-    static_assert(std::is_same_v<R, Real>, "mrfluid::psm: the solver's float type must match the psm's Real");
-    const auto first = coverage_ != nullptr ? coverage_->head(ctx.node) : coverage_type::none;
-    if (first == coverage_type::none) [[likely]] {
-      bgk{}.collide(ctx, f);
-      return;
-    }
-    solid_collide<true>(ctx, f, first);
+    collide_node<true>(ctx, f);
   }
-  /// The unforced entry (ctx.force == 0): plain nodes take bgk's unforced entry, the same
-  /// arithmetic as lattice_fluid's plain path (adding the vanishing force terms would change no bit).
-  template <Lattice L, class R>
-  MRFLUID_ALWAYS_INLINE void collide(const collision_context<L, R>& ctx, population_array<L, R>& f,
+  /// The unforced entry (ctx.force == 0): plain nodes take the fluid collision's unforced entry, the
+  /// same arithmetic as lattice_fluid's plain path (adding the vanishing force terms would change no
+  /// bit).
+  template <Lattice L, class R, class Cell>
+  MRFLUID_ALWAYS_INLINE void collide(const collision_context<L, R, Cell>& ctx, population_array<L, R>& f,
                                      std::false_type) const noexcept {
-    static_assert(L::d == Dim,
-                  "mrfluid::psm: the lattice dimension must match the psm's Dim template argument");
-    static_assert(std::is_same_v<R, Real>, "mrfluid::psm: the solver's float type must match the psm's Real");
-    const auto first = coverage_ != nullptr ? coverage_->head(ctx.node) : coverage_type::none;
-    if (first == coverage_type::none) [[likely]] {
-      bgk{}.collide(ctx, f, std::false_type{});
-      return;
-    }
-    solid_collide<false>(ctx, f, first);
+    collide_node<false>(ctx, f);
   }
 
  private:
+  template <bool Forced, Lattice L, class R, class Cell>
+  MRFLUID_ALWAYS_INLINE void collide_node(const collision_context<L, R, Cell>& ctx,
+                                          population_array<L, R>& f) const noexcept {
+    if constexpr (std::is_same_v<Cell, no_cell>) {
+      fluid_collide<Forced>(ctx, f);
+    } else {
+      static_assert(PsmCell<Cell>, "mrfluid::psm: the node field's cells are not PSM cells (solid_coverage)");
+      static_assert(Cell::dimension == L::d,
+                    "mrfluid::psm: the coverage's dimension must match the lattice dimension");
+      static_assert(std::is_same_v<typename Cell::real, R>,
+                    "mrfluid::psm: the solver's float type must match the coverage's Real");
+      if (ctx.cell.head == Cell::none) [[likely]] {
+        fluid_collide<Forced>(ctx, f);
+        return;
+      }
+      solid_collide<Forced>(ctx, f);
+    }
+  }
+
+  /// The fluid collision with a context without cell (it need not know the field's cells).
+  template <bool Forced, Lattice L, class R, class Cell>
+  MRFLUID_ALWAYS_INLINE void fluid_collide(const collision_context<L, R, Cell>& ctx,
+                                           population_array<L, R>& f) const noexcept {
+    const collision_context<L, R> plain{ctx.node, ctx.rho, ctx.u, ctx.force, ctx.omega, {}};
+    if constexpr (!Forced && requires { fluid_.collide(plain, f, std::false_type{}); }) {
+      fluid_.collide(plain, f, std::false_type{});
+    } else {
+      fluid_.collide(plain, f);
+    }
+  }
+
   // Forced = false: ctx.force == 0 and the vanishing Guo source terms are dropped (they would add
   // +-0 to nonzero populations, which changes no bit).
-  template <bool Forced, Lattice L>
-  [[gnu::noinline]] void solid_collide(const collision_context<L, Real>& ctx, population_array<L, Real>& f,
-                                       typename coverage_type::index first) const noexcept {
+  template <bool Forced, Lattice L, class Real, class Cell>
+  [[gnu::noinline]] void solid_collide(const collision_context<L, Real, Cell>& ctx,
+                                       population_array<L, Real>& f) const noexcept {
     constexpr auto q = static_cast<std::size_t>(L::q);
     constexpr auto d = static_cast<std::size_t>(L::d);
-    auto& entries = coverage_->entries();
+    auto* const entries = ctx.cell.entries;
+    const auto at = [entries](auto e) -> auto& { return entries[static_cast<std::size_t>(e)]; };
     const Real omega = ctx.omega;
     const Real tau = Real(1) / omega;
     Real gsum(0);
-    for (auto e = first; e != coverage_type::none; e = entries[static_cast<std::size_t>(e)].next) {
-      gsum += entries[static_cast<std::size_t>(e)].gamma;
-    }
+    for (auto e = ctx.cell.head; e != Cell::none; e = at(e).next) gsum += at(e).gamma;
     const Real gamma = std::min(gsum, Real(1));
     const Real b = Weighting::weight(gamma, tau);
     const Real share = gsum > Real(0) ? b / gsum : Real(0);
     const population_array<L, Real> feq = equilibria<L, Real>(ctx.rho, ctx.u);
     population_array<L, Real> solid{};
-    for (auto e = first; e != coverage_type::none; e = entries[static_cast<std::size_t>(e)].next) {
-      auto& en = entries[static_cast<std::size_t>(e)];
+    for (auto e = ctx.cell.head; e != Cell::none; e = at(e).next) {
+      auto& en = at(e);
       const Real bp = share * en.gamma;
       std::array<Real, d> us{};
-      for (std::size_t a = 0; a < d; ++a) us[a] = en.velocity[static_cast<Eigen::Index>(a)];
+      for (std::size_t a = 0; a < d; ++a) us[a] = en.velocity[static_cast<std::ptrdiff_t>(a)];
       const population_array<L, Real> feq_solid = equilibria<L, Real>(ctx.rho, us);
       std::array<Real, d> force{};
       unroll<q>([&](auto i) {
@@ -224,23 +263,30 @@ class psm {
           if constexpr (ca == -1) force[a] += v;
         });
       });
-      for (std::size_t a = 0; a < d; ++a) en.force[static_cast<Eigen::Index>(a)] = force[a];
+      for (std::size_t a = 0; a < d; ++a) en.force[static_cast<std::ptrdiff_t>(a)] = force[a];
     }
+    // The fluid share: the fluid collision's change of f, weighted by 1 - B.
     const Real fluid = Real(1) - b;
-    const Real relax = fluid * omega;
-    if constexpr (Forced) {
-      Real uF(0);
-      unroll<d>([&](auto a) { uF += ctx.u[a] * ctx.force[a]; });
-      const Real source = fluid * (Real(1) - Real(0.5) * omega);
-      unroll<q>([&](auto i) {
-        f[i] += relax * (feq[i] - f[i]) + solid[i] + source * guo_source<L, i>(ctx.u, ctx.force, uF);
-      });
+    population_array<L, Real> relax, source;
+    const collision_context<L, Real> plain{ctx.node, ctx.rho, ctx.u, ctx.force, ctx.omega, {}};
+    constexpr bool hook = requires {
+      fluid_.weighted_collision(plain, f, feq, fluid, relax, source, std::bool_constant<Forced>{});
+    };
+    if constexpr (hook) {
+      fluid_.weighted_collision(plain, f, feq, fluid, relax, source, std::bool_constant<Forced>{});
     } else {
-      unroll<q>([&](auto i) { f[i] += relax * (feq[i] - f[i]) + solid[i]; });
+      population_array<L, Real> g = f;
+      fluid_collide<Forced>(plain, g);
+      unroll<q>([&](auto i) { relax[i] = fluid * (g[i] - f[i]); });
+    }
+    if constexpr (Forced && hook) {
+      unroll<q>([&](auto i) { f[i] += relax[i] + solid[i] + source[i]; });
+    } else {
+      unroll<q>([&](auto i) { f[i] += relax[i] + solid[i]; });
     }
   }
 
-  coverage_type* coverage_ = nullptr;
+  [[no_unique_address]] FluidCollision fluid_{};
 };
 
 }  // namespace mrfluid

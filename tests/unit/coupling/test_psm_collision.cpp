@@ -1,12 +1,14 @@
 #include <doctest/doctest.h>
 
 #include <mrfluid/coupling/hydrodynamic_force.hpp>
+#include <mrfluid/coupling/solid_fraction.hpp>
 #include <mrfluid/dem/particles.hpp>
 #include <mrfluid/lattice/D2Q9.hpp>
 #include <mrfluid/lattice/D3Q19.hpp>
 #include <mrfluid/lbm/bgk.hpp>
 #include <mrfluid/lbm/macroscopic.hpp>
 #include <mrfluid/lbm/psm.hpp>
+#include <mrfluid/lbm/trt.hpp>
 #include <random>
 
 namespace {
@@ -39,6 +41,14 @@ mrfluid::collision_context<L, double> make_context(std::mt19937_64& gen, pop<L>&
   }
   ctx.u = mrfluid::guo_velocity<static_cast<std::size_t>(L::d), double>(j, ctx.rho, ctx.force);
   return ctx;
+}
+
+// The context the solver builds when stepped with the coverage as node field: the node's cell view.
+template <class L, int D>
+auto with_cell(const mrfluid::collision_context<L, double>& ctx, mrfluid::solid_coverage<D>& cov) {
+  using cell = typename mrfluid::solid_coverage<D>::cell_view;
+  return mrfluid::collision_context<L, double, cell>{ctx.node,  ctx.rho,   ctx.u,
+                                                     ctx.force, ctx.omega, cov.cell(ctx.node)};
 }
 
 template <class L>
@@ -74,14 +84,16 @@ TEST_CASE("psm: weightings at the limits and the seed's formula") {
   CHECK(W::noble_torczynski::weight(0.3, 0.75) == doctest::Approx(0.3 * 0.25 / (0.7 + 0.25)).epsilon(1e-15));
   CHECK(W::solid_fraction::weight(0.3, 0.75) == 0.3);
   static_assert(mrfluid::CollisionModel<mrfluid::psm<>, mrfluid::D2Q9, double>);
+  static_assert(mrfluid::CollisionModel<mrfluid::psm<mrfluid::bgk, W::solid_fraction, S::holdych>,
+                                        mrfluid::D3Q19, double>);
   static_assert(
-      mrfluid::CollisionModel<mrfluid::psm<W::solid_fraction, S::holdych, 3>, mrfluid::D3Q19, double>);
+      mrfluid::CollisionModelFor<mrfluid::psm<>, mrfluid::D2Q9, double, mrfluid::solid_coverage<2>>);
 }
 
-TEST_CASE("psm: an uncovered node and an unbound policy are exactly BGK") {
+TEST_CASE("psm: an uncovered node and a node without cell data (no field) are exactly BGK") {
   std::mt19937_64 gen(1);
   auto cov = two_touching_discs();
-  const mrfluid::psm<> bound(cov);
+  const mrfluid::psm<> bound;
   const mrfluid::psm<> unbound;
   for (const std::size_t node : {std::size_t(0), std::size_t(23 + 24 * 23)}) {
     pop<mrfluid::D2Q9> f;
@@ -89,7 +101,7 @@ TEST_CASE("psm: an uncovered node and an unbound policy are exactly BGK") {
     REQUIRE(cov.head(node) == cov.none);
     auto a = f, b = f, c = f;
     mrfluid::bgk{}.collide(ctx, a);
-    bound.collide(ctx, b);
+    bound.collide(with_cell(ctx, cov), b);
     unbound.collide(ctx, c);
     CHECK(a == b);
     CHECK(a == c);
@@ -97,15 +109,17 @@ TEST_CASE("psm: an uncovered node and an unbound policy are exactly BGK") {
 }
 
 TEST_CASE_TEMPLATE("psm: mass is conserved and fluid + particle momentum balances the body force", P,
-                   mrfluid::psm<W::noble_torczynski, S::noble_torczynski>,
-                   mrfluid::psm<W::noble_torczynski, S::holdych>,
-                   mrfluid::psm<W::noble_torczynski, S::superposition>,
-                   mrfluid::psm<W::solid_fraction, S::noble_torczynski>,
-                   mrfluid::psm<W::solid_fraction, S::holdych>,
-                   mrfluid::psm<W::solid_fraction, S::superposition>) {
+                   mrfluid::psm<mrfluid::bgk, W::noble_torczynski, S::noble_torczynski>,
+                   mrfluid::psm<mrfluid::bgk, W::noble_torczynski, S::holdych>,
+                   mrfluid::psm<mrfluid::bgk, W::noble_torczynski, S::superposition>,
+                   mrfluid::psm<mrfluid::bgk, W::solid_fraction, S::noble_torczynski>,
+                   mrfluid::psm<mrfluid::bgk, W::solid_fraction, S::holdych>,
+                   mrfluid::psm<mrfluid::bgk, W::solid_fraction, S::superposition>,
+                   mrfluid::psm<mrfluid::trt, W::noble_torczynski, S::noble_torczynski>,
+                   mrfluid::psm<mrfluid::trt, W::noble_torczynski, S::superposition>) {
   std::mt19937_64 gen(2);
   auto cov = two_touching_discs();
-  const P policy(cov);
+  const P policy;
   double worst_mass = 0, worst_mom = 0;
   int shared = 0, nodes = 0;
   for (const double tau : {0.6, 0.75, 1.0, 1.5}) {
@@ -119,7 +133,7 @@ TEST_CASE_TEMPLATE("psm: mass is conserved and fluid + particle momentum balance
       const double g = cov.gamma(node);
       const double b = P::weighting::weight(g, tau);
       auto post = f;
-      policy.collide(ctx, post);
+      policy.collide(with_cell(ctx, cov), post);
       worst_mass = std::max(worst_mass, std::abs(mass<mrfluid::D2Q9>(post) - mass<mrfluid::D2Q9>(f)));
       // Fluid momentum change + force on the particles = the body force weighted by (1 - B).
       const auto j0 = momentum<mrfluid::D2Q9>(f), j1 = momentum<mrfluid::D2Q9>(post);
@@ -152,9 +166,9 @@ TEST_CASE("psm: a fully covered node relaxes to the solid velocity (seed and Hol
   pop<mrfluid::D2Q9> f;
   const auto ctx = make_context<mrfluid::D2Q9>(gen, f, node, 0.9, false);
   auto a = f, b = f, c = f;
-  mrfluid::psm<W::noble_torczynski, S::noble_torczynski>(cov).collide(ctx, a);
-  mrfluid::psm<W::noble_torczynski, S::holdych>(cov).collide(ctx, b);
-  mrfluid::psm<W::noble_torczynski, S::superposition>(cov).collide(ctx, c);
+  mrfluid::psm<mrfluid::bgk, W::noble_torczynski, S::noble_torczynski>().collide(with_cell(ctx, cov), a);
+  mrfluid::psm<mrfluid::bgk, W::noble_torczynski, S::holdych>().collide(with_cell(ctx, cov), b);
+  mrfluid::psm<mrfluid::bgk, W::noble_torczynski, S::superposition>().collide(with_cell(ctx, cov), c);
   const auto ja = momentum<mrfluid::D2Q9>(a), jb = momentum<mrfluid::D2Q9>(b),
              jc = momentum<mrfluid::D2Q9>(c);
   const auto j0 = momentum<mrfluid::D2Q9>(f);
@@ -175,7 +189,7 @@ TEST_CASE("psm: particles sharing a cell each get their share of the force") {
   const vec2 v(0.01, 0.0);
   cov.build(std::vector<vec2>{vec2(9.0, 12.3), vec2(14.0, 12.3)}, std::vector<double>{3.0, 3.0},
             std::vector<vec2>{v, v}, std::vector<double>{0.0, 0.0});
-  const mrfluid::psm<> policy(cov);
+  const mrfluid::psm<> policy;
   int checked = 0;
   for (std::size_t node = 0; node < cov.extent().nodes(); ++node) {
     const auto h = cov.head(node);
@@ -185,7 +199,7 @@ TEST_CASE("psm: particles sharing a cell each get their share of the force") {
     const auto& e2 = cov.entries()[static_cast<std::size_t>(e1.next)];
     pop<mrfluid::D2Q9> f;
     const auto ctx = make_context<mrfluid::D2Q9>(gen, f, node, 0.75, false);
-    policy.collide(ctx, f);
+    policy.collide(with_cell(ctx, cov), f);
     CHECK(e1.force[0] * e2.gamma == doctest::Approx(e2.force[0] * e1.gamma).epsilon(1e-12));
     CHECK(e1.force[1] * e2.gamma == doctest::Approx(e2.force[1] * e1.gamma).epsilon(1e-12));
     ++checked;
@@ -198,7 +212,7 @@ TEST_CASE("psm: D3Q19 node conserves mass and balances momentum") {
   mrfluid::solid_coverage<3> cov(mrfluid::lattice_extent<3>{{12, 12, 12}, {true, true, true}});
   cov.build(std::vector<vec3>{vec3(6.2, 5.9, 6.4)}, std::vector<double>{2.6},
             std::vector<vec3>{vec3(0.01, 0.02, -0.01)}, std::vector<vec3>{vec3(0.001, -0.002, 0.003)});
-  const mrfluid::psm<W::noble_torczynski, S::noble_torczynski, 3> policy(cov);
+  const mrfluid::psm<mrfluid::bgk, W::noble_torczynski, S::noble_torczynski> policy;
   double worst = 0;
   for (std::size_t node = 0; node < cov.extent().nodes(); ++node) {
     const auto h = cov.head(node);
@@ -206,7 +220,7 @@ TEST_CASE("psm: D3Q19 node conserves mass and balances momentum") {
     pop<mrfluid::D3Q19> f;
     const auto ctx = make_context<mrfluid::D3Q19>(gen, f, node, 0.7, true);
     auto post = f;
-    policy.collide(ctx, post);
+    policy.collide(with_cell(ctx, cov), post);
     const double b = W::noble_torczynski::weight(cov.gamma(node), 0.7);
     const auto j0 = momentum<mrfluid::D3Q19>(f), j1 = momentum<mrfluid::D3Q19>(post);
     const auto& e = cov.entries()[static_cast<std::size_t>(h)];

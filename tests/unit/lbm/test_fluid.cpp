@@ -99,6 +99,10 @@ struct poisoning_bgk {
     mrfluid::bgk{}.collide(ctx, f);
     if (ctx.node == node && ++*calls == at_call) f[0] = std::nan("");
   }
+  template <class Real>
+  static Real viscosity(Real tau) noexcept {
+    return mrfluid::bgk::viscosity(tau);
+  }
 };
 }  // namespace
 

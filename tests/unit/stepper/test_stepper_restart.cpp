@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 
 namespace {
 constexpr double h = 0.5e-6, tau = 0.75, nu = 1e-4, rho_f = 1000.0, R = 3 * h;
-using psm_t = psm<psm_weighting::noble_torczynski, psm_solid::noble_torczynski, 2, double>;
+using psm_t = psm<bgk, psm_weighting::noble_torczynski, psm_solid::noble_torczynski>;
 using fluid_t = lattice_fluid<D2Q9, psm_t, double>;
 using dem_t = dem_system<2, hertz<double>, central_difference>;
 using magnet_t = mutual_dipole<2>;

@@ -10,6 +10,7 @@
 #include <mrfluid/lattice/D3Q19.hpp>
 #include <mrfluid/lbm/fluid.hpp>
 #include <mrfluid/lbm/psm.hpp>
+#include <mrfluid/lbm/trt.hpp>
 #include <numbers>
 #include <vector>
 
@@ -53,13 +54,13 @@ struct steady_flow {
   double superficial;
   std::size_t steps;
 };
-template <class Fluid, class Superficial>
-steady_flow run_to_steady(Fluid& fluid, std::size_t chunk, std::size_t max_steps, double tolerance,
-                          Superficial&& superficial) {
+template <class Fluid, class Field, class Superficial>
+steady_flow run_to_steady(Fluid& fluid, Field& field, std::size_t chunk, std::size_t max_steps,
+                          double tolerance, Superficial&& superficial) {
   double last = 0;
   std::size_t steps = 0;
   while (steps < max_steps) {
-    fluid.run(chunk);
+    fluid.run(chunk, field);
     steps += chunk;
     const double u = superficial();
     if (std::abs(u - last) < tolerance * std::abs(u)) break;
@@ -68,10 +69,10 @@ steady_flow run_to_steady(Fluid& fluid, std::size_t chunk, std::size_t max_steps
   return {superficial(), steps};
 }
 
-template <class Weighting, class Solid>
+template <class Weighting, class Solid, class FluidCollision = mrfluid::bgk>
 drag_result cylinder_array_drag(double phi, double r0, double tau, double tolerance = 1e-6,
                                 std::size_t max_steps = 400000) {
-  using policy = mrfluid::psm<Weighting, Solid, 2, double>;
+  using policy = mrfluid::psm<FluidCollision, Weighting, Solid>;
   using fluid_t = mrfluid::lattice_fluid<mrfluid::D2Q9, policy>;
   const auto start = std::chrono::steady_clock::now();
   drag_result res;
@@ -92,7 +93,7 @@ drag_result cylinder_array_drag(double phi, double r0, double tau, double tolera
   p.tau = tau;
   p.body_force = {g, 0.0};
   p.check_interval = 1000;
-  fluid_t fluid(p, policy(cov));
+  fluid_t fluid(p);
   double b_sum = 0;
   for (std::size_t node = 0; node < L * L; ++node) b_sum += Weighting::weight(cov.gamma(node), tau);
   const double input = g * (double(L * L) - b_sum);  // body force the PSM puts into the fluid per step
@@ -110,7 +111,7 @@ drag_result cylinder_array_drag(double phi, double r0, double tau, double tolera
   // an error of about that size in U.
   const double tc = double(L * L) / (4.0 * std::numbers::pi * std::numbers::pi * nu);
   const auto chunk = std::max<std::size_t>(50, static_cast<std::size_t>(tc / 4));
-  const auto [U, steps] = run_to_steady(fluid, chunk, max_steps, tolerance, superficial);
+  const auto [U, steps] = run_to_steady(fluid, cov, chunk, max_steps, tolerance, superficial);
   const auto loads = mrfluid::sum_hydrodynamic_loads(cov, 1);
   res.drag = g * double(L * L) / (nu * U);  // mu = rho0 nu with rho0 = 1
   res.error = res.drag / res.reference - 1.0;
@@ -125,10 +126,10 @@ drag_result cylinder_array_drag(double phi, double r0, double tau, double tolera
 /// one sphere in a periodic L^3 cell driven by a body force g along x; L = round(r0 (4 pi / 3
 /// phi)^(1/3)) and R chosen so that phi is exact. K = F / (6 pi mu R U) with F = g L^3 (the driving
 /// force over the whole cell) and U the flux through the plane farthest from the sphere over L^2.
-template <class Weighting, class Solid>
+template <class Weighting, class Solid, class FluidCollision = mrfluid::bgk>
 drag_result sphere_array_drag(double phi, double r0, double tau, double tolerance = 1e-6,
                               std::size_t max_steps = 200000) {
-  using policy = mrfluid::psm<Weighting, Solid, 3, double>;
+  using policy = mrfluid::psm<FluidCollision, Weighting, Solid>;
   using fluid_t = mrfluid::lattice_fluid<mrfluid::D3Q19, policy>;
   const auto start = std::chrono::steady_clock::now();
   drag_result res;
@@ -150,7 +151,7 @@ drag_result sphere_array_drag(double phi, double r0, double tau, double toleranc
   p.tau = tau;
   p.body_force = {g, 0.0, 0.0};
   p.check_interval = 1000;
-  fluid_t fluid(p, policy(cov));
+  fluid_t fluid(p);
   double b_sum = 0;
   for (std::size_t node = 0; node < L * L * L; ++node) b_sum += Weighting::weight(cov.gamma(node), tau);
   const double input = g * (cell - b_sum);
@@ -167,7 +168,7 @@ drag_result sphere_array_drag(double phi, double r0, double tau, double toleranc
   // Mean-flow relaxation time L^3 / (6 pi nu R K); check every quarter of it.
   const double tm = cell / (6.0 * pi * nu * R * res.reference);
   const auto chunk = std::max<std::size_t>(20, static_cast<std::size_t>(tm / 4));
-  const auto [U, steps] = run_to_steady(fluid, chunk, max_steps, tolerance, superficial);
+  const auto [U, steps] = run_to_steady(fluid, cov, chunk, max_steps, tolerance, superficial);
   const auto loads = mrfluid::sum_hydrodynamic_loads(cov, 1);
   res.drag = g * cell / (6.0 * pi * nu * R * U);
   res.error = res.drag / res.reference - 1.0;

@@ -30,7 +30,7 @@ struct galilean_result {
 template <class Wt, class So>
 galilean_result galilean(double R, std::size_t L, double tau, double w, std::size_t settle,
                          std::size_t window) {
-  using policy = mrfluid::psm<Wt, So, 2, double>;
+  using policy = mrfluid::psm<mrfluid::bgk, Wt, So>;
   using fluid_t = mrfluid::lattice_fluid<mrfluid::D2Q9, policy>;
   const int n = static_cast<int>(L);
   const double nu = (tau - 0.5) / 3.0, N = double(L * L);
@@ -44,8 +44,8 @@ galilean_result galilean(double R, std::size_t L, double tau, double w, std::siz
     mrfluid::solid_coverage<2> cov(mrfluid::lattice_extent<2>{{n, n}, {true, true}});
     cov.build(std::vector<vec2>{vec2(0.5 * n, 0.5 * n)}, std::vector<double>{R},
               std::vector<vec2>{vec2::Zero()}, std::vector<double>{0.0});
-    fluid_t fluid(p, policy(cov));
-    fluid.run(settle);
+    fluid_t fluid(p);
+    fluid.run(settle, cov);
     res.u_fixed = fluid.total_momentum()[0] / N;
     res.f_fixed = mrfluid::sum_hydrodynamic_loads(cov, 1).force[0][0];
   }
@@ -53,11 +53,11 @@ galilean_result galilean(double R, std::size_t L, double tau, double w, std::siz
     mrfluid::solid_coverage<2> cov(mrfluid::lattice_extent<2>{{n, n}, {true, true}});
     const vec2 v(-w, 0.0);
     vec2 x(0.5 * n + 0.123, 0.5 * n + 0.317);  // start off-centre in the cell: any phase
-    fluid_t fluid(p, policy(cov));
+    fluid_t fluid(p);
     double sum_u = 0, sum_f = 0, sum_f2 = 0;
     for (std::size_t s = 0; s < settle + window; ++s) {
       cov.build(std::vector<vec2>{x}, std::vector<double>{R}, std::vector<vec2>{v}, std::vector<double>{0.0});
-      fluid.step();
+      fluid.step(cov);
       x += v;
       if (x[0] < 0) x[0] += n;
       if (s >= settle) {
@@ -80,8 +80,8 @@ galilean_result galilean(double R, std::size_t L, double tau, double w, std::siz
 
 TEST_CASE_TEMPLATE(
     "psm: Galilean invariance, a cylinder moved through the fluid has the drag of the fixed one", P,
-    mrfluid::psm<W::noble_torczynski, S::noble_torczynski>,
-    mrfluid::psm<W::noble_torczynski, S::superposition>) {
+    mrfluid::psm<mrfluid::bgk, W::noble_torczynski, S::noble_torczynski>,
+    mrfluid::psm<mrfluid::bgk, W::noble_torczynski, S::superposition>) {
   // R = 3 (the seed's resolution) in a 24 x 24 cell (phi = 0.049), tau = 0.75, moving at 0.01
   // (Re = 2 R U / nu = 0.7): 100 steps per cell crossed. Settle 8000 steps (~17 relaxation times
   // L^2 / (nu K) of the mean flow), then average over 2000 steps = 20 cells crossed.
@@ -113,7 +113,7 @@ TEST_CASE(
   p.boundary[1].lower_velocity = {-uw, 0.0};
   p.boundary[1].upper_velocity = {uw, 0.0};
   mrfluid::solid_coverage<2> cov(mrfluid::lattice_extent<2>{{int(L), int(H)}, {true, false}});
-  fluid_t fluid(p, policy(cov));
+  fluid_t fluid(p);
   fluid.initialize([&](const fluid_t::coordinates& c) {
     return fluid_t::state{1.0, {-uw + gdot * (double(c[1]) + 0.5), 0.0}};
   });
@@ -123,7 +123,7 @@ TEST_CASE(
   std::vector<double> history;
   for (std::size_t s = 0; s < 10000; ++s) {
     cov.build(std::vector<vec2>{x}, std::vector<double>{R}, std::vector<vec2>{v}, std::vector<double>{w});
-    fluid.step();
+    fluid.step(cov);
     const auto loads = mrfluid::sum_hydrodynamic_loads(cov, 1);
     v += loads.force[0] / M;  // explicit Euler in lattice units (dt = 1)
     w += loads.torque[0] / I;
@@ -155,7 +155,7 @@ TEST_CASE("psm: fluid + free particles in a periodic box conserve momentum to ro
   p.extent = {L, L};
   p.tau = 0.75;
   mrfluid::solid_coverage<2> cov(mrfluid::lattice_extent<2>{{int(L), int(L)}, {true, true}});
-  fluid_t fluid(p, policy(cov));
+  fluid_t fluid(p);
   std::vector<vec2> x{vec2(12.3, 20.1), vec2(17.9, 20.4), vec2(35.0, 33.3)};
   std::vector<vec2> v{vec2(0.02, 0.01), vec2(-0.01, 0.015), vec2(0.0, -0.03)};
   std::vector<double> w{0.001, -0.002, 0.0}, r{2.9, 2.9, 3.5};
@@ -171,7 +171,7 @@ TEST_CASE("psm: fluid + free particles in a periodic box conserve momentum to ro
   double worst = 0, fluid_share = 0;
   for (std::size_t s = 0; s < 10000; ++s) {
     cov.build(x, r, v, w);
-    fluid.step();
+    fluid.step(cov);
     const auto loads = mrfluid::sum_hydrodynamic_loads(cov, 3);
     for (std::size_t k = 0; k < 3; ++k) {
       v[k] += loads.force[k] / m[k];

@@ -21,15 +21,15 @@ struct moving_run {
 template <class Streaming, class Real>
 moving_run<Streaming, Real> run(std::size_t steps) {
   using vec = Eigen::Matrix<Real, 2, 1>;
-  using policy =
-      mrfluid::psm<mrfluid::psm_weighting::noble_torczynski, mrfluid::psm_solid::noble_torczynski, 2, Real>;
+  using policy = mrfluid::psm<mrfluid::bgk, mrfluid::psm_weighting::noble_torczynski,
+                              mrfluid::psm_solid::noble_torczynski>;
   using fluid_t = mrfluid::lattice_fluid<mrfluid::D2Q9, policy, Real, Streaming>;
   mrfluid::solid_coverage<2, Real> cov(mrfluid::lattice_extent<2>{{40, 32}, {true, true}});
   typename fluid_t::params p;
   p.extent = {40, 32};
   p.tau = Real(0.8);
   p.body_force = {Real(1e-5), Real(0)};
-  fluid_t fluid(p, policy(cov));
+  fluid_t fluid(p);
   std::vector<vec> x{vec(Real(10.3), Real(15.2)), vec(Real(16.1), Real(15.9))},
       v{vec(Real(0.01), Real(0)), vec::Zero()};
   std::vector<Real> r{Real(3), Real(3)}, w{Real(0), Real(0.001)};
@@ -37,7 +37,7 @@ moving_run<Streaming, Real> run(std::size_t steps) {
   moving_run<Streaming, Real> out;
   for (std::size_t s = 0; s < steps; ++s) {
     cov.build(x, r, v, w);
-    fluid.step();
+    fluid.step(cov);
     const auto loads = mrfluid::sum_hydrodynamic_loads(cov, 2);
     for (std::size_t k = 0; k < 2; ++k) {
       v[k] += loads.force[k] / m;

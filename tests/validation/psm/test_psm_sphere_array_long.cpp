@@ -10,9 +10,9 @@ namespace W = mrfluid::psm_weighting;
 namespace S = mrfluid::psm_solid;
 
 TEST_CASE_TEMPLATE("psm D3Q19: simple cubic sphere array at R = 8 vs Zick-Homsy (long)", P,
-                   mrfluid::psm<W::noble_torczynski, S::noble_torczynski, 3>,
-                   mrfluid::psm<W::noble_torczynski, S::superposition, 3>,
-                   mrfluid::psm<W::solid_fraction, S::holdych, 3>) {
+                   mrfluid::psm<mrfluid::bgk, W::noble_torczynski, S::noble_torczynski>,
+                   mrfluid::psm<mrfluid::bgk, W::noble_torczynski, S::superposition>,
+                   mrfluid::psm<mrfluid::bgk, W::solid_fraction, S::holdych>) {
   for (const double phi : {0.064, 0.125}) {
     const auto r =
         psm_cases::sphere_array_drag<typename P::weighting, typename P::solid_operator>(phi, 8.0, 0.75);
