@@ -20,6 +20,14 @@
 // plus sum_p F_p equals the body force the fluid share receives, (1 - B) F, so fluid + particles
 // conserve momentum to round-off.
 //
+// Body force and the solid operator. u = (sum f c + F/2)/rho is the Guo velocity of a node that
+// receives the whole force F; a covered node's fluid share receives (1 - B) F, so the velocity the
+// solid operators see is u_B = (sum f c + (1 - B) F/2)/rho = u - B F/(2 rho). With u instead (as
+// before), a fully covered node (B = 1) left the seed's operator with the momentum rho u_s + F/2
+// rather than rho u_s: a flow of F/2 per step and node through the solid (visible at Phi >= 0.4,
+// tests/validation/psm/test_psm_leak.cpp). The fluid part keeps u (its forcing is the fluid
+// collision's own). Without a body force u_B = u and nothing changes.
+//
 // With TRT (psm<trt>) B(gamma, tau) and the Holdych operator's 1/tau take tau = tau+ (the fluid's
 // tau, which sets the viscosity); the fluid share relaxes with both TRT rates.
 //
@@ -29,14 +37,16 @@
 //                             (tau - 1/2))  (seed Eq. 3.12)
 //                             psm_weighting::solid_fraction    gamma
 //   solid operator Omega_i (i-bar the opposite direction, u_s = V + omega x (x - X) of the particle):
-//     psm_solid::noble_torczynski  f_ibar - f_ibar^eq(rho, u) + f_i^eq(rho, u_s) - f_i  (seed Eq. 3.12)
-//     psm_solid::holdych           f_i^eq(rho, u_s) - f_i + (1 - 1/tau)(f_i - f_i^eq(rho, u))
+//     psm_solid::noble_torczynski  f_ibar - f_ibar^eq(rho, u_B) + f_i^eq(rho, u_s) - f_i  (seed Eq. 3.12)
+//     psm_solid::holdych           f_i^eq(rho, u_s) - f_i + (1 - 1/tau)(f_i - f_i^eq(rho, u_B))
 //     psm_solid::superposition     f_ibar - f_ibar^eq(rho, u_s) + f_i^eq(rho, u_s) - f_i
 // The default is BGK with the seed's pair. Which pair is most accurate at coarse resolution is
 // measured in tests/validation/psm and reported in docs/coupling.md: at the seed's R = 3 lattice
 // units the seed's pair is 4-11 % low on the Sangani-Acrivos drag (tau = 0.75), while
 // psm<bgk, psm_weighting::noble_torczynski, psm_solid::superposition> is within 1 % (also in 3D):
-// use it at low resolution. With BGK every pair degrades as tau grows (docs/coupling.md).
+// use it at low resolution. With BGK every pair degrades as tau grows (-42 % at tau = 5, R = 8);
+// psm<trt, psm_weighting::noble_torczynski, psm_solid::superposition> stays within 1 % up to tau = 5
+// (docs/coupling.md): use it for large tau.
 //
 // The particles reach the policy through the node field (concepts/collision.hpp): lattice_fluid::
 // step(coverage) with a solid_coverage (coupling/solid_fraction.hpp) hands each node's cell view
@@ -246,6 +256,16 @@ class psm {
     const Real b = Weighting::weight(gamma, tau);
     const Real share = gsum > Real(0) ? b / gsum : Real(0);
     const population_array<L, Real> feq = equilibria<L, Real>(ctx.rho, ctx.u);
+    // The solid operators see u_B = u - B F / (2 rho): only the fluid share (1 - B) of the body
+    // force shifts the velocity (see the file comment). Unforced, u_B = u.
+    population_array<L, Real> feq_b;
+    if constexpr (Forced) {
+      std::array<Real, d> ub = ctx.u;
+      const Real k = Real(0.5) * b / ctx.rho;
+      for (std::size_t a = 0; a < d; ++a) ub[a] -= k * ctx.force[a];
+      feq_b = equilibria<L, Real>(ctx.rho, ub);
+    }
+    const population_array<L, Real>& feq_solid_op = Forced ? feq_b : feq;
     population_array<L, Real> solid{};
     for (auto e = ctx.cell.head; e != Cell::none; e = at(e).next) {
       auto& en = at(e);
@@ -255,7 +275,7 @@ class psm {
       const population_array<L, Real> feq_solid = equilibria<L, Real>(ctx.rho, us);
       std::array<Real, d> force{};
       unroll<q>([&](auto i) {
-        const Real v = bp * SolidOperator::template term<L, i>(f, feq, feq_solid, omega);
+        const Real v = bp * SolidOperator::template term<L, i>(f, feq_solid_op, feq_solid, omega);
         solid[i] += v;
         unroll<d>([&](auto a) {
           constexpr int ca = L::c[i][a];

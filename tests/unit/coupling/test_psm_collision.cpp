@@ -181,6 +181,37 @@ TEST_CASE("psm: a fully covered node relaxes to the solid velocity (seed and Hol
   }
 }
 
+TEST_CASE("psm: under a body force a fully covered node still leaves with the solid's momentum") {
+  // lbm/psm.hpp, "Body force and the solid operator": the solid operators see u_B = u - B F/(2 rho),
+  // so at B = 1 the post-collision momentum is rho u_s, whatever the force (before: rho u_s + F/2
+  // for the seed's operator, a flow through the particle). Both fluid collisions, both operators
+  // that use the fluid velocity.
+  std::mt19937_64 gen(7);
+  mrfluid::solid_coverage<2> cov(mrfluid::lattice_extent<2>{{20, 20}, {true, true}});
+  const vec2 v(0.03, -0.02);
+  cov.build(std::vector<vec2>{vec2(10.0, 10.0)}, std::vector<double>{5.0}, std::vector<vec2>{v},
+            std::vector<double>{0.0});
+  const std::size_t node = 10 + 20 * 10;
+  REQUIRE(cov.gamma(node) == 1.0);
+  for (const double tau : {0.6, 0.9, 3.0}) {
+    pop<mrfluid::D2Q9> f;
+    auto ctx = make_context<mrfluid::D2Q9>(gen, f, node, tau, true);
+    for (auto& a : ctx.force) a *= 10.0;  // |F| ~ 1e-2, far above round-off; u follows F
+    ctx.u = mrfluid::guo_velocity<2, double>(momentum<mrfluid::D2Q9>(f), ctx.rho, ctx.force);
+    auto a = f, b = f, c = f;
+    mrfluid::psm<mrfluid::bgk, W::noble_torczynski, S::noble_torczynski>().collide(with_cell(ctx, cov), a);
+    mrfluid::psm<mrfluid::bgk, W::solid_fraction, S::holdych>().collide(with_cell(ctx, cov), b);
+    mrfluid::psm<mrfluid::trt, W::noble_torczynski, S::noble_torczynski>().collide(with_cell(ctx, cov), c);
+    for (const auto* post : {&a, &b, &c}) {
+      const auto j = momentum<mrfluid::D2Q9>(*post);
+      for (std::size_t k = 0; k < 2; ++k) {
+        // Round-off of sums of O(0.4) populations: ~1e-16, against F/2 ~ 5e-3 before the fix.
+        CHECK(std::abs(j[k] - ctx.rho * v[static_cast<Eigen::Index>(k)]) < 1e-15);
+      }
+    }
+  }
+}
+
 TEST_CASE("psm: particles sharing a cell each get their share of the force") {
   std::mt19937_64 gen(5);
   // Two discs overlapping by 1 with the same velocity: in a shared cell the forces split as the

@@ -22,8 +22,8 @@ void report(const char* name, const psm_cases::drag_result& r) {
 TEST_CASE("psm drag, seed's combination, R = 8, phi = 0.2, tau = 0.75: within 3 % of Sangani-Acrivos") {
   const auto r = psm_cases::cylinder_array_drag<W::noble_torczynski, S::noble_torczynski>(0.2, 8.0, 0.75);
   report("seed (NT weighting, NT operator)", r);
-  // The bound; measured -1.35 %. R = 8 resolves the cylinder well enough that the PSM's
-  // sub-cell boundary error is ~1 %.
+  // The bound; measured -1.17 % (-1.35 % before the body-force fix of lbm/psm.hpp). R = 8 resolves
+  // the cylinder well enough that the PSM's sub-cell boundary error is ~1 %.
   CHECK(std::abs(r.error) < 0.03);
   // At steady state the PSM force on the cylinder equals the body force put into the fluid; the
   // residual is the distance from steady state (the run stops when U changes < 1e-6 per t_c/4).
@@ -35,8 +35,9 @@ TEST_CASE(
     "close") {
   const auto seed = psm_cases::cylinder_array_drag<W::noble_torczynski, S::noble_torczynski>(0.1, 3.0, 0.75);
   report("seed (NT weighting, NT operator)", seed);
-  // Expected several percent low at R = 3 (measured -7.6 %): the NT operator's effective
-  // hydrodynamic radius is below the geometric one at coarse resolution. Bound: low, by < 12 %.
+  // Expected several percent low at R = 3 (measured -7.39 %; -7.6 % before the body-force fix): the NT
+  // operator's effective hydrodynamic radius is below the geometric one at coarse resolution. Bound: low, by
+  // < 12 %.
   CHECK(seed.error < -0.02);
   CHECK(seed.error > -0.12);
   CHECK(std::abs(seed.balance) < 1e-4);

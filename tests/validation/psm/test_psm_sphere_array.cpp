@@ -27,9 +27,9 @@ TEST_CASE("psm D3Q19: simple cubic sphere array at R = 4, phi = 0.064 and 0.125,
     report("seed (NT weighting, NT operator)", seed);
     const auto best = psm_cases::sphere_array_drag<W::noble_torczynski, S::superposition>(phi, 4.0, 0.75);
     report("NT weighting, superposition operator", best);
-    // Measured: seed -7.3 % / -9.8 %, NT/superposition -0.36 % / -0.57 %. As in 2D the seed's pair
-    // is low at coarse resolution; bounds leave room for the sphere-cube quadrature and steady-state
-    // residuals (both < 1e-5) and nothing else.
+    // Measured: seed -7.2 % / -9.4 % (-7.3 % / -9.8 % before the body-force fix), NT/superposition -0.36 % /
+    // -0.57 %. As in 2D the seed's pair is low at coarse resolution; bounds leave room for the sphere-cube
+    // quadrature and steady-state residuals (both < 1e-5) and nothing else.
     CHECK(seed.error < 0.0);
     CHECK(seed.error > -0.15);
     CHECK(std::abs(best.error) < 0.02);
