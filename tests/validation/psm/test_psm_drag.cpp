@@ -47,3 +47,27 @@ TEST_CASE(
   CHECK(std::abs(best.error) < 0.02);
   CHECK(std::abs(best.balance) < 1e-4);
 }
+
+TEST_CASE("psm<trt> at large tau: the drag error stays flat where BGK-PSM's grows (R = 8, phi = 0.2)") {
+  // docs/coupling.md, table "BGK vs TRT": with BGK the error grows with tau for every operator
+  // (superposition: +1.0 % at tau = 0.75, -10.4 % at 2, -41.7 % at 5); with TRT (Lambda = 3/16)
+  // and the superposition operator it stays within 1.02 % up to tau = 5 (measured -0.23, -0.36,
+  // -0.69, -1.02 %). 1.5 % leaves room for the steady-state residual (< 1e-5) and nothing else.
+  for (const double tau : {0.75, 1.0, 2.0, 5.0}) {
+    CAPTURE(tau);
+    const auto r =
+        psm_cases::cylinder_array_drag<W::noble_torczynski, S::superposition, mrfluid::trt>(0.2, 8.0, tau);
+    report("psm<trt>, NT weighting, superposition operator", r);
+    CHECK(std::abs(r.error) < 0.015);
+    CHECK(std::abs(r.balance) < 1e-4);
+  }
+  // The seed's pair also gains from TRT, though its error still grows: at tau = 5 -14.3 % against
+  // BGK's -46.8 % (measured). Checked: TRT's error below half of BGK's.
+  const auto seed_bgk =
+      psm_cases::cylinder_array_drag<W::noble_torczynski, S::noble_torczynski>(0.2, 8.0, 5.0);
+  const auto seed_trt =
+      psm_cases::cylinder_array_drag<W::noble_torczynski, S::noble_torczynski, mrfluid::trt>(0.2, 8.0, 5.0);
+  report("psm<bgk>, seed's pair, tau = 5", seed_bgk);
+  report("psm<trt>, seed's pair, tau = 5", seed_trt);
+  CHECK(std::abs(seed_trt.error) < 0.5 * std::abs(seed_bgk.error));
+}
