@@ -60,6 +60,10 @@
 // bit (so that the result does not depend on how a row is split, nor on the streaming scheme).
 // Without the hook (mrfluid::bgk), or in a plain step(), the row loop is the plain one, unchanged.
 //
+// Optional: prepare(omega). lattice_fluid calls policy.prepare(1/tau) once, in its constructor, so
+// that a policy can keep what depends only on the fluid's relaxation rate (mrfluid::trt keeps
+// tau-); collide must still give the same result for any ctx.omega without it.
+//
 // Optional: the weighted hook, for a policy used as the fluid part of mrfluid::psm (bgk, trt):
 //
 //     template <Lattice L, class Real, class Cell, bool Forced>

@@ -135,6 +135,7 @@ class lattice_fluid {
       }
     }
     force_on_ = std::any_of(p_.body_force.begin(), p_.body_force.end(), [](Real v) { return v != Real(0); });
+    if constexpr (requires { collision_.prepare(omega_); }) collision_.prepare(omega_);
     initialize_uniform(p_.rho0, vector{});
   }
 

@@ -185,6 +185,11 @@ class psm {
       : fluid_(std::move(fluid)) {}
 
   [[nodiscard]] const FluidCollision& plain() const noexcept { return fluid_; }
+  /// The prepare hook (concepts/collision.hpp), forwarded to the fluid collision.
+  template <class Real>
+  void prepare(Real omega) noexcept {
+    if constexpr (requires { fluid_.prepare(omega); }) fluid_.prepare(omega);
+  }
   [[nodiscard]] const FluidCollision& fluid() const noexcept { return fluid_; }
 
   /// The fluid collision's viscosity (the solid term does not change it).

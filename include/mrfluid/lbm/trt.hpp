@@ -55,11 +55,21 @@ class trt {
   }
   /// tau- = 1/2 + Lambda / (tau+ - 1/2).
   [[nodiscard]] double tau_minus(double tau_plus) const noexcept { return 0.5 + magic_ / (tau_plus - 0.5); }
-  /// w- = 1/tau- from w+ = 1/tau+ (called per node with a loop-invariant w+: hoisted by the compiler).
+  /// w- = 1/tau- from w+ = 1/tau+.
   template <class Real>
   [[nodiscard]] MRFLUID_ALWAYS_INLINE Real omega_minus(Real omega_plus) const noexcept {
     const Real t = Real(1) / omega_plus - Real(0.5);
     return Real(1) / (Real(0.5) + Real(magic_) / t);
+  }
+  /// The optional prepare hook of the CollisionModel contract: lattice_fluid calls it once with its
+  /// w+, and w- is kept (computed in Real, so the cached value is the one collide would compute).
+  /// The weighted hook (psm's covered nodes, one at a time) takes it when ctx.omega equals that w+
+  /// and computes it otherwise: the same result either way, without three chained divisions per
+  /// covered node.
+  template <class Real>
+  void prepare(Real omega_plus) noexcept {
+    omega_plus_ = double(omega_plus);
+    omega_minus_ = double(omega_minus(omega_plus));
   }
 
   /// The CollisionModel entry point (body force ctx.force applied).
@@ -80,6 +90,8 @@ class trt {
       usq += ctx.u[a] * ctx.u[a];
       if constexpr (Forced) uF += ctx.u[a] * ctx.force[a];
     });
+    // Not the prepared value here: in lattice_fluid's vectorised loop w- of a loop-invariant w+ is
+    // hoisted out of the loop, while a test of the cache would be a branch per node (no SIMD).
     const rates<Real> k{ctx.omega, omega_minus(ctx.omega)};
     const Real usq15 = Real(1.5) * usq;
     Real feq_rest = ctx.rho;  // rho minus the others: sum_i f_i^eq = rho to one rounding (see bgk)
@@ -102,12 +114,13 @@ class trt {
                                                 population_array<L, Real>& source,
                                                 std::bool_constant<Forced>) const noexcept {
     constexpr auto q = static_cast<std::size_t>(L::q);
-    const Real wp = weight * ctx.omega, wm = weight * omega_minus(ctx.omega);
+    const Real om = rate_minus(ctx.omega);
+    const Real wp = weight * ctx.omega, wm = weight * om;
     Real uF(0);
     if constexpr (Forced)
       unroll<static_cast<std::size_t>(L::d)>([&](auto a) { uF += ctx.u[a] * ctx.force[a]; });
     const Real sp = weight * (Real(1) - Real(0.5) * ctx.omega);
-    const Real sm = weight * (Real(1) - Real(0.5) * omega_minus(ctx.omega));
+    const Real sm = weight * (Real(1) - Real(0.5) * om);
     unroll<q>([&](auto i) {
       constexpr auto o = static_cast<std::size_t>(L::opposite[i]);
       const Real even = Real(0.5) * ((feq[i] - f[i]) + (feq[o] - f[o]));
@@ -121,6 +134,12 @@ class trt {
   }
 
  private:
+  template <class Real>
+  [[nodiscard]] MRFLUID_ALWAYS_INLINE Real rate_minus(Real omega_plus) const noexcept {
+    if (omega_plus == Real(omega_plus_)) return Real(omega_minus_);  // prepared for this w+
+    return omega_minus(omega_plus);
+  }
+
   template <class Real>
   struct rates {
     Real plus, minus;
@@ -163,6 +182,7 @@ class trt {
   }
 
   double magic_ = default_magic;
+  double omega_plus_ = 0, omega_minus_ = 0;  ///< prepare(): w+ and its w- (w+ = 0: none)
 };
 
 }  // namespace mrfluid

@@ -128,6 +128,22 @@ TEST_CASE("weighted hook (psm's fluid part) of bgk and trt: weight x the collisi
   check_weighted_hook<mrfluid::D3Q19>(mrfluid::trt(0.25));
 }
 
+TEST_CASE("TRT prepared for the fluid's omega gives the same bits as unprepared, and any omega stays right") {
+  std::mt19937_64 gen(14);
+  mrfluid::trt prepared(0.25), plain(0.25);
+  prepared.prepare(1.0 / 0.8);
+  for (const double tau : {0.8, 1.7}) {  // the prepared rate, and another one
+    for (const bool forced : {false, true}) {
+      mrfluid::population_array<mrfluid::D3Q19, double> f;
+      const auto ctx = make_context<mrfluid::D3Q19>(gen, f, tau, forced);
+      auto a = f, b = f;
+      prepared.collide(ctx, a);
+      plain.collide(ctx, b);
+      CHECK(a == b);
+    }
+  }
+}
+
 TEST_CASE("TRT parameters, tau- and the viscosity the fluid reports") {
   static_assert(mrfluid::CollisionModel<mrfluid::trt, mrfluid::D2Q9, double>);
   static_assert(mrfluid::CollisionModel<mrfluid::trt, mrfluid::D3Q19, float>);

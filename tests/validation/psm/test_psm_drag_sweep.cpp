@@ -77,3 +77,45 @@ TEST_CASE("psm drag sweep: all combinations vs Sangani-Acrivos (long)") {
     for (const double e : rows[static_cast<std::size_t>(k)].err) CHECK(std::abs(e) < 0.015);
   }
 }
+
+namespace {
+template <class Wt, class So, class Fluid>
+row sweep_fluid(const char* fluid, double tau) {
+  row out{std::string(fluid) + " " + Wt::name + " / " + So::name, tau, 8.0, {0, 0, 0}, 0};
+  const double phis[3] = {0.05, 0.1, 0.2};
+  for (int k = 0; k < 3; ++k) {
+    const auto r = psm_cases::cylinder_array_drag<Wt, So, Fluid>(phis[k], 8.0, tau);
+    out.err[k] = r.error;
+    out.worst_balance = std::max(out.worst_balance, std::abs(r.balance));
+  }
+  std::printf("| %-40s | %4.2f | 8 | %+6.2f %% | %+6.2f %% | %+6.2f %% |\n", out.name.c_str(), tau,
+              100 * out.err[0], 100 * out.err[1], 100 * out.err[2]);
+  std::fflush(stdout);
+  return out;
+}
+}  // namespace
+
+TEST_CASE("psm drag sweep: BGK vs TRT at tau = 0.75, 1, 2, 5, R = 8 (long)") {
+  // The "BGK vs TRT" table of docs/coupling.md.
+  std::printf(
+      "| fluid weighting / solid operator | tau | R | phi = 0.05 | phi = 0.1 | phi = 0.2 "
+      "|\n|---|---|---|---|---|---|\n");
+  for (const double tau : {0.75, 1.0, 2.0, 5.0}) {
+    const auto seed_bgk = sweep_fluid<W::noble_torczynski, S::noble_torczynski, mrfluid::bgk>("bgk", tau);
+    const auto seed_trt = sweep_fluid<W::noble_torczynski, S::noble_torczynski, mrfluid::trt>("trt", tau);
+    const auto sup_bgk = sweep_fluid<W::noble_torczynski, S::superposition, mrfluid::bgk>("bgk", tau);
+    const auto sup_trt = sweep_fluid<W::noble_torczynski, S::superposition, mrfluid::trt>("trt", tau);
+    CAPTURE(tau);
+    for (const auto* r : {&seed_bgk, &seed_trt, &sup_bgk, &sup_trt}) CHECK(r->worst_balance < 1e-4);
+    // TRT with the superposition operator: measured worst 1.02 % (tau = 5, phi = 0.2).
+    for (const double e : sup_trt.err) CHECK(std::abs(e) < 0.015);
+    // From tau = 2 on, TRT at most half of BGK's error for either operator (measured ratios 0.26-0.43
+    // for the seed's pair, <= 0.07 for superposition).
+    if (tau >= 2.0) {
+      for (int k = 0; k < 3; ++k) {
+        CHECK(std::abs(seed_trt.err[k]) < 0.5 * std::abs(seed_bgk.err[k]));
+        CHECK(std::abs(sup_trt.err[k]) < 0.5 * std::abs(sup_bgk.err[k]));
+      }
+    }
+  }
+}
