@@ -64,10 +64,10 @@ constexpr auto collision_on = []<class T>() {
   static_assert(CollisionModel<T, L, Real>, "not a CollisionModel on this lattice");
   return true;
 };
-static_assert(each(list<bgk, psm<>>{}, collision_on<D2Q9, double>));
-static_assert(each(list<bgk, psm<psm_weighting::solid_fraction, psm_solid::holdych, 3>>{},
+static_assert(each(list<bgk, trt, psm<>, psm<trt>>{}, collision_on<D2Q9, double>));
+static_assert(each(list<bgk, trt, psm<trt, psm_weighting::solid_fraction, psm_solid::holdych>>{},
                    collision_on<D3Q19, double>));
-static_assert(each(list<bgk>{}, collision_on<D3Q19, float>));
+static_assert(each(list<bgk, trt>{}, collision_on<D3Q19, float>));
 
 static_assert(each(list<D2Q9, D3Q19>{}, []<class T>() {
   static_assert(Lattice<T>, "not a Lattice");

@@ -145,16 +145,8 @@ class coupled_stepper {
   static_assert(magnetic_dimension_matches<Magnetic, has_magnetism>(),
                 "coupled_stepper: the magnetic model's dimension differs from the lattice's (e.g. a D2Q9 "
                 "lattice with 3D particles)");
-  template <class C>
-  static constexpr bool psm_dimension_matches() {
-    if constexpr (detail::is_psm_v<C>) {
-      return C::dimension == dimension;
-    } else {
-      return true;
-    }
-  }
-  static_assert(psm_dimension_matches<Collision>(),
-                "coupled_stepper: the psm collision's Dim differs from the lattice's dimension");
+  // (psm has no dimension of its own: its coverage map, solid_coverage<dimension, Real>, is the
+  // lattice's, and lbm/psm.hpp checks it against the lattice at compile time.)
 
   // ---- component types ------------------------------------------------------------------------------
   using fluid_type = typename detail::fluid_slot<has_fluid, LatticeT, Collision, Real, Streaming>::type;
@@ -204,7 +196,6 @@ class coupled_stepper {
         substeps_(subcycle_count(units.time_step(), static_cast<double>(max_dem_dt))),
         dem_dt_(static_cast<Real>(units.time_step() / substeps_)),
         step_dt_(static_cast<Real>(units.time_step())) {
-    fluid_.collision().bind(exchange_.coverage());
   }
 
   coupled_stepper(const coupled_stepper&) = delete;
@@ -352,7 +343,7 @@ class coupled_stepper {
   // One fluid step at the particles' current state: map, PSM collide + stream, momentum exchange.
   void fluid_step() {
     exchange_.map_particles(dem_.particles());
-    fluid_.step();
+    fluid_.step(exchange_.coverage());
     exchange_.collect_loads();
   }
 

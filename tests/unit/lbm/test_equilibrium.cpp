@@ -93,12 +93,12 @@ TEST_CASE("stateless bgk costs no storage and satisfies CollisionModel") {
 
 TEST_CASE("relaxation time from physical units (seed Eq. 3.10) and its input checks") {
   // Seed Section 6.2: h = 0.5 um, nu = 1e-4 m^2/s, dt = 2.0833e-10 s gives tau = 0.75.
-  CHECK(mrfluid::relaxation_time(1e-4, 0.5e-6, 0.25 * 0.25e-12 / 3e-4) == doctest::Approx(0.75));
-  CHECK_THROWS_WITH_AS((void)mrfluid::relaxation_time(0.0, 1e-6, 1e-9), doctest::Contains("nu = 0"),
+  CHECK(mrfluid::tau_from_viscosity(1e-4, 0.5e-6, 0.25 * 0.25e-12 / 3e-4) == doctest::Approx(0.75));
+  CHECK_THROWS_WITH_AS((void)mrfluid::tau_from_viscosity(0.0, 1e-6, 1e-9), doctest::Contains("nu = 0"),
                        mrfluid::invalid_parameter);
-  CHECK_THROWS_WITH_AS((void)mrfluid::relaxation_time(1e-4, -1e-6, 1e-9), doctest::Contains("h = -1e-06"),
+  CHECK_THROWS_WITH_AS((void)mrfluid::tau_from_viscosity(1e-4, -1e-6, 1e-9), doctest::Contains("h = -1e-06"),
                        mrfluid::invalid_parameter);
-  CHECK_THROWS_WITH_AS((void)mrfluid::relaxation_time(1e-4, 1e-6, 0.0), doctest::Contains("dt = 0"),
+  CHECK_THROWS_WITH_AS((void)mrfluid::tau_from_viscosity(1e-4, 1e-6, 0.0), doctest::Contains("dt = 0"),
                        mrfluid::invalid_parameter);
   CHECK_THROWS_WITH_AS((void)mrfluid::lattice_viscosity(0.5), doctest::Contains("tau = 0.5"),
                        mrfluid::invalid_parameter);
