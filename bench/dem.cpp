@@ -32,8 +32,8 @@
 
 #include <mrfluid/dem/contact/hertz.hpp>
 #include <mrfluid/dem/dem_system.hpp>
-#include <mrfluid/integrate/central_difference.hpp>
 #include <mrfluid/dem/respa.hpp>
+#include <mrfluid/integrate/central_difference.hpp>
 #include <mrfluid/integrate/velocity_verlet.hpp>
 
 namespace {

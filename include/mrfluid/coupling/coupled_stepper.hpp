@@ -195,8 +195,7 @@ class coupled_stepper {
         exchange_(fluid_, units, dem_.box(), dem_.particles().size()),
         substeps_(subcycle_count(units.time_step(), static_cast<double>(max_dem_dt))),
         dem_dt_(static_cast<Real>(units.time_step() / substeps_)),
-        step_dt_(static_cast<Real>(units.time_step())) {
-  }
+        step_dt_(static_cast<Real>(units.time_step())) {}
 
   coupled_stepper(const coupled_stepper&) = delete;
   coupled_stepper& operator=(const coupled_stepper&) = delete;

@@ -30,9 +30,9 @@
 #include "mrfluid/core/box.hpp"
 #include "mrfluid/core/errors.hpp"
 #include "mrfluid/core/index_pair.hpp"
+#include "mrfluid/core/particles.hpp"
 #include "mrfluid/dem/collision_substepping.hpp"
 #include "mrfluid/dem/contact_forces.hpp"
-#include "mrfluid/core/particles.hpp"
 #include "mrfluid/dem/walls.hpp"
 #include "mrfluid/integrate/velocity_verlet.hpp"
 

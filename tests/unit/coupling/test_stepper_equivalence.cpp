@@ -6,8 +6,8 @@
 #include <cmath>
 #include <mrfluid/coupling/coupled_stepper.hpp>
 #include <mrfluid/dem/contact/hertz.hpp>
-#include <mrfluid/integrate/central_difference.hpp>
 #include <mrfluid/dem/respa.hpp>
+#include <mrfluid/integrate/central_difference.hpp>
 #include <mrfluid/integrate/velocity_verlet.hpp>
 #include <mrfluid/lattice/D2Q9.hpp>
 #include <mrfluid/magnetic/cutoff_tabulated.hpp>
