@@ -65,4 +65,28 @@ inline double max_abs(const std::vector<double>& v) {
   return m;
 }
 
+/// A periodic box with a smooth density and velocity perturbation (conservation tests of every
+/// collision): 16 x 12 (2D) or 8 x 6 x 5 (3D), tau = 0.7, body force force_x along x.
+template <class F>
+F perturbed_box(double force_x) {
+  typename F::params p;
+  if constexpr (F::D == 2) {
+    p.extent = {16, 12};
+  } else {
+    p.extent = {8, 6, 5};
+  }
+  p.tau = typename F::real(0.7);
+  p.body_force[0] = typename F::real(force_x);
+  F f(p);
+  f.initialize([](const typename F::coordinates& c) {
+    const double x = double(c[0]), y = double(c[1]);
+    typename F::state s{};
+    s.rho = typename F::real(1 + 0.01 * std::sin(0.7 * x + 0.3 * y));
+    s.u[0] = typename F::real(0.02 + 0.01 * std::cos(0.5 * y));
+    s.u[1] = typename F::real(0.01 * std::sin(0.4 * x));
+    return s;
+  });
+  return f;
+}
+
 }  // namespace lbm_test

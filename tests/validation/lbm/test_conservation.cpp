@@ -8,30 +8,6 @@
 
 using namespace lbm_test;
 
-namespace {
-template <class F>
-F perturbed_box(double force_x) {
-  typename F::params p;
-  if constexpr (F::D == 2) {
-    p.extent = {16, 12};
-  } else {
-    p.extent = {8, 6, 5};
-  }
-  p.tau = typename F::real(0.7);
-  p.body_force[0] = typename F::real(force_x);
-  F f(p);
-  f.initialize([](const typename F::coordinates& c) {
-    const double x = double(c[0]), y = double(c[1]);
-    typename F::state s{};
-    s.rho = typename F::real(1 + 0.01 * std::sin(0.7 * x + 0.3 * y));
-    s.u[0] = typename F::real(0.02 + 0.01 * std::cos(0.5 * y));
-    s.u[1] = typename F::real(0.01 * std::sin(0.4 * x));
-    return s;
-  });
-  return f;
-}
-}  // namespace
-
 // 1e-12 relative over 1e4 steps (issue 2). Streaming moves values unchanged; BGK conserves mass
 // exactly in exact arithmetic, so only round-off of the collision (~1e-16 relative per node update,
 // unbiased, because bgk takes f_0^eq = rho - sum_{i>0} f_i^eq) accumulates: ~1e-16 sqrt(1e4 x 192)

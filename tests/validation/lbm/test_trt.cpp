@@ -237,30 +237,6 @@ TEST_CASE_TEMPLATE("TRT Taylor-Green D2Q9: energy decay rate 2 nu k^2 within 0.5
 
 // ---- conservation ---------------------------------------------------------------------------
 
-namespace {
-template <class F>
-F perturbed_box(double force_x) {
-  typename F::params p;
-  if constexpr (F::D == 2) {
-    p.extent = {16, 12};
-  } else {
-    p.extent = {8, 6, 5};
-  }
-  p.tau = typename F::real(0.7);
-  p.body_force[0] = typename F::real(force_x);
-  F f(p);
-  f.initialize([](const typename F::coordinates& c) {
-    const double x = double(c[0]), y = double(c[1]);
-    typename F::state s{};
-    s.rho = typename F::real(1 + 0.01 * std::sin(0.7 * x + 0.3 * y));
-    s.u[0] = typename F::real(0.02 + 0.01 * std::cos(0.5 * y));
-    s.u[1] = typename F::real(0.01 * std::sin(0.4 * x));
-    return s;
-  });
-  return f;
-}
-}  // namespace
-
 // 1e-12 relative over 1e4 steps, as for BGK (test_conservation.cpp): TRT conserves mass exactly in
 // exact arithmetic (the symmetric parts of f - f^eq sum to zero, f_0^eq = rho minus the others), so
 // only unbiased round-off (~1e-16 per node update) accumulates: ~1e-13 at worst.
