@@ -44,7 +44,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
-#include <memory>
 #include <string>
 #include <type_traits>
 #include <utility>

@@ -7,6 +7,7 @@
 #include <mrfluid/lattice/D2Q9.hpp>
 #include <mrfluid/lattice/D3Q19.hpp>
 #include <mrfluid/lbm/fluid.hpp>
+#include <mrfluid/lbm/trt.hpp>
 #include <vector>
 
 namespace lbm_test {
@@ -20,6 +21,15 @@ using d2_double_aa = fluid<mrfluid::D2Q9, double, mrfluid::aa_pattern>;
 using d2_float_pull = fluid<mrfluid::D2Q9, float, mrfluid::two_lattice>;
 using d2_float_aa = fluid<mrfluid::D2Q9, float, mrfluid::aa_pattern>;
 using d3_double_pull = fluid<mrfluid::D3Q19, double, mrfluid::two_lattice>;
+
+// The same with the TRT collision (Lambda = 3/16).
+template <class L, class Real, class S>
+using trt_fluid = mrfluid::lattice_fluid<L, mrfluid::trt, Real, S>;
+using t2_double_pull = trt_fluid<mrfluid::D2Q9, double, mrfluid::two_lattice>;
+using t2_double_aa = trt_fluid<mrfluid::D2Q9, double, mrfluid::aa_pattern>;
+using t2_float_aa = trt_fluid<mrfluid::D2Q9, float, mrfluid::aa_pattern>;
+using t3_double_pull = trt_fluid<mrfluid::D3Q19, double, mrfluid::two_lattice>;
+using t3_double_aa = trt_fluid<mrfluid::D3Q19, double, mrfluid::aa_pattern>;
 using d3_double_aa = fluid<mrfluid::D3Q19, double, mrfluid::aa_pattern>;
 using d3_float_pull = fluid<mrfluid::D3Q19, float, mrfluid::two_lattice>;
 using d3_float_aa = fluid<mrfluid::D3Q19, float, mrfluid::aa_pattern>;

@@ -12,8 +12,10 @@ using namespace lbm_test;
 // exactly in exact arithmetic, so only round-off of the collision (~1e-16 relative per node update,
 // unbiased, because bgk takes f_0^eq = rho - sum_{i>0} f_i^eq) accumulates: ~1e-16 sqrt(1e4 x 192)
 // ~ 1e-13 at worst; observed 7.8e-15 (D2Q9), 5e-16 (D3Q19).
+// TRT (t*_ types) conserves mass exactly in exact arithmetic as well (the symmetric parts of f - f^eq
+// sum to zero, f_0^eq = rho minus the others): the same bound holds.
 TEST_CASE_TEMPLATE("mass is conserved to 1e-12 over 1e4 steps on a periodic box", F, d2_double_pull,
-                   d2_double_aa, d3_double_aa) {
+                   d2_double_aa, d3_double_aa, t2_double_pull, t2_double_aa, t3_double_aa) {
   F f = perturbed_box<F>(0.0);
   const double m0 = f.total_mass();
   f.run(10000);
@@ -35,9 +37,12 @@ TEST_CASE_TEMPLATE("mass conservation in float", F, d2_float_pull, d2_float_aa) 
 }
 
 // Momentum: without forcing the total stays constant; with a uniform body-force density F the
-// Guo scheme adds exactly F per node per step. Tolerance 1e-12 relative to |J| ~ 4: round-off.
+// Guo scheme adds exactly F per node per step. Tolerance 1e-12 relative to |J| ~ 4: round-off. TRT
+// splits the Guo source into its even (1 - w+/2) and odd (1 - w-/2) parts; the odd part carries the
+// momentum and the shift F/2 relaxes with w-, so it too adds exactly F per node per step.
 TEST_CASE_TEMPLATE("momentum is conserved without forcing and grows by N F per step with it", F,
-                   d2_double_pull, d2_double_aa, d3_double_pull) {
+                   d2_double_pull, d2_double_aa, d3_double_pull, t2_double_pull, t2_double_aa,
+                   t3_double_pull) {
   F f = perturbed_box<F>(0.0);
   const auto j0 = f.total_momentum();
   f.run(2000);

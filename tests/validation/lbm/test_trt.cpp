@@ -15,14 +15,6 @@ using namespace lbm_test;
 
 namespace {
 
-template <class L, class Real, class S>
-using trt_fluid = mrfluid::lattice_fluid<L, mrfluid::trt, Real, S>;
-using t2_double_pull = trt_fluid<mrfluid::D2Q9, double, mrfluid::two_lattice>;
-using t2_double_aa = trt_fluid<mrfluid::D2Q9, double, mrfluid::aa_pattern>;
-using t2_float_aa = trt_fluid<mrfluid::D2Q9, float, mrfluid::aa_pattern>;
-using t3_double_pull = trt_fluid<mrfluid::D3Q19, double, mrfluid::two_lattice>;
-using t3_double_aa = trt_fluid<mrfluid::D3Q19, double, mrfluid::aa_pattern>;
-
 constexpr double magic_no_slip = 3.0 / 16.0;
 
 // ---- Poiseuille -----------------------------------------------------------------------------
@@ -237,36 +229,5 @@ TEST_CASE_TEMPLATE("TRT Taylor-Green D2Q9: energy decay rate 2 nu k^2 within 0.5
 
 // ---- conservation ---------------------------------------------------------------------------
 
-// 1e-12 relative over 1e4 steps, as for BGK (test_conservation.cpp): TRT conserves mass exactly in
-// exact arithmetic (the symmetric parts of f - f^eq sum to zero, f_0^eq = rho minus the others), so
-// only unbiased round-off (~1e-16 per node update) accumulates: ~1e-13 at worst.
-TEST_CASE_TEMPLATE("TRT: mass is conserved to 1e-12 over 1e4 steps on a periodic box", F, t2_double_pull,
-                   t2_double_aa, t3_double_aa) {
-  F f = perturbed_box<F>(0.0);
-  const double m0 = f.total_mass();
-  f.run(10000);
-  const double rel = std::abs(f.total_mass() - m0) / m0;
-  MESSAGE("relative mass change " << rel);
-  CHECK(rel < 1e-12);
-}
-
-// Momentum: conserved without force; with the Guo source split into its even part (weight
-// 1 - w+/2) and odd part (1 - w-/2), the odd part carries the momentum and the velocity shift F/2
-// relaxes with w-, so exactly F per node per step is added, as with BGK. Tolerances as for BGK.
-TEST_CASE_TEMPLATE("TRT: momentum is conserved without forcing and grows by N F per step with it", F,
-                   t2_double_pull, t2_double_aa, t3_double_pull) {
-  F f = perturbed_box<F>(0.0);
-  const auto j0 = f.total_momentum();
-  f.run(2000);
-  const auto j1 = f.total_momentum();
-  for (std::size_t a = 0; a < F::D; ++a) CHECK(std::abs(j1[a] - j0[a]) < 1e-12 * std::abs(j0[0]));
-
-  const double force = 1e-6;
-  F g = perturbed_box<F>(force);
-  const auto k0 = g.total_momentum();
-  g.run(2000);
-  const auto k1 = g.total_momentum();
-  const double expected = 2000.0 * double(g.node_count()) * force;
-  CHECK(std::abs((k1[0] - k0[0]) - expected) < 1e-10 * std::abs(k0[0]));
-  CHECK(std::abs(k1[1] - k0[1]) < 1e-12 * std::abs(k0[0]));
-}
+// Mass and momentum conservation: the BGK cases of test_conservation.cpp run for TRT too (same
+// scenes, same tolerances).
