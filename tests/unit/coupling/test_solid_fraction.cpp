@@ -210,17 +210,21 @@ TEST_CASE("for_each_covered_cell: periodic wrapping, walls and offsets") {
   CHECK_THROWS_WITH_AS(not_finite(), doctest::Contains("particle position"), mrfluid::invalid_parameter);
 }
 
-TEST_CASE("for_each_covered_cell: the shared-corner 2D path equals the per-cell fractions bit for bit") {
-  // In 2D the corner areas are computed once per particle and shared by the cells they bound; the
-  // result must be exactly cell_solid_fraction of each cell (same operations, same order), for
-  // radii on both sides of the shared-corner grid limit and across periodic edges.
+TEST_CASE("for_each_covered_cell: the per-line 2D path equals the per-cell fractions bit for bit") {
+  // In 2D the corner terms are tabulated per column and row of the particle's bounding box; the
+  // result must be exactly cell_solid_fraction of each cell (same operations, same order), across
+  // periodic edges. Radii up to 6 take the tabulated path; radii of 32-34 exceed
+  // max_corner_lines (bounding boxes of 66+ lines) and take the per-cell fallback.
+  static_assert(mrfluid::max_corner_lines == 64, "the fallback radii below assume 64 lines");
   std::mt19937 rng(17);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  const mrfluid::lattice_extent<2> lat{{40, 36}, {true, true}};
+  const mrfluid::lattice_extent<2> small{{40, 36}, {true, true}}, large{{80, 72}, {true, true}};
   std::size_t cells = 0;
   for (int trial = 0; trial < 200; ++trial) {
-    const double r = trial < 190 ? 0.3 + 6.0 * u(rng) : 14.0 + 2.0 * u(rng);  // the last ones per cell
-    const Eigen::Vector2d x(40.0 * u(rng), 36.0 * u(rng));
+    const bool fallback = trial >= 190;
+    const double r = fallback ? 32.0 + 2.0 * u(rng) : 0.3 + 6.0 * u(rng);
+    const auto& lat = fallback ? large : small;
+    const Eigen::Vector2d x(lat.n[0] * u(rng), lat.n[1] * u(rng));
     mrfluid::for_each_covered_cell<2, double>(
         lat, x, r, [&](const std::array<int, 2>&, const Eigen::Vector2d& off, double g) {
           const Eigen::Vector2d corner(std::round(x[0] + off[0] - 0.5), std::round(x[1] + off[1] - 0.5));
