@@ -1,7 +1,13 @@
 #include <doctest/doctest.h>
 
+#include <limits>
 #include <mrfluid/coupling/coupling_units.hpp>
 #include <mrfluid/coupling/subcycling.hpp>
+#include <mrfluid/dem/contact/critical_time_step.hpp>
+#include <mrfluid/dem/contact/hertz.hpp>
+#include <mrfluid/dem/dem_system.hpp>
+#include <mrfluid/dem/walls.hpp>
+#include <mrfluid/integrate/central_difference.hpp>
 #include <random>
 
 TEST_CASE("subcycle_count: the seed's shear case needs 2 sub-steps (Eq. 4.1 as printed says 3, the text 1)") {
@@ -14,6 +20,45 @@ TEST_CASE("subcycle_count: the seed's shear case needs 2 sub-steps (Eq. 4.1 as p
   CHECK(mrfluid::subcycle_time_step(u.time_step(), dt_dem) <= dt_dem);
   CHECK(mrfluid::seed_eq_4_1_as_printed(u.time_step(), dt_dem) == 3);
   CHECK(mrfluid::subcycle_count(2.08e-10, 1.67e-10) == 2);  // the rounded values printed in the seed
+}
+
+// docs/theory.md and docs/coupling.md: the seed's DEM step (1.67e-10 s at its safety factor 0.1)
+// gives 2 sub-steps; dem_system::recommended_time_step() gives 2.458e-10 s, hence 1 sub-step, for
+// the shear scene of bench/coupled.cpp (iron's E = 200 GPa, nu = 0.29, which the seed does not
+// state; Hertz tangent stiffness at the characteristic overlap 1 % of R; the stiffest contact is
+// particle - rigid wall: R* = R, m* = m). The same bound and safety factor give the seed's
+// 1.67e-10 s at an overlap of 4.69 % of R (the step goes as overlap^(-1/4)). Tolerances: half a
+// unit in the last printed digit (2e-4 of 2.458, 3e-3 of 1.67).
+TEST_CASE(
+    "docs/theory: the library's DEM step for the seed's shear scene (2.458e-10 s) and the seed's (1.67e-10 "
+    "s)") {
+  using namespace mrfluid;
+  using V2 = Eigen::Vector2d;
+  const double h = 0.5e-6, R = 1.5e-6, L = 475 * h, H = 201 * h;
+  const hertz<double> pair_law({200e9, 0.29});
+  const hertz<double> wall_law({200e9, 0.29}, {std::numeric_limits<double>::infinity(), 0.29});
+  particle_set<2> p;
+  p.add(V2(L / 2, H / 2), R, 7000.0);
+  const periodic_box<2> box(V2(0, 0), V2(L, H), {true, false});
+  std::vector<flat_wall<2>> walls{flat_wall<2>::make(V2(0, 0), V2(0, 1)),
+                                  flat_wall<2>::make(V2(0, H), V2(0, -1))};
+  const dem_system<2, hertz<double>, central_difference> dem(p, box, pair_law, wall_law, walls);
+  CHECK(default_safety_factor == 0.1);  // the seed's factor (Sec. 2.2)
+  const double dt_lib = dem.recommended_time_step();
+  CHECK(dt_lib == doctest::Approx(2.458e-10).epsilon(2e-4));
+  // the wall contact is the stiffest: the pair bound alone is longer (2.923e-10 s)
+  const double m = p.mass[0];
+  CHECK(0.1 * critical_time_step(pair_law, R / 2, m / 2, 0.01 * R) ==
+        doctest::Approx(2.923e-10).epsilon(2e-4));
+  CHECK(0.1 * critical_time_step(wall_law, R, m, 0.01 * R) == doctest::Approx(dt_lib).epsilon(1e-12));
+  const unit_converter u(h, 0.75, 1e-4, 1000.0);
+  CHECK(subcycle_count(u.time_step(), dt_lib) == 1);
+  // the seed's 1.67e-10 s: the same bound with 2.17 times the stiffness per unit mass,
+  // i.e. the particle-wall contact at 4.69 % of R
+  const double dt_seed = 0.1 * critical_time_step(wall_law, R, m, 0.0469 * R);
+  CHECK(dt_seed == doctest::Approx(1.67e-10).epsilon(3e-3));
+  CHECK((dt_lib / 1.67e-10) * (dt_lib / 1.67e-10) == doctest::Approx(2.17).epsilon(3e-3));
+  CHECK(subcycle_count(u.time_step(), dt_seed) == 2);
 }
 
 TEST_CASE("subcycle_count: the smallest n with dt/n <= dt_D, exact at integer ratios") {
