@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
     std::printf("  velocity profile     max deviation from linear %.3e of U\n", profile_error / u_top);
 
     const std::filesystem::path file = out / "sheared_channel.vti";
-    mrfluid::vtk_image img({nx, ny, 1}, {0.0, 0.0, 0.0}, {h, h, h});
+    auto img = mrfluid::vtk_image::lattice({nx, ny, 1}, h);  // node (i, j) at ((i + 1/2) h, (j + 1/2) h)
     img.add_scalar("density", m.rho).add_vector("velocity", m.u[0], m.u[1]);
     img.write(file.string());
     std::printf("  wrote %s\n", file.string().c_str());

@@ -1,6 +1,7 @@
 // VTK XML output: regular grids (.vti ImageData) and particles (.vtp PolyData), for ParaView.
 //
-//   mrfluid::vtk_image img({nx, ny, 1}, {x0, y0, 0.0}, {h, h, h});   // 2D: nz = 1
+//   auto img = mrfluid::vtk_image::lattice({nx, ny, 1}, h);           // 2D: nz = 1; node i at (i + 1/2) h
+//   mrfluid::vtk_image any({nx, ny, 1}, {x0, y0, 0.0}, {h, h, h});    // any grid: origin = node (0, 0, 0)
 //   img.add_scalar("density", rho);                                 // contiguous, x fastest
 //   img.add_vector("velocity", ux, uy);                             // one array per component
 //   img.add_vector("force", [&](std::size_t i, std::size_t j) { return std::array{fx(i, j), fy(i, j)}; });
@@ -377,6 +378,8 @@ class vtk_image {
  public:
   /// points: nodes along x, y, z (nz = 1 for a 2D grid); origin: position of node (0, 0, 0);
   /// spacing: distance between nodes along each axis (use h for the z spacing of a 2D grid too).
+  /// For a lattice field use vtk_image::lattice (origin h/2: the default origin 0 puts every
+  /// node half a spacing off the lattice's node-centred cells and off the particles).
   explicit vtk_image(std::array<std::size_t, 3> points, std::array<double, 3> origin = {0.0, 0.0, 0.0},
                      std::array<double, 3> spacing = {1.0, 1.0, 1.0})
       : points_(points), origin_(origin), spacing_(spacing) {
@@ -387,6 +390,16 @@ class vtk_image {
       require(spacing_[a] > 0.0 && spacing_[a] < std::numeric_limits<double>::infinity(), spacing_names[a],
               spacing_[a], "must be positive and finite");
     }
+  }
+
+  /// A grid of lattice nodes in the library's convention: the lattice fills [0, n h) along
+  /// each axis with node i at the centre (i + 1/2) h of its cell [i h, (i + 1) h)
+  /// (coupling/solid_fraction.hpp), so n nodes span n h. The origin is therefore h/2 along each
+  /// axis, except along z of a 2D grid (nz = 1), whose plane is z = 0 (the particles' plane in
+  /// write_vtk_particles). h = 1 writes lattice units; the physical h writes metres.
+  [[nodiscard]] static vtk_image lattice(std::array<std::size_t, 3> points, double h = 1.0) {
+    const double half = 0.5 * h;
+    return vtk_image(points, {half, half, points[2] == 1 ? 0.0 : half}, {h, h, h});
   }
 
   [[nodiscard]] std::size_t size() const noexcept { return points_[0] * points_[1] * points_[2]; }

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mrfluid/core/particles.hpp>
+#include <mrfluid/coupling/solid_fraction.hpp>
 #include <mrfluid/io/vtk.hpp>
 #include <string>
 #include <vector>
@@ -88,6 +89,38 @@ TEST_CASE("2D image: extents, origin, spacing, names and values (ascii and binar
     CHECK(xy.values[3 * (3 + nx * 2) + 1] == 2.0);
     CHECK(xy.values[3 * (3 + nx * 2) + 2] == 0.0);
   }
+}
+
+// The lattice's convention (coupling/solid_fraction.hpp, docs/units.md): node i is the centre
+// (i + 1/2) h of its cell, so n nodes span n h (475 nodes: 237.5 um at h = 0.5 um).
+// vtk_image::lattice must put each node where the PSM coverage puts it: a particle at X (lattice
+// units) sees the node of its cell at X + offset. Exact comparisons: every value is a dyadic
+// fraction (h = 0.5, X = 2.25, 1.75), so no rounding enters.
+TEST_CASE("lattice image: node i at (i + 1/2) h, as the PSM coverage has it (2D and 3D)") {
+  const double h = 0.5;
+  const auto img = mrfluid::vtk_image::lattice({475, 201, 1}, h);
+  CHECK(img.origin() == std::array<double, 3>{0.25, 0.25, 0.0});  // 2D: the plane z = 0
+  CHECK(img.spacing() == std::array<double, 3>{h, h, h});
+  const auto img3 = mrfluid::vtk_image::lattice({4, 4, 4}, h);
+  CHECK(img3.origin() == std::array<double, 3>{0.25, 0.25, 0.25});
+  // the span of the cells: n nodes at (i + 1/2) h fill [0, n h), 475 x 201 -> 237.5 x 100.5
+  CHECK(img.origin()[0] - h / 2 + 475 * h == 237.5);
+  CHECK(img.origin()[1] - h / 2 + 201 * h == 100.5);
+  const mrfluid::lattice_extent<2> lat{{475, 201}, {true, false}};
+  const Eigen::Vector2d X(2.25, 1.75);
+  int seen = 0;
+  mrfluid::for_each_covered_cell(lat, X, 0.25,
+                                 [&](const std::array<int, 2>& node, const Eigen::Vector2d& offset, double) {
+                                   ++seen;
+                                   CHECK(img.origin()[0] + node[0] * h == (X.x() + offset.x()) * h);
+                                   CHECK(img.origin()[1] + node[1] * h == (X.y() + offset.y()) * h);
+                                 });
+  CHECK(seen > 0);
+  // the file carries that origin
+  const fs::path path = scratch("lattice.vti");
+  auto small = mrfluid::vtk_image::lattice({2, 2, 1}, h);
+  small.add_scalar("rho", std::vector<double>(4, 1.0)).write(path);
+  CHECK(vtk_test::parse(path.string()).find("ImageData").attributes.at("Origin") == "0.25 0.25 0");
 }
 
 TEST_CASE("3D image: x varies fastest, callables of (i, j, k), 3-component vectors") {
