@@ -11,8 +11,8 @@
 // tau+); w- = 1/tau- follows from the "magic" parameter Lambda = (tau+ - 1/2)(tau- - 1/2), held by
 // the policy (default 3/16). Steady solutions with bounce-back walls depend on Lambda only, not on
 // tau+ alone: at Lambda = 3/16 the half-way bounce-back wall of a Poiseuille flow sits exactly
-// half-way (no slip, REFERENCES.md), for any viscosity. At Lambda = (tau - 1/2)^2 TRT is BGK (up
-// to rounding). Mass: f_0^eq = rho minus the other equilibria, as in bgk.
+// half-way (no slip; Ginzburg & d'Humieres, PRE 68:066614, 2003), for any viscosity. At Lambda = (tau -
+// 1/2)^2 TRT is BGK (up to rounding). Mass: f_0^eq = rho minus the other equilibria, as in bgk.
 //
 // Inside mrfluid::psm (psm<trt>) the fluid part of a covered node relaxes with TRT through the
 // weighted hook below; the solid weighting B(gamma, tau) and the Holdych solid operator use

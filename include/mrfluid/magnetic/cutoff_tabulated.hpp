@@ -290,8 +290,9 @@ struct is_mutual_moments : std::false_type {};
 template <class S>
 struct is_mutual_moments<mutual_moments<S>> : std::true_type {};
 
-/// The mutual point-dipole factors of an isolated pair, x = beta a^3 / d^3 (REFERENCES.md).
-/// Where the mutual variant keeps its mutual_dipole model (nothing for fixed_moments).
+/// The mutual point-dipole factors of an isolated pair, x = beta a^3 / d^3 (moments m0 / (1 - 2x)
+/// along and m0 / (1 + x) across the line of centres). Where the mutual variant keeps its
+/// mutual_dipole model (nothing for fixed_moments).
 struct no_mutual_model {};
 template <int Dim, class Real, class Moments>
 struct mutual_storage {

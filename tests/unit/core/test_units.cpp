@@ -22,7 +22,7 @@ void check_rejects(double h, double tau, double nu, double rho, const std::strin
 }
 }  // namespace
 
-TEST_CASE("seed numbers: dt = 2.0833e-10 s, c = 2400 m/s (REFERENCES.md, seed Sec. 4.2)") {
+TEST_CASE("seed numbers: dt = 2.0833e-10 s, c = 2400 m/s (seed Sec. 6.2: Han, Feng & Owen 2010)") {
   const auto u = seed();
   CHECK(u.time_step() == doctest::Approx(2.0833333e-10).epsilon(1e-6));
   CHECK(u.lattice_speed() == doctest::Approx(2400.0).epsilon(1e-12));

@@ -87,7 +87,8 @@ TEST_CASE("two_sphere: energy derivative and direct multipole force agree to 6 d
 }
 
 TEST_CASE("two_sphere: published check value mu_r = 10, gap 0.1a") {
-  // REFERENCES.md: f_par ~ 2.83, f_perp ~ 0.674, f_gamma ~ 1.275 (issue: within 0.5 %).
+  // Reference values of the multipole solution (Keaveny & Maxey 2008; Clercx & Bossis 1993): f_par ~ 2.83,
+  // f_perp ~ 0.674, f_gamma ~ 1.275 (issue: within 0.5 %).
   const two_sphere_result r = two_sphere_solver(10.0).solve(2.1);
   CHECK(rel(r.f_par, 2.83) < 0.005);
   CHECK(rel(r.f_perp, 0.674) < 0.005);

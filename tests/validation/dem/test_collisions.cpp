@@ -1,7 +1,7 @@
-// Head-on two-particle collisions against the analytic results (shared/REFERENCES.md, Contact):
-// Hertz contact time and maximum overlap (Johnson 1985) at 0.1 of the critical step, the linear
-// spring-dashpot restitution coefficient and contact time, and energy conservation of undamped
-// elastic collisions.
+// Head-on two-particle collisions against the analytic results (Hertz: Johnson, Contact Mechanics, 1985;
+// linear spring-dashpot: the damped oscillator): Hertz contact time and maximum overlap (Johnson 1985) at 0.1
+// of the critical step, the linear spring-dashpot restitution coefficient and contact time, and energy
+// conservation of undamped elastic collisions.
 #include <doctest/doctest.h>
 
 #include <algorithm>

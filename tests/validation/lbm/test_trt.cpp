@@ -36,8 +36,8 @@ F make_channel(std::size_t n, double tau, double magic, double umax, std::size_t
   return F(p, mrfluid::trt(magic));
 }
 
-// REFERENCES.md: u_j = (F / 2 nu) y_j (N - y_j) + (F / nu)(16 Lambda - 3) / 24, y_j = j + 1/2,
-// with the TRT Lambda = (tau+ - 1/2)(tau- - 1/2) (Ginzburg & d'Humieres 2003).
+// The exact discrete Poiseuille solution: u_j = (F / 2 nu) y_j (N - y_j) + (F / nu)(16 Lambda - 3) / 24, y_j
+// = j + 1/2, with the TRT Lambda = (tau+ - 1/2)(tau- - 1/2) (Ginzburg & d'Humieres, PRE 68:066614, 2003).
 std::vector<double> exact_discrete(std::size_t n, double tau, double magic, double force) {
   const double nu = (tau - 0.5) / 3.0;
   std::vector<double> u(n);

@@ -17,7 +17,7 @@
 namespace psm_cases {
 
 /// Sangani & Acrivos (1982), Table 1: dimensionless drag F/(mu U) per unit length of a square array
-/// of cylinders, U the superficial velocity (REFERENCES.md).
+/// of cylinders, U the superficial velocity (Sangani & Acrivos, Int. J. Multiphase Flow 8:193, 1982).
 inline double sangani_acrivos(double phi) {
   if (std::abs(phi - 0.05) < 1e-12) return 15.56;
   if (std::abs(phi - 0.10) < 1e-12) return 24.83;

@@ -1,7 +1,7 @@
 // Drag on a periodic square array of fixed cylinders in Stokes flow against Sangani & Acrivos
 // (1982), the fast subset of the default suite (the full sweep is test_psm_drag_sweep.cpp, label
-// long). Normalisation (REFERENCES.md): the drag per cell is the driving force over the whole
-// cell, g L^2, and U is the superficial velocity (the flux through a column free of solid over
+// long). Normalisation (Sangani & Acrivos 1982; Zick & Homsy 1982): the drag per cell is the driving force
+// over the whole cell, g L^2, and U is the superficial velocity (the flux through a column free of solid over
 // the cell width); F/(mu U) per unit length. Re = 2 R U / nu ~ 0.02-0.04 (Stokes flow to 1e-3).
 #include <doctest/doctest.h>
 

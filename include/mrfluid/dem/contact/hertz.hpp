@@ -88,7 +88,7 @@ class hertz {
     return damping_coefficient(g.effective_mass, stiffness(g));
   }
 
-  // ---- analytic results of the undamped head-on impact (Johnson 1985; shared/REFERENCES.md) ----
+  // ---- analytic results of the undamped head-on impact (Johnson, Contact Mechanics, 1985) ----
   /// δ_max = (15 m* v0² / (16 E* sqrt(R*)))^{2/5}.
   [[nodiscard]] Real max_overlap(Real impact_speed, Real effective_radius, Real effective_mass) const {
     return std::pow(Real(15) * effective_mass * impact_speed * impact_speed /

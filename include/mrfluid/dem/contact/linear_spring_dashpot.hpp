@@ -45,7 +45,7 @@ class linear_spring_dashpot {
     return zeta_ > Real(0) ? Real(2) * zeta_ * std::sqrt(k_ * g.effective_mass) : Real(0);
   }
 
-  // ---- analytic results (shared/REFERENCES.md) ----
+  // ---- analytic results (the damped linear oscillator) ----
   [[nodiscard]] Real contact_time(Real effective_mass) const noexcept {
     return pi / (std::sqrt(k_ / effective_mass) * std::sqrt(Real(1) - zeta_ * zeta_));
   }
