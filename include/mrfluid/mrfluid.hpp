@@ -57,4 +57,8 @@
 #include "mrfluid/observe/energy_drift.hpp"
 #include "mrfluid/observe/observers.hpp"
 #include "mrfluid/observe/steady_state.hpp"
+#include "mrfluid/plan/dimensionless_groups.hpp"
+#include "mrfluid/plan/drag_error_table.hpp"
+#include "mrfluid/plan/planned_components.hpp"
+#include "mrfluid/plan/scene_planner.hpp"
 #include "mrfluid/version.hpp"

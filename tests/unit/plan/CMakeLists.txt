@@ -1,0 +1,1 @@
+mrfluid_add_test(NAME unit_plan SOURCES test_dimensionless_groups.cpp test_scene_planner.cpp test_planned_pair.cpp)

@@ -1,0 +1,94 @@
+// Test support: two spheres on the field axis, run from a scene_plan until they touch; the
+// aggregation time (centre distance 3R -> 2.02R) is the observable of the planner's invariance
+// and closed-form tests.
+#pragma once
+
+#include <cmath>
+#include <stdexcept>
+
+#include "mrfluid/coupling/coupled_stepper.hpp"
+#include "mrfluid/hydrodynamics/stokes_drag.hpp"
+#include "mrfluid/integrate/central_difference.hpp"
+#include "mrfluid/integrate/overdamped.hpp"
+#include "mrfluid/lattice/D2Q9.hpp"
+#include "mrfluid/magnetic/mutual_dipole.hpp"
+#include "mrfluid/plan/planned_components.hpp"
+
+namespace mrfluid::test {
+
+inline constexpr double pair_start = 3.0;  // r0 / R
+inline constexpr double pair_end = 2.02;   // r1 / R: the observable ends just before contact
+
+/// The pair scene: 2D, R = 3 h, a periodic 21R x 21R box (images beyond the magnetic cutoff).
+inline physical_scene pair_scene() {
+  physical_scene s;
+  s.particles = 2;
+  s.box = {64 * s.lattice_spacing, 64 * s.lattice_spacing, 0};
+  s.typical_separation = pair_start * s.radius;
+  s.duration = 20;  // magnetic times: the free-draining mutual pair needs 3.8 t_m, the resolved ~2x
+  s.duration_in = duration_unit::magnetic_times;
+  return s;
+}
+
+inline mutual_dipole<2> pair_magnet(const scene_plan& plan) {
+  // r_c = 8 R reaches the partner (3R) but no periodic image (>= 17R away)
+  return mutual_dipole<2>({planned_magnetism<2>(plan), 8.0, 0.0, on_failure::throw_error},
+                          gauss_seidel{{1e-9, 200}});
+}
+
+inline particle_set<2> pair_particles(const scene_plan& plan) {
+  const double R = plan.scene.radius, x = 0.5 * plan.scene.box[0], y = 0.5 * plan.scene.box[1];
+  particle_set<2> p;
+  p.add(Eigen::Vector2d(x, y - 0.5 * pair_start * R), R, plan.particle_density);
+  p.add(Eigen::Vector2d(x, y + 0.5 * pair_start * R), R, plan.particle_density);
+  return p;
+}
+
+// Steps until the centres are pair_end R apart; the time, interpolated linearly inside the last step.
+template <class Stepper>
+double run_to_contact(Stepper& s, double R, std::size_t max_steps) {
+  auto distance = [&] {
+    const auto& p = s.particles();
+    return s.dem().box().minimum_image(p.position[0], p.position[1]).norm() / R;
+  };
+  double d_prev = distance(), t_prev = s.time();
+  for (std::size_t k = 0; k < max_steps; ++k) {
+    s.step();
+    const double d = distance();
+    if (d <= pair_end) return t_prev + (s.time() - t_prev) * (d_prev - pair_end) / (d_prev - d);
+    d_prev = d;
+    t_prev = s.time();
+  }
+  throw std::runtime_error("pair did not aggregate within max_steps");
+}
+
+/// Aggregation time [s] of the resolved pair (PSM fluid, central differences) under `plan`.
+inline double resolved_pair_time(const scene_plan& plan) {
+  return with_planned_collision(plan, [&]<class Psm>(std::type_identity<Psm>) {
+    using fluid_t = lattice_fluid<D2Q9, Psm>;
+    using stepper_t =
+        coupled_stepper<D2Q9, Psm, hertz<double>, mutual_dipole<2>, central_difference, resolved_lattice>;
+    const periodic_box<2> box(Eigen::Vector2d::Zero(), Eigen::Vector2d(plan.scene.box[0], plan.scene.box[1]),
+                              {true, true});
+    dem_system<2, hertz<double>, central_difference> dem(pair_particles(plan), box, planned_contact_law(plan),
+                                                         {}, planned_dem_params<double>(plan));
+    stepper_t s(fluid_t(planned_fluid_params<2>(plan)), plan.units(), std::move(dem), pair_magnet(plan),
+                plan.dem_time_step * (1 + 1e-12));
+    return run_to_contact(s, plan.scene.radius, 4 * plan.steps);
+  });
+}
+
+/// Aggregation time [s] of the free-draining pair (overdamped, Stokes drag) under `plan`.
+inline double free_draining_pair_time(const scene_plan& plan) {
+  using stepper_t = coupled_stepper<no_lattice<2>, no_collision, hertz<double>, mutual_dipole<2>,
+                                    overdamped<>, stokes_drag<>>;
+  const periodic_box<2> box(Eigen::Vector2d::Zero(), Eigen::Vector2d(plan.scene.box[0], plan.scene.box[1]),
+                            {true, true});
+  const stokes_drag<> drag({plan.scene.viscosity});
+  dem_system<2, hertz<double>, overdamped<>> dem(pair_particles(plan), box, planned_contact_law(plan),
+                                                 overdamped<>(drag), planned_dem_params<double>(plan));
+  stepper_t s(std::move(dem), pair_magnet(plan), drag, plan.time_step);
+  return run_to_contact(s, plan.scene.radius, 4 * plan.steps);
+}
+
+}  // namespace mrfluid::test

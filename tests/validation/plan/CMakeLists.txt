@@ -1,0 +1,2 @@
+mrfluid_add_test(NAME validation_plan_invariance SOURCES test_plan_invariance.cpp LABELS validation)
+target_include_directories(validation_plan_invariance PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../unit/plan)
