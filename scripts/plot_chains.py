@@ -18,8 +18,9 @@ from matplotlib.patches import Circle  # noqa: E402
 
 
 def read(path):
+    # '#' lines at the head of a CSV record the scene plan (mrfluid scene_plan::write_record)
     with open(path, newline="") as f:
-        return list(csv.DictReader(f))
+        return list(csv.DictReader(line for line in f if not line.startswith("#")))
 
 
 def main(argv):

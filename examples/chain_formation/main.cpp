@@ -16,9 +16,11 @@
 // from --table-file (default two_sphere_table_mu2000.txt in the working directory) and built and
 // saved there when missing or unusable, so that a rerun does not rebuild it.
 //
-// Contact softening: E is chosen so that a contact pressed by F_max = force_factor x (the chosen
-// model's attraction of two touching spheres along the field: fixed, mutual, or the tabulated
-// value at the table's smallest gap, ~85x the mutual one at mu_r = 2000) overlaps by
+// Contact softening and the step come from the scene planner (plan/scene_planner.hpp, free-draining:
+// bounds.overlap = --overlap, load factor = --force-factor); every CSV starts with the plan's
+// record ('#' lines) and plan.txt holds it. Contact softening: E is chosen so that a contact pressed by F_max
+// = force_factor x (the chosen model's attraction of two touching spheres along the field: fixed, mutual, or
+// the tabulated value at the table's smallest gap, ~85x the mutual one at mu_r = 2000) overlaps by
 // overlap_fraction x R; the largest overlap during the run is measured and reported. The default
 // force_factor is 6 for the point-dipole models (along a mutual chain the net pull on a sphere
 // reaches 2.5x the pair value) and 1.5 for the tabulated ones (there the touching pair force is the
@@ -64,6 +66,7 @@
 #include "mrfluid/magnetic/mutual_dipole.hpp"
 #include "mrfluid/observe/chains.hpp"
 #include "mrfluid/observe/steady_state.hpp"
+#include "mrfluid/plan/scene_planner.hpp"
 
 namespace fs = std::filesystem;
 using namespace mrfluid;
@@ -131,7 +134,9 @@ int print_table(const std::vector<std::string>& dirs) {
   for (const auto& d : dirs) {
     std::ifstream in(fs::path(d) / "summary.csv");
     std::string header, line;
-    if (!std::getline(in, header) || !std::getline(in, line)) {
+    while (std::getline(in, header) && header.rfind('#', 0) == 0) {
+    }  // the plan record
+    if (header.empty() || !std::getline(in, line)) {
       std::fprintf(stderr, "no summary in %s\n", d.c_str());
       continue;
     }
@@ -150,11 +155,13 @@ int print_table(const std::vector<std::string>& dirs) {
 
 // Runs the stepper to steady state (or o.max_time) and writes the outputs of the header comment.
 template <class Stepper>
-int run_scene(Stepper& sys, const options& o, const periodic_box<2>& box, const magnetic_properties<2>& mp,
-              int n, double seed_time, double dt, double E, double f_max, double R) {
+int run_scene(Stepper& sys, const options& o, const scene_plan& plan, const periodic_box<2>& box,
+              const magnetic_properties<2>& mp, int n, double seed_time, double dt, double E, double f_max,
+              double R) {
   // ---- run -----------------------------------------------------------------------------------
   steady_state_detector<> detect({o.threshold, o.window, 0.25});
   std::ofstream ke(fs::path(o.out) / "kinetic_energy.csv");
+  plan.write_record(ke);
   ke << "time_s,kinetic_energy_J,gs_iterations,residual,max_overlap_over_R,max_magnetic_force_N,contacts\n";
   std::vector<std::pair<double, std::size_t>> contact_history;
   double max_overlap = 0, max_fmag = 0, step_fmag = 0;
@@ -216,6 +223,7 @@ int run_scene(Stepper& sys, const options& o, const periodic_box<2>& box, const 
   const auto cs = find_chains(q, box, std::span<const index_pair>(pairs), mp.H0, 0.05);
   {
     std::ofstream f(fs::path(o.out) / "particles_final.csv");
+    plan.write_record(f);
     f << "x_m,y_m,radius_m,chain\n";
     f.precision(10);
     for (std::size_t i = 0; i < q.size(); ++i) {
@@ -235,6 +243,7 @@ int run_scene(Stepper& sys, const options& o, const periodic_box<2>& box, const 
   }
   {
     std::ofstream f(fs::path(o.out) / "summary.csv");
+    plan.write_record(f);
     f << "fraction,particles,response_time_s,seed_response_time_s,chains,mean_length,mean_angle_deg,"
          "weighted_angle_deg,longest,spanning,max_overlap_over_R,wall_s,steady,steps,dt_s,E_Pa,mean_"
          "iterations,"
@@ -382,17 +391,38 @@ int main(int argc, char** argv) {
   }();
   const double rc = std::visit([&](const auto& m) { return m.cutoff(p); }, magnet);
 
-  // ---- contact softening and time step -------------------------------------------------------
-  const double f_max = o.force_factor * f_pair;
-  const double delta = o.overlap_fraction * R, r_star = R / 2;
-  const double e_star = f_max / (4.0 / 3.0 * std::sqrt(r_star) * std::pow(delta, 1.5));
+  // ---- contact softening and time step: the scene planner, free-draining -------------------
+  physical_scene scene;
+  scene.box = {box.length().x(), box.length().y(), 0.0};
+  scene.particles = static_cast<std::size_t>(n);
+  scene.radius = R;
+  scene.particle_density = rho;
+  scene.viscosity = eta;
+  scene.mu_f = mu_f;
+  scene.permeability_ratio = static_cast<double>(mp.permeability_ratio());
+  scene.field = H0;
+  scene.duration = o.max_time;
+  plan_bounds bounds;
+  bounds.overlap = o.overlap_fraction;
+  bounds.load_factor = bounds.load_factor_tabulated = o.force_factor;
+  plan_choices choices;
+  choices.hydrodynamics = hydrodynamics_choice::free_draining;
+  choices.magnetic = o.model == "fixed"              ? magnetic_choice::fixed
+                     : o.model == "tabulated"        ? magnetic_choice::tabulated
+                     : o.model == "tabulated-mutual" ? magnetic_choice::tabulated_mutual
+                                                     : magnetic_choice::mutual;
+  const scene_plan plan = plan_scene(scene, bounds, choices);
+  const double f_max = plan.max_load;
   const double nu = 0.29, E_iron = 200e9;  // iron
-  const double E = 2 * e_star * (1 - nu * nu);
-  const double k_contact = 1.5 * f_max / delta;  // dF/d(delta) at delta
+  const double E = plan.youngs_modulus;
   stokes_drag<> drag({eta});
   const double gamma = drag.translational_coefficient(R);
-  const double dt = 0.075 * 2 * gamma / k_contact;  // 0.15 gamma / k, see the header
+  const double dt = plan.time_step;  // 0.15 gamma / k, see the header
   const double t_relax = drag.response_time(p, 0);
+  {
+    std::ofstream f(fs::path(o.out) / "plan.txt");
+    plan.write_record(f);
+  }
 
   dem_params<double> dp;
   dp.allow_above_critical_time_step =
@@ -421,7 +451,7 @@ int main(int argc, char** argv) {
                                                         dp);
         magnetic_interaction<model_t> magnetism(model, box, dem0.particles(), 0.5 * R);  // skin R / 2
         stepper_t sys(std::move(dem0), std::move(magnetism), drag, dt);
-        return run_scene(sys, o, box, mp, n, seed_time, dt, E, f_max, R);
+        return run_scene(sys, o, plan, box, mp, n, seed_time, dt, E, f_max, R);
       },
       magnet);
 }

@@ -6,16 +6,24 @@
 //   planned_dem_params<Real>(plan)   the overlap the DEM step was planned for, blow-up limits
 //   planned_fluid_params<Dim>(plan)  the lattice extent, tau, walls and moving plate (shear)
 //   with_planned_collision(plan, f)  calls f(std::type_identity<Psm>{}) with the planned PSM type
+//   planned_box<Dim>(plan)           the scene's box: periodic, or walls across the last axis (shear)
+//   planned_walls<Dim>(plan)         (shear) the fixed bottom plate and the top plate moving at v0
+//   random_planned_particles<Dim>(plan, seed)  N non-overlapping spheres, uniformly random
 //
 // Particles are added with plan.particle_density (the simulated, mass-scaled density) and the
 // physical radius; positions, forces, stresses and times are in the real system's SI units.
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
+#include <random>
 #include <type_traits>
+#include <vector>
 
+#include "mrfluid/core/box.hpp"
 #include "mrfluid/dem/contact/hertz.hpp"
 #include "mrfluid/dem/dem_system.hpp"
+#include "mrfluid/dem/walls.hpp"
 #include "mrfluid/lbm/fluid.hpp"
 #include "mrfluid/lbm/psm.hpp"
 #include "mrfluid/lbm/trt.hpp"
@@ -77,6 +85,69 @@ template <int Dim, class Real = double>
         static_cast<Real>(plan.units().velocity_to_lattice(plan.scene.shear_rate * plan.scene.gap()));
   }
   return f;
+}
+
+/// The scene's box from the origin: periodic on every axis, except across the last one in a
+/// shear cell (the plates).
+template <int Dim, class Real = double>
+[[nodiscard]] periodic_box<Dim, Real> planned_box(const scene_plan& plan) {
+  using vector = Eigen::Matrix<Real, Dim, 1>;
+  vector upper;
+  std::array<bool, Dim> periodic{};
+  for (int a = 0; a < Dim; ++a) {
+    upper[a] = static_cast<Real>(plan.scene.box[static_cast<std::size_t>(a)]);
+    periodic[static_cast<std::size_t>(a)] = !(plan.scene.shear_rate > 0 && a == Dim - 1);
+  }
+  return periodic_box<Dim, Real>(vector::Zero(), upper, periodic);
+}
+
+/// The plates of a shear cell: the bottom one at rest, the top one moving along the first axis at
+/// v0 = gamma_dot W; none without shear.
+template <int Dim, class Real = double>
+[[nodiscard]] std::vector<flat_wall<Dim, Real>> planned_walls(const scene_plan& plan) {
+  using vector = Eigen::Matrix<Real, Dim, 1>;
+  if (!(plan.scene.shear_rate > 0)) return {};
+  const vector up = vector::Unit(Dim - 1);
+  const vector top = static_cast<Real>(plan.scene.gap()) * up;
+  const vector v0 = static_cast<Real>(plan.scene.shear_rate * plan.scene.gap()) * vector::Unit(0);
+  return {flat_wall<Dim, Real>::make(vector::Zero(), up), flat_wall<Dim, Real>::make(top, -up, v0)};
+}
+
+/// plan.scene.particles spheres of the scene's radius and the plan's (simulated) density at
+/// uniformly random positions, no two closer than 2.02 R and (shear) none within 1.05 R of a
+/// plate; seeded, so a run can be repeated. Refuses a fraction it cannot place in 1000 N tries.
+template <int Dim, class Real = double>
+[[nodiscard]] particle_set<Dim, Real> random_planned_particles(const scene_plan& plan, std::uint64_t seed) {
+  using vector = Eigen::Matrix<Real, Dim, 1>;
+  const auto box = planned_box<Dim, Real>(plan);
+  const auto R = static_cast<Real>(plan.scene.radius);
+  const bool plates = plan.scene.shear_rate > 0;
+  std::mt19937_64 rng(seed);
+  particle_set<Dim, Real> p;
+  p.reserve(plan.scene.particles);
+  std::vector<vector> placed;
+  std::size_t tries = 0;
+  while (p.size() < plan.scene.particles) {
+    require(++tries < 1000 * plan.scene.particles + 1000, "scene.particles", plan.scene.particles,
+            "could not be placed without overlap (the fraction is too high for random placement)");
+    vector x;
+    for (int a = 0; a < Dim; ++a) {
+      const Real L = box.length()[a];
+      const Real margin = plates && a == Dim - 1 ? Real(1.05) * R : Real(0);
+      x[a] = margin + std::uniform_real_distribution<Real>(0, L - 2 * margin)(rng);
+    }
+    bool ok = true;
+    for (const auto& y : placed) {
+      if (box.minimum_image(y, x).norm() < Real(2.02) * R) {
+        ok = false;
+        break;
+      }
+    }
+    if (!ok) continue;
+    placed.push_back(x);
+    p.add(x, R, static_cast<Real>(plan.particle_density));
+  }
+  return p;
 }
 
 /// Calls f(std::type_identity<P>{}) with P the planned PSM collision type; returns what f returns.
