@@ -57,6 +57,7 @@
 #include "mrfluid/observe/energy_drift.hpp"
 #include "mrfluid/observe/observers.hpp"
 #include "mrfluid/observe/steady_state.hpp"
+#include "mrfluid/observe/wall_stress.hpp"
 #include "mrfluid/plan/dimensionless_groups.hpp"
 #include "mrfluid/plan/drag_error_table.hpp"
 #include "mrfluid/plan/planned_components.hpp"

@@ -63,6 +63,12 @@ template <class Real = double>
   d.characteristic_overlap = static_cast<Real>(plan.bounds.overlap);  // the overlap the step was planned for
   d.max_overlap = Real(0.2);  // 20 x the planned overlap: a blow-up, not a soft contact
   d.skin_fraction = Real(0.5);
+  // the blow-up check's energy floor: every particle at the expected speed U_p (a scene that starts
+  // at rest has no initial energy to compare with)
+  const double R = plan.scene.radius;
+  const double m = plan.particle_density * 4.0 / 3.0 * std::numbers::pi * R * R * R;
+  d.energy_scale = static_cast<Real>(0.5 * m * plan.particle_speed * plan.particle_speed *
+                                     static_cast<double>(plan.scene.particles));
   // the overdamped step 0.15 gamma / k is not an inertial one (Eq. 2.10 does not apply)
   d.allow_above_critical_time_step = !plan.resolved();
   return d;

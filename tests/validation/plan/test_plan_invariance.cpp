@@ -1,8 +1,11 @@
 // The planner keeps the physics: the resolved pair (PSM fluid, mutual dipoles) aggregates in the
 // same time / t_m at two accelerations inside the bounds, and not when the bounds are broken on
-// purpose (Re_p ~ 0.7, St = 1); the time scales with t_m (seed Sec. 6.1). docs/planning.md.
+// purpose (Re_p ~ 0.7, St = 1); the time scales with t_m (seed Sec. 6.1); a small chain-formation
+// scene responds in the same time / t_m at two accelerations. docs/planning.md.
 #include <doctest/doctest.h>
 
+#include "mrfluid/observe/chains.hpp"
+#include "mrfluid/observe/wall_stress.hpp"
 #include "pair_scene.hpp"
 
 using namespace mrfluid;
@@ -50,4 +53,131 @@ TEST_CASE("plan invariance: the resolved pair's time scales with t_m (2 H0: / 4)
   // Each run at its own plan: the same groups, so the same time / t_m within the invariance
   // tolerance above (1.5 %).
   CHECK(4 * t2 == doctest::Approx(t).epsilon(0.015));
+}
+
+namespace {
+// A small chain-formation scene: 12 spheres (R = 3h) at 9.4 % area fraction in a periodic
+// 60h x 60h box, random start (seed 7), mutual dipoles r_c = 4R (the seed's), run for 60 t_m.
+// Observables: the times at which the contact count first reaches 50 % and 90 % of its final
+// value (the chain-formation response), in t_m, and the final contacts and chains.
+struct chain_result {
+  double t50 = 0, t90 = 0;
+  std::size_t contacts = 0, chains = 0;
+};
+
+chain_result small_chain_formation(const scene_plan& plan, double duration_tm) {
+  return with_planned_collision(plan, [&]<class Psm>(std::type_identity<Psm>) {
+    using stepper_t =
+        coupled_stepper<D2Q9, Psm, hertz<double>, mutual_dipole<2>, central_difference, resolved_lattice>;
+    dem_system<2, hertz<double>, central_difference> dem(random_planned_particles<2>(plan, 7),
+                                                         planned_box<2>(plan), planned_contact_law(plan), {},
+                                                         planned_dem_params<double>(plan));
+    stepper_t s(lattice_fluid<D2Q9, Psm>(planned_fluid_params<2>(plan)), plan.units(), std::move(dem),
+                mutual_dipole<2>({planned_magnetism<2>(plan), 4.0, 0.0, on_failure::fall_back},
+                                 gauss_seidel{{1e-6, 200}}),
+                plan.dem_time_step * (1 + 1e-12));
+    const double tm = plan.scene.magnetic_time();
+    std::vector<std::pair<double, std::size_t>> history;
+    while (s.time() < duration_tm * tm) {
+      s.step();
+      if (s.steps() % 50 == 0) history.emplace_back(s.time() / tm, s.dem().contacts());
+    }
+    chain_result r;
+    r.contacts = history.back().second;
+    auto first_reaching = [&](std::size_t num, std::size_t den) {
+      for (const auto& [t, c] : history)
+        if (den * c >= num * r.contacts) return t;
+      return history.back().first;
+    };
+    r.t50 = first_reaching(1, 2);
+    r.t90 = first_reaching(9, 10);
+    const auto& q = s.particles();
+    cell_list<2> cl(s.dem().box(), 2.1 * plan.scene.radius);
+    const auto pairs = cl.find_pairs(q.position);
+    r.chains =
+        find_chains(q, s.dem().box(), std::span<const index_pair>(pairs), planned_magnetism<2>(plan).H0, 0.05)
+            .chains;
+    return r;
+  });
+}
+}  // namespace
+
+TEST_CASE(
+    "plan invariance: a small chain-formation scene responds in the same time / t_m at two accelerations") {
+  physical_scene s;
+  s.particles = 12;
+  s.box = {60 * s.lattice_spacing, 60 * s.lattice_spacing, 0};
+  s.duration = 60;
+  s.duration_in = duration_unit::magnetic_times;
+  const auto fast = plan_scene(s, {}, mutual_resolved());
+  const auto slow = plan_scene(s, {}, mutual_resolved(fast.acceleration / 3));
+  REQUIRE(slow.tau == doctest::Approx(fast.tau));
+  const auto a = small_chain_formation(fast, s.duration), b = small_chain_formation(slow, s.duration);
+  MESSAGE("t50 / t_m " << a.t50 << " vs " << b.t50 << ", t90 / t_m " << a.t90 << " vs " << b.t90
+                       << ", contacts " << a.contacts << " vs " << b.contacts << ", chains " << a.chains
+                       << " vs " << b.chains);
+  // The same start and the same groups: the response times agree to the inertial corrections
+  // (O(St), O(Re_p), ~2 %; measured 0.9 % over 150 t_m) plus the sampling every 50 steps
+  // (0.05 t_m at the larger step); 3 % covers both. The chains that form are the same.
+  REQUIRE(a.contacts > 0);
+  CHECK(a.t50 == doctest::Approx(b.t50).epsilon(0.03));
+  CHECK(a.t90 == doctest::Approx(b.t90).epsilon(0.03));
+  CHECK(a.contacts == b.contacts);
+  CHECK(a.chains == b.chains);
+}
+
+namespace {
+// A small sheared suspension: one chain of 8 touching spheres spanning a 48h x 48h shear cell
+// (W = 16R) along the field, the top plate moving at gamma_dot W, mutual dipoles (r_c = 4R),
+// Mn = 0.05. Observable: the plate's shear stress (fluid + contacts) averaged over strain 1-3, in
+// units of mu_f beta^2 H0^2.
+double sheared_chain_stress(const scene_plan& plan) {
+  return with_planned_collision(plan, [&]<class Psm>(std::type_identity<Psm>) {
+    using stepper_t =
+        coupled_stepper<D2Q9, Psm, hertz<double>, mutual_dipole<2>, central_difference, resolved_lattice>;
+    const double R = plan.scene.radius;
+    particle_set<2> p;
+    for (int k = 0; k < 8; ++k)
+      p.add(Eigen::Vector2d(0.5 * plan.scene.box[0], R + 2 * R * k), R, plan.particle_density);
+    dem_system<2, hertz<double>, central_difference> dem(p, planned_box<2>(plan), planned_contact_law(plan),
+                                                         planned_wall_law(plan), planned_walls<2>(plan), {},
+                                                         planned_dem_params<double>(plan));
+    stepper_t s(lattice_fluid<D2Q9, Psm>(planned_fluid_params<2>(plan)), plan.units(), std::move(dem),
+                mutual_dipole<2>({planned_magnetism<2>(plan), 4.0, 0.0, on_failure::fall_back},
+                                 gauss_seidel{{1e-6, 200}}),
+                plan.dem_time_step * (1 + 1e-12));
+    const double gd = plan.scene.shear_rate;
+    double sum = 0;
+    std::size_t n = 0;
+    while (s.time() * gd < 3.0) {
+      s.step();
+      if (s.time() * gd >= 1.0) {
+        sum += plate_shear_stress(s).total();
+        ++n;
+      }
+    }
+    const auto& sc = plan.scene;
+    return sum / static_cast<double>(n) / magnetic_stress(sc.mu_f, sc.beta(), sc.field);
+  });
+}
+}  // namespace
+
+TEST_CASE(
+    "plan invariance: a sheared chain's plate stress / (mu_f beta^2 H0^2) at one Mn, two accelerations") {
+  physical_scene s;
+  s.particles = 8;
+  s.box = {48 * s.lattice_spacing, 48 * s.lattice_spacing, 0};
+  s.shear_rate = 2 * 0.05 / s.magnetic_time();  // Mn = 0.05
+  s.duration = 3;
+  s.duration_in = duration_unit::strain;
+  s.typical_separation = 2 * s.radius;
+  const auto fast = plan_scene(s, {}, mutual_resolved());
+  const auto slow = plan_scene(s, {}, mutual_resolved(fast.acceleration / 3));
+  REQUIRE(slow.tau == doctest::Approx(fast.tau));
+  const double a = sheared_chain_stress(fast), b = sheared_chain_stress(slow);
+  const double newtonian = s.viscosity * s.shear_rate / magnetic_stress(s.mu_f, s.beta(), s.field);
+  MESSAGE("sigma / sigma_m: " << a << " at acceleration " << fast.acceleration << ", " << b << " at "
+                              << slow.acceleration << " (carrier alone: " << newtonian << ")");
+  CHECK(a == doctest::Approx(b).epsilon(0.03));
+  CHECK(a > newtonian);  // the chain adds to the carrier's stress
 }
