@@ -44,15 +44,19 @@ TEST_CASE("plan invariance: the resolved pair's aggregation time / t_m at two ac
   CHECK(std::abs(t_broken / t_slow - 1) > 0.05);
 }
 
-TEST_CASE("plan invariance: the resolved pair's time scales with t_m (2 H0: / 4)") {
+TEST_CASE("plan invariance: the resolved pair's time scales with t_m (2 H0: / 4, 2 eta: x 2)") {
   const auto s = test::pair_scene();
   auto strong = s;
   strong.field *= 2;
+  auto thick = s;
+  thick.viscosity *= 2;
   const double t = test::resolved_pair_time(plan_scene(s, {}, mutual_resolved()));
-  const double t2 = test::resolved_pair_time(plan_scene(strong, {}, mutual_resolved()));
+  const double t_strong = test::resolved_pair_time(plan_scene(strong, {}, mutual_resolved()));
+  const double t_thick = test::resolved_pair_time(plan_scene(thick, {}, mutual_resolved()));
   // Each run at its own plan: the same groups, so the same time / t_m within the invariance
   // tolerance above (1.5 %).
-  CHECK(4 * t2 == doctest::Approx(t).epsilon(0.015));
+  CHECK(4 * t_strong == doctest::Approx(t).epsilon(0.015));
+  CHECK(t_thick == doctest::Approx(2 * t).epsilon(0.015));
 }
 
 namespace {
