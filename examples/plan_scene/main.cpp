@@ -35,7 +35,7 @@
 #include "mrfluid/lattice/D2Q9.hpp"
 #include "mrfluid/magnetic/fixed_dipole.hpp"
 #include "mrfluid/magnetic/mutual_dipole.hpp"
-#include "mrfluid/plan/planned_components.hpp"
+#include "mrfluid/plan/planned_stepper.hpp"
 
 namespace fs = std::filesystem;
 using namespace mrfluid;
@@ -171,12 +171,7 @@ request parse(settings s) {
 template <class Magnet>
 double measure_steps(const scene_plan& plan, Magnet magnet, std::uint64_t seed, std::size_t steps) {
   return with_planned_collision(plan, [&]<class Psm>(std::type_identity<Psm>) {
-    using stepper_t = coupled_stepper<D2Q9, Psm, hertz<double>, Magnet, central_difference, resolved_lattice>;
-    dem_system<2, hertz<double>, central_difference> dem(
-        random_planned_particles<2>(plan, seed), planned_box<2>(plan), planned_contact_law(plan),
-        planned_wall_law(plan), planned_walls<2>(plan), {}, planned_dem_params<double>(plan));
-    stepper_t s(lattice_fluid<D2Q9, Psm>(planned_fluid_params<2>(plan)), plan.units(), std::move(dem),
-                std::move(magnet), plan.dem_time_step * (1 + 1e-12));
+    auto s = make_planned_stepper<Psm>(plan, random_planned_particles<2>(plan, seed), std::move(magnet));
     for (int k = 0; k < 5; ++k) s.step();  // neighbour lists and coverage at capacity
     const auto t0 = std::chrono::steady_clock::now();
     for (std::size_t k = 0; k < steps; ++k) {

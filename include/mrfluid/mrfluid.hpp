@@ -61,5 +61,6 @@
 #include "mrfluid/plan/dimensionless_groups.hpp"
 #include "mrfluid/plan/drag_error_table.hpp"
 #include "mrfluid/plan/planned_components.hpp"
+#include "mrfluid/plan/planned_stepper.hpp"
 #include "mrfluid/plan/scene_planner.hpp"
 #include "mrfluid/version.hpp"

@@ -6,7 +6,7 @@
 #include "mrfluid/lattice/D2Q9.hpp"
 #include "mrfluid/magnetic/fixed_dipole.hpp"
 #include "mrfluid/observe/wall_stress.hpp"
-#include "mrfluid/plan/planned_components.hpp"
+#include "mrfluid/plan/planned_stepper.hpp"
 
 using namespace mrfluid;
 
@@ -31,15 +31,10 @@ TEST_CASE("plate stress: a dilute sheared cell carries the carrier's eta gamma_d
   b.magnetic_error = 1.0;
   const auto plan = plan_scene(sc, b, c);
   with_planned_collision(plan, [&]<class Psm>(std::type_identity<Psm>) {
-    using stepper_t =
-        coupled_stepper<D2Q9, Psm, hertz<double>, fixed_dipole<2>, central_difference, resolved_lattice>;
     particle_set<2> p;
     p.add(Eigen::Vector2d(0.5 * sc.box[0], 0.5 * sc.box[1]), sc.radius, plan.particle_density);
-    dem_system<2, hertz<double>, central_difference> dem(p, planned_box<2>(plan), planned_contact_law(plan),
-                                                         planned_wall_law(plan), planned_walls<2>(plan), {},
-                                                         planned_dem_params<double>(plan));
-    stepper_t s(lattice_fluid<D2Q9, Psm>(planned_fluid_params<2>(plan)), plan.units(), std::move(dem),
-                fixed_dipole<2>({planned_magnetism<2>(plan), 4.0, 0.0}), plan.dem_time_step * (1 + 1e-12));
+    auto s = make_planned_stepper<Psm>(plan, std::move(p),
+                                       fixed_dipole<2>({planned_magnetism<2>(plan), 4.0, 0.0}));
     for (std::size_t k = 0; k < plan.steps; ++k) s.step();
     const auto sigma = plate_shear_stress(s);
     const double newtonian = sc.viscosity * sc.shear_rate;

@@ -12,7 +12,7 @@
 #include "mrfluid/integrate/overdamped.hpp"
 #include "mrfluid/lattice/D2Q9.hpp"
 #include "mrfluid/magnetic/mutual_dipole.hpp"
-#include "mrfluid/plan/planned_components.hpp"
+#include "mrfluid/plan/planned_stepper.hpp"
 
 namespace mrfluid::test {
 
@@ -65,15 +65,7 @@ double run_to_contact(Stepper& s, double R, std::size_t max_steps) {
 /// Aggregation time [s] of the resolved pair (PSM fluid, central differences) under `plan`.
 inline double resolved_pair_time(const scene_plan& plan) {
   return with_planned_collision(plan, [&]<class Psm>(std::type_identity<Psm>) {
-    using fluid_t = lattice_fluid<D2Q9, Psm>;
-    using stepper_t =
-        coupled_stepper<D2Q9, Psm, hertz<double>, mutual_dipole<2>, central_difference, resolved_lattice>;
-    const periodic_box<2> box(Eigen::Vector2d::Zero(), Eigen::Vector2d(plan.scene.box[0], plan.scene.box[1]),
-                              {true, true});
-    dem_system<2, hertz<double>, central_difference> dem(pair_particles(plan), box, planned_contact_law(plan),
-                                                         {}, planned_dem_params<double>(plan));
-    stepper_t s(fluid_t(planned_fluid_params<2>(plan)), plan.units(), std::move(dem), pair_magnet(plan),
-                plan.dem_time_step * (1 + 1e-12));
+    auto s = make_planned_stepper<Psm>(plan, pair_particles(plan), pair_magnet(plan));
     return run_to_contact(s, plan.scene.radius, 4 * plan.steps);
   });
 }

@@ -64,6 +64,11 @@ namespace {
 // 60h x 60h box, random start (seed 7), mutual dipoles r_c = 4R (the seed's), run for 60 t_m.
 // Observables: the times at which the contact count first reaches 50 % and 90 % of its final
 // value (the chain-formation response), in t_m, and the final contacts and chains.
+mutual_dipole<2> chain_magnet(const scene_plan& plan) {
+  return mutual_dipole<2>({planned_magnetism<2>(plan), 4.0, 0.0, on_failure::fall_back},
+                          gauss_seidel{{1e-6, 200}});
+}
+
 struct chain_result {
   double t50 = 0, t90 = 0;
   std::size_t contacts = 0, chains = 0;
@@ -71,15 +76,7 @@ struct chain_result {
 
 chain_result small_chain_formation(const scene_plan& plan, double duration_tm) {
   return with_planned_collision(plan, [&]<class Psm>(std::type_identity<Psm>) {
-    using stepper_t =
-        coupled_stepper<D2Q9, Psm, hertz<double>, mutual_dipole<2>, central_difference, resolved_lattice>;
-    dem_system<2, hertz<double>, central_difference> dem(random_planned_particles<2>(plan, 7),
-                                                         planned_box<2>(plan), planned_contact_law(plan), {},
-                                                         planned_dem_params<double>(plan));
-    stepper_t s(lattice_fluid<D2Q9, Psm>(planned_fluid_params<2>(plan)), plan.units(), std::move(dem),
-                mutual_dipole<2>({planned_magnetism<2>(plan), 4.0, 0.0, on_failure::fall_back},
-                                 gauss_seidel{{1e-6, 200}}),
-                plan.dem_time_step * (1 + 1e-12));
+    auto s = make_planned_stepper<Psm>(plan, random_planned_particles<2>(plan, 7), chain_magnet(plan));
     const double tm = plan.scene.magnetic_time();
     std::vector<std::pair<double, std::size_t>> history;
     while (s.time() < duration_tm * tm) {
@@ -137,19 +134,11 @@ namespace {
 // units of mu_f beta^2 H0^2.
 double sheared_chain_stress(const scene_plan& plan) {
   return with_planned_collision(plan, [&]<class Psm>(std::type_identity<Psm>) {
-    using stepper_t =
-        coupled_stepper<D2Q9, Psm, hertz<double>, mutual_dipole<2>, central_difference, resolved_lattice>;
     const double R = plan.scene.radius;
     particle_set<2> p;
     for (int k = 0; k < 8; ++k)
       p.add(Eigen::Vector2d(0.5 * plan.scene.box[0], R + 2 * R * k), R, plan.particle_density);
-    dem_system<2, hertz<double>, central_difference> dem(p, planned_box<2>(plan), planned_contact_law(plan),
-                                                         planned_wall_law(plan), planned_walls<2>(plan), {},
-                                                         planned_dem_params<double>(plan));
-    stepper_t s(lattice_fluid<D2Q9, Psm>(planned_fluid_params<2>(plan)), plan.units(), std::move(dem),
-                mutual_dipole<2>({planned_magnetism<2>(plan), 4.0, 0.0, on_failure::fall_back},
-                                 gauss_seidel{{1e-6, 200}}),
-                plan.dem_time_step * (1 + 1e-12));
+    auto s = make_planned_stepper<Psm>(plan, std::move(p), chain_magnet(plan));
     const double gd = plan.scene.shear_rate;
     double sum = 0;
     std::size_t n = 0;

@@ -1,0 +1,41 @@
+// The resolved coupled stepper of a plan, built in one call from the planned components
+// (plan/planned_components.hpp): the planned box, Hertz contacts with the softened modulus (and
+// rigid plates in a shear cell), the planned DEM parameters, the planned lattice, central
+// differences and the planned DEM sub-step.
+//
+//   with_planned_collision(plan, [&]<class Psm>(std::type_identity<Psm>) {
+//     auto s = make_planned_stepper<Psm>(plan, random_planned_particles<2>(plan, seed), magnet);
+//     ...
+//   });
+#pragma once
+
+#include <utility>
+
+#include "mrfluid/coupling/coupled_stepper.hpp"
+#include "mrfluid/integrate/central_difference.hpp"
+#include "mrfluid/lattice/D2Q9.hpp"
+#include "mrfluid/lattice/D3Q19.hpp"
+#include "mrfluid/plan/planned_components.hpp"
+
+namespace mrfluid {
+
+/// The coupled stepper type of a planned resolved scene in Dim dimensions.
+template <int Dim, class Psm, class Magnet>
+using planned_stepper_t = coupled_stepper<std::conditional_t<Dim == 2, D2Q9, D3Q19>, Psm, hertz<double>,
+                                          Magnet, central_difference, resolved_lattice>;
+
+/// Builds the planned resolved scene with these particles and this magnetic model.
+template <class Psm, int Dim, class Magnet>
+[[nodiscard]] planned_stepper_t<Dim, Psm, Magnet> make_planned_stepper(const scene_plan& plan,
+                                                                       particle_set<Dim, double> particles,
+                                                                       Magnet magnet) {
+  using stepper_t = planned_stepper_t<Dim, Psm, Magnet>;
+  dem_system<Dim, hertz<double>, central_difference> dem(
+      std::move(particles), planned_box<Dim>(plan), planned_contact_law(plan), planned_wall_law(plan),
+      planned_walls<Dim>(plan), {}, planned_dem_params<double>(plan));
+  // the planned DEM step is dt / n_s exactly; the margin keeps n_s from rounding up
+  return stepper_t(typename stepper_t::fluid_type(planned_fluid_params<Dim>(plan)), plan.units(),
+                   std::move(dem), std::move(magnet), plan.dem_time_step * (1 + 1e-12));
+}
+
+}  // namespace mrfluid
