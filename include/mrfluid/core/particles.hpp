@@ -55,14 +55,18 @@ class particle_set {
     w.add(prefix + "radius", radius), w.add(prefix + "mass", mass), w.add(prefix + "inertia", inertia);
     w.add(prefix + "damping", damping), w.add(prefix + "angular_damping", angular_damping);
   }
+  /// Reads every array into a new set and validate()s it (every array of one length, finite
+  /// values) before it replaces this one: a refused load leaves the set unchanged.
   template <class Reader>
   void load(const Reader& r, const std::string& prefix) {
-    r.read(prefix + "position", position), r.read(prefix + "velocity", velocity),
-        r.read(prefix + "omega", omega);
-    r.read(prefix + "force", force), r.read(prefix + "torque", torque), r.read(prefix + "moment", moment);
-    r.read(prefix + "radius", radius), r.read(prefix + "mass", mass), r.read(prefix + "inertia", inertia);
-    r.read(prefix + "damping", damping), r.read(prefix + "angular_damping", angular_damping);
-    validate();
+    particle_set s;
+    r.read(prefix + "position", s.position), r.read(prefix + "velocity", s.velocity),
+        r.read(prefix + "omega", s.omega);
+    r.read(prefix + "force", s.force), r.read(prefix + "torque", s.torque), r.read(prefix + "moment", s.moment);
+    r.read(prefix + "radius", s.radius), r.read(prefix + "mass", s.mass), r.read(prefix + "inertia", s.inertia);
+    r.read(prefix + "damping", s.damping), r.read(prefix + "angular_damping", s.angular_damping);
+    s.validate();
+    *this = std::move(s);
   }
 
   /// Adds a solid sphere of the given radius and density at rest; returns its index.
@@ -71,6 +75,10 @@ class particle_set {
     if (!(r > Real(0))) throw_invalid("radius[" + std::to_string(index) + "]", r, "must be positive");
     if (!(density > Real(0)))
       throw_invalid("density[" + std::to_string(index) + "]", density, "must be positive");
+    if (!(std::isfinite(r) && std::isfinite(density)))
+      throw_invalid(std::string(std::isfinite(r) ? "density[" : "radius[") + std::to_string(index) + "]",
+                    std::isfinite(r) ? density : r, "must be positive and finite");
+    if (!x.allFinite()) throw_invalid("position[" + std::to_string(index) + "]", x.transpose(), "must be finite");
     const Real m = density * Real(4) / Real(3) * std::numbers::pi_v<Real> * r * r * r;
     position.push_back(x);
     velocity.push_back(vector::Zero());
@@ -95,6 +103,7 @@ class particle_set {
     if (!(m > Real(0) && std::isfinite(m))) {
       throw_invalid("mass[" + std::to_string(index) + "]", m, "must be positive and finite");
     }
+    if (!v.allFinite()) throw_invalid("velocity[" + std::to_string(index) + "]", v.transpose(), "must be finite");
     const Real density = m / (Real(4) / Real(3) * std::numbers::pi_v<Real> * r * r * r);
     add(x, r, density);
     mass[index] = m;
@@ -135,6 +144,12 @@ class particle_set {
             angular_damping[i], "must be non-negative and finite");
       if (!position[i].allFinite()) check(false, "position", position[i].transpose(), "must be finite");
       if (!velocity[i].allFinite()) check(false, "velocity", velocity[i].transpose(), "must be finite");
+      if constexpr (Dim == 2) {
+        check(std::isfinite(omega[i]), "omega", omega[i], "must be finite");
+      } else {
+        if (!omega[i].allFinite()) check(false, "omega", omega[i].transpose(), "must be finite");
+      }
+      if (!moment[i].allFinite()) check(false, "moment", moment[i].transpose(), "must be finite");
     }
   }
 

@@ -20,6 +20,8 @@
 #pragma once
 
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include "mrfluid/core/errors.hpp"
 
@@ -45,6 +47,21 @@ class unit_converter {
             "must be positive and finite [m^2/s]");
     require(std::isfinite(rho_) && rho_ > 0.0, "density", rho_, "must be positive and finite [kg/m^3]");
     dt_ = (tau_ - 0.5) * h_ * h_ / (3.0 * nu_);
+    // The inputs can each be fine and still give a time step or a unit that underflows to zero
+    // or overflows: every derived scale is checked, naming the inputs it comes from.
+    const std::string inputs = "(from lattice_spacing = " + detail::to_text(h_) +
+                               ", relaxation_time = " + detail::to_text(tau_) +
+                               ", kinematic_viscosity = " + detail::to_text(nu_) +
+                               ", density = " + detail::to_text(rho_) + ")";
+    require(std::isfinite(dt_) && dt_ > 0.0, "time step dt = (tau - 1/2) h^2 / (3 nu)", dt_,
+            "must be positive and finite " + inputs);
+    require(std::isfinite(h_ / dt_) && h_ / dt_ > 0.0, "lattice speed h/dt", h_ / dt_,
+            "must be positive and finite " + inputs);
+    for (const auto& [name, value] : {std::pair<const char*, double>{"mass unit rho h^3", mass_unit()},
+                                      {"force unit rho h^4/dt^2", force_unit()},
+                                      {"stress unit rho h^2/dt^2", stress_unit()}}) {
+      require(std::isfinite(value) && value > 0.0, name, value, "must be positive and finite " + inputs);
+    }
   }
 
   /// The converter for a chosen time step dt [s] instead of tau: tau = 1/2 + 3 nu dt / h^2.
@@ -57,6 +74,10 @@ class unit_converter {
     require(std::isfinite(kinematic_viscosity) && kinematic_viscosity > 0.0, "kinematic_viscosity",
             kinematic_viscosity, "must be positive and finite [m^2/s]");
     const double tau = 0.5 + 3.0 * kinematic_viscosity * time_step / (lattice_spacing * lattice_spacing);
+    require(std::isfinite(tau) && tau > 0.5, "time_step", time_step,
+            "gives the relaxation time tau = 1/2 + 3 nu dt / h^2 = " + detail::to_text(tau) +
+                ", which must be finite and > 1/2 (lattice_spacing = " + detail::to_text(lattice_spacing) +
+                ", kinematic_viscosity = " + detail::to_text(kinematic_viscosity) + ")");
     return unit_converter(lattice_spacing, tau, kinematic_viscosity, density);
   }
 

@@ -44,6 +44,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -254,16 +255,29 @@ class coupled_stepper {
   /// Restores a state written by save_checkpoint into a stepper built from the same set-up; the
   /// run then continues bit for bit as if uninterrupted. A checkpoint of another kind of stepper
   /// (dimension, components, float type) or size is refused with io_error / invalid_parameter,
-  /// and this stepper is left unchanged only if the file fails validation before any section is read.
+  /// and this stepper is left unchanged: the particles and the magnetism are restored into copies,
+  /// the fluid (which checks every section before it changes anything) last, and the copies replace
+  /// the stepper's components only when everything was read and checked.
   void load_checkpoint(const std::filesystem::path& path) {
     const checkpoint_reader r(path);
     const auto sig = r.scalar<std::uint64_t>("stepper.signature");
     if (sig != signature())
       throw io_error("mrfluid: checkpoint '" + path.string() + "' was written by another kind of stepper");
+    const auto steps = static_cast<std::size_t>(r.scalar<std::uint64_t>("stepper.steps"));
+    std::optional<dem_type> dem;
+    std::optional<magnetism_type> magnetism;
+    if constexpr (has_particles) {
+      dem.emplace(dem_);
+      dem->load(r, "dem.");
+    }
+    if constexpr (has_magnetism) {
+      magnetism.emplace(magnetism_);
+      magnetism->load(r, "magnetism.");
+    }
     if constexpr (has_fluid) fluid_.load(r, "fluid.");
-    if constexpr (has_particles) dem_.load(r, "dem.");
-    if constexpr (has_magnetism) magnetism_.load(r, "magnetism.");
-    steps_ = static_cast<std::size_t>(r.scalar<std::uint64_t>("stepper.steps"));
+    if constexpr (has_particles) dem_ = std::move(*dem);
+    if constexpr (has_magnetism) magnetism_ = std::move(*magnetism);
+    steps_ = steps;
   }
 
   // ---- access ---------------------------------------------------------------------------------------

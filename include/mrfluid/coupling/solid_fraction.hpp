@@ -41,6 +41,7 @@
 #include "mrfluid/concepts/collision.hpp"
 #include "mrfluid/config.hpp"
 #include "mrfluid/core/errors.hpp"
+#include "mrfluid/core/sizes.hpp"
 
 namespace mrfluid {
 
@@ -375,11 +376,7 @@ class solid_coverage {
     vector force;      ///< out: the force the fluid at this node exerted on the particle (lbm/psm.hpp)
   };
 
-  explicit solid_coverage(const lattice_extent<Dim>& lat) : lat_(lat), head_(lat.nodes(), none) {
-    for (int k = 0; k < Dim; ++k) {
-      require(lat.n[static_cast<std::size_t>(k)] > 0, "lattice_extent.n", lat.n[static_cast<std::size_t>(k)],
-              "must be positive");
-    }
+  explicit solid_coverage(const lattice_extent<Dim>& lat) : lat_(lat), head_(checked_nodes(lat), none) {
     nx_ = static_cast<std::size_t>(lat.n[0]);
     words_per_row_ = (nx_ + 63) / 64;
     row_first_.assign(head_.size() / nx_ + 1, 0);
@@ -387,6 +384,18 @@ class solid_coverage {
   }
 
   [[nodiscard]] const lattice_extent<Dim>& extent() const noexcept { return lat_; }
+  /// The node count of `lat`, refused (invalid_parameter naming lattice_extent.n and the bytes
+  /// needed) when an extent is not positive, the product overflows or the map would not fit memory.
+  static std::size_t checked_nodes(const lattice_extent<Dim>& lat) {
+    for (int k = 0; k < Dim; ++k) {
+      require(lat.n[static_cast<std::size_t>(k)] > 0, "lattice_extent.n", lat.n[static_cast<std::size_t>(k)],
+              "must be positive");
+    }
+    const std::size_t n = checked_product(lat.n, "lattice_extent.n");
+    // head_ (one index per node) and bits_ (one bit per node, rows padded to 64-bit words)
+    (void)require_allocation(n, sizeof(index) + 1, "lattice_extent.n", detail::extent_text(lat.n));
+    return n;
+  }
   [[nodiscard]] const std::vector<entry>& entries() const noexcept { return entries_; }
   [[nodiscard]] std::vector<entry>& entries() noexcept { return entries_; }
   /// One node's view for lbm/psm.hpp, handed to the collision in its context (concepts/collision.hpp,

@@ -126,7 +126,8 @@ class cell_list {
     require(x.size() < std::numeric_limits<std::uint32_t>::max(), "cell_list.size", x.size(),
             "must fit a 32-bit index");
     const std::size_t np = x.size();
-    const double cap = std::max(64.0, 2.0 * static_cast<double>(np));
+    // at most 2^30 cells whatever the point count, so every cell index fits an int
+    const double cap = std::min(std::max(64.0, 2.0 * static_cast<double>(np)), 1073741824.0);
     std::array<double, Dim> want{};
     double total = 1;
     for (int a = 0; a < Dim; ++a) {
@@ -134,8 +135,24 @@ class cell_list {
       total *= want[a];
     }
     const double shrink = total > cap ? std::pow(total / cap, 1.0 / Dim) : 1.0;
+    std::array<double, Dim> cells{};
+    for (int a = 0; a < Dim; ++a) cells[a] = std::max(1.0, std::floor(want[a] / shrink));
+    // An elongated box (one axis raised to 1 cell by the max above) can leave the product above
+    // the cap: shrink the other axes until it is not (before any conversion to int).
+    for (int pass = 0; pass < 4 * Dim; ++pass) {
+      double product = 1;
+      for (int a = 0; a < Dim; ++a) product *= cells[a];
+      if (product <= cap) break;
+      int free_axes = 0;  // the axes above one cell take the whole reduction
+      for (int a = 0; a < Dim; ++a) free_axes += cells[a] > 1.0 ? 1 : 0;
+      const double factor = std::pow(cap / product, 1.0 / std::max(free_axes, 1));
+      for (int a = 0; a < Dim; ++a) cells[a] = std::max(1.0, std::floor(cells[a] * factor));
+      if (pass == 4 * Dim - 1) {
+        for (int a = 0; a < Dim; ++a) cells[a] = 1.0;  // cannot happen; one cell is always correct
+      }
+    }
     for (int a = 0; a < Dim; ++a) {
-      n_[a] = static_cast<int>(std::max(1.0, std::floor(want[a] / shrink)));
+      n_[a] = static_cast<int>(cells[a]);
       inv_w_[a] = static_cast<Real>(n_[a]) / box_.length()[a];
       build_axis_neighbours(a);
     }

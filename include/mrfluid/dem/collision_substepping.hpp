@@ -130,10 +130,20 @@ class collision_substepping {
   }
   template <class Reader>
   void load(const Reader& r, const std::string& prefix) {
-    r.read(prefix + "contact_force", contact_force);
-    r.read(prefix + "slow_force", slow_force);
-    redone_ = static_cast<std::size_t>(r.template scalar<std::uint64_t>(prefix + "redone"));
+    std::vector<vector> contact, slow;
+    r.read(prefix + "contact_force", contact);
+    r.read(prefix + "slow_force", slow);
+    const auto redone = r.template scalar<std::uint64_t>(prefix + "redone");
+    require(contact.size() == slow.size(), prefix + "slow_force (count)", slow.size(),
+            "must equal the count of " + prefix + "contact_force, " + std::to_string(contact.size()));
+    for (std::size_t k = 0; k < contact.size(); ++k)
+      require(contact[k].allFinite() && slow[k].allFinite(), prefix + "contact_force/slow_force [" +
+              std::to_string(k) + "]", contact[k].transpose(), "must be finite");
+    contact_force = std::move(contact), slow_force = std::move(slow);
+    redone_ = static_cast<std::size_t>(redone);
   }
+  /// Particles the restored split forces are for (0 before the first step).
+  [[nodiscard]] std::size_t state_size() const noexcept { return contact_force.size(); }
 
  private:
   static std::size_t checked(std::size_t m) {

@@ -154,7 +154,7 @@ class dem_system {
         integrator_(std::move(integrator)),
         prm_(checked(prm, integrator_)),
         r_max_(extreme_radius()),
-        neighbours_(box, real(2) * r_max_, prm_.skin_fraction * r_max_) {
+        neighbours_(checked_neighbours(box, r_max_, prm_)) {
     check_initial_configuration<Dim, real>(p_, box, walls_, prm_.max_initial_overlap);
     m_min_ = *std::min_element(p_.mass.begin(), p_.mass.end());
   }
@@ -327,27 +327,70 @@ class dem_system {
     w.add_scalar(prefix + "reference_energy", static_cast<double>(reference_energy_));
     w.add_scalar(prefix + "forces_ready", std::uint8_t{forces_ready_});
   }
+  /// Restores a state written by save() into a system built from the same set-up. Transactional:
+  /// the state is restored into a copy, every section checked (particle count and wall count
+  /// against this system's, neighbour pairs against the particles, finite values), and only a
+  /// complete, valid restore replaces this system; a refused load (io_error from the reader,
+  /// invalid_parameter naming the section) leaves it unchanged.
   template <class Reader>
   void load(const Reader& r, const std::string& prefix) {
-    p_.load(r, prefix + "particles.");
+    dem_system staged(*this);
+    staged.load_in_place(r, prefix);
+    *this = std::move(staged);
+  }
+
+ private:
+  template <class Reader>
+  void load_in_place(const Reader& r, const std::string& prefix) {
+    const std::size_t n = p_.size();
+    particles_type loaded;
+    loaded.load(r, prefix + "particles.");  // every array the same length, finite values
+    require(loaded.size() == n, prefix + "particles (count)", loaded.size(),
+            "the checkpoint holds another particle count than this system's " + std::to_string(n));
+    p_ = std::move(loaded);
     std::vector<typename wall_type::vector> point, velocity, force;
     r.read(prefix + "walls.point", point), r.read(prefix + "walls.velocity", velocity),
         r.read(prefix + "walls.force", force);
-    require(point.size() == walls_.size(), "checkpoint walls", point.size(),
+    require(point.size() == walls_.size() && velocity.size() == walls_.size() && force.size() == walls_.size(),
+            prefix + "walls (count)", point.size(),
             "must equal the walls of this system (" + std::to_string(walls_.size()) + ")");
-    for (std::size_t k = 0; k < walls_.size(); ++k)
+    for (std::size_t k = 0; k < walls_.size(); ++k) {
+      require(point[k].allFinite() && velocity[k].allFinite() && force[k].allFinite(),
+              prefix + "walls[" + std::to_string(k) + "]", point[k].transpose(), "must be finite");
       walls_[k].point = point[k], walls_[k].velocity = velocity[k], walls_[k].force = force[k];
-    neighbours_.load(r, prefix + "neighbours.");
+    }
+    neighbours_.load(r, prefix + "neighbours.", n);
     if constexpr (requires { integrator_.load(r, prefix); }) integrator_.load(r, prefix + "integrator.");
+    if constexpr (requires { integrator_.state_size(); }) {
+      require(integrator_.state_size() == 0 || integrator_.state_size() == n, prefix + "integrator (count)",
+              integrator_.state_size(), "must be 0 or the particle count " + std::to_string(n));
+    }
     steps_ = static_cast<std::size_t>(r.template scalar<std::uint64_t>(prefix + "steps"));
     time_ = static_cast<real>(r.template scalar<double>(prefix + "time"));
     reference_energy_ = static_cast<real>(r.template scalar<double>(prefix + "reference_energy"));
+    require(std::isfinite(time_), prefix + "time", time_, "must be finite");
+    require(reference_energy_ >= real(0) && std::isfinite(reference_energy_), prefix + "reference_energy",
+            reference_energy_, "must be non-negative and finite");
     forces_ready_ = r.template scalar<std::uint8_t>(prefix + "forces_ready") != 0;
     r_max_ = *std::max_element(p_.radius.begin(), p_.radius.end());
     m_min_ = *std::min_element(p_.mass.begin(), p_.mass.end());
   }
 
- private:
+  // The contact list spans 2 R_max + skin_fraction R_max: refused in those terms (not the cell
+  // list's) when it exceeds half a periodic box length.
+  static verlet_list<Dim, real> checked_neighbours(const box_type& box, real r_max, const params& prm) {
+    const real range = real(2) * r_max + prm.skin_fraction * r_max;
+    for (int a = 0; a < Dim; ++a) {
+      if (box.periodic(a) && !(range <= real(0.5) * box.length()[a]))
+        throw_invalid("2 R_max + skin_fraction R_max (contact search range)", range,
+                      "the largest radius R_max = " + detail::to_text(r_max) + " with skin_fraction = " +
+                          detail::to_text(prm.skin_fraction) +
+                          " must fit half the periodic box length along axis " + std::to_string(a) + " (L = " +
+                          detail::to_text(box.length()[a]) + "): use a larger box or smaller particles");
+    }
+    return verlet_list<Dim, real>(box, real(2) * r_max, prm.skin_fraction * r_max);
+  }
+
   static params checked(const params& p, const integrator_type& integrator) {
     require(p.skin_fraction >= real(0) && std::isfinite(p.skin_fraction), "skin_fraction", p.skin_fraction,
             "must be non-negative and finite");

@@ -125,6 +125,8 @@ class respa_integrator {
   void load(const Reader& r, const std::string& prefix) {
     substepping_.load(r, prefix + "substepping.");
   }
+  /// Particles the restored state is for (0 before the first step); dem_system checks it.
+  [[nodiscard]] std::size_t state_size() const noexcept { return substepping_.state_size(); }
 
  private:
   void add_held_contacts(particles_type& p) const {

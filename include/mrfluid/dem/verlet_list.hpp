@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -80,15 +81,39 @@ class verlet_list {
     w.add_scalar(prefix + "valid", std::uint8_t{valid_});
     w.add_scalar(prefix + "rebuilds", static_cast<std::uint64_t>(rebuilds_));
   }
+  /// Restores what save() wrote. Checked before anything changes: an even pair array, every
+  /// pair i < j < the reference count, finite reference positions and, when `particles` is given,
+  /// a reference count of 0 or `particles`; otherwise invalid_parameter naming the section.
   template <class Reader>
-  void load(const Reader& r, const std::string& prefix) {
+  void load(const Reader& r, const std::string& prefix,
+            std::size_t particles = std::numeric_limits<std::size_t>::max()) {
     std::vector<std::uint32_t> flat;
     r.read(prefix + "pairs", flat);
+    std::vector<vector> reference;
+    r.read(prefix + "reference", reference);
+    const auto valid = r.template scalar<std::uint8_t>(prefix + "valid");
+    const auto rebuilds = r.template scalar<std::uint64_t>(prefix + "rebuilds");
+    const std::size_t n = reference.size();
+    require(particles == std::numeric_limits<std::size_t>::max() || n == 0 || n == particles,
+            prefix + "reference (count)", n,
+            "the checkpoint holds another particle count than this system's " + std::to_string(particles));
+    require(flat.size() % 2 == 0, prefix + "pairs (length)", flat.size(), "must be even (i, j per pair)");
+    for (std::size_t k = 0; k < flat.size(); k += 2) {
+      if (!(flat[k] < flat[k + 1] && flat[k + 1] < n))
+        throw_invalid(prefix + "pairs[" + std::to_string(k / 2) + "]",
+                      "(" + std::to_string(flat[k]) + ", " + std::to_string(flat[k + 1]) + ")",
+                      "a pair needs i < j < the " + std::to_string(n) + " reference positions");
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!reference[k].allFinite())
+        throw_invalid(prefix + "reference[" + std::to_string(k) + "]", reference[k].transpose(), "must be finite");
+    }
+    require(valid <= 1, prefix + "valid", int(valid), "must be 0 or 1");
     pairs_.clear();
-    for (std::size_t k = 0; k + 1 < flat.size(); k += 2) pairs_.push_back(index_pair{flat[k], flat[k + 1]});
-    r.read(prefix + "reference", reference_);
-    valid_ = r.template scalar<std::uint8_t>(prefix + "valid") != 0;
-    rebuilds_ = static_cast<std::size_t>(r.template scalar<std::uint64_t>(prefix + "rebuilds"));
+    for (std::size_t k = 0; k < flat.size(); k += 2) pairs_.push_back(index_pair{flat[k], flat[k + 1]});
+    reference_ = std::move(reference);
+    valid_ = valid != 0;
+    rebuilds_ = static_cast<std::size_t>(rebuilds);
   }
 
   [[nodiscard]] const std::vector<index_pair>& pairs() const noexcept { return pairs_; }

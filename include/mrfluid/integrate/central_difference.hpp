@@ -18,6 +18,7 @@
 // exact leapfrog for constant ones.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -73,8 +74,13 @@ class central_difference {
   }
   template <class Reader>
   void load(const Reader& r, const std::string& prefix) {
-    started_ = r.template scalar<std::uint8_t>(prefix + "started") != 0;
-    previous_dt_ = r.template scalar<double>(prefix + "previous_dt");
+    const auto started = r.template scalar<std::uint8_t>(prefix + "started");
+    const double previous_dt = r.template scalar<double>(prefix + "previous_dt");
+    require(started <= 1, prefix + "started", int(started), "must be 0 or 1");
+    require(previous_dt >= 0 && std::isfinite(previous_dt), prefix + "previous_dt", previous_dt,
+            "must be non-negative and finite");
+    started_ = started != 0;
+    previous_dt_ = previous_dt;
   }
 
   [[nodiscard]] bool started() const noexcept { return started_; }

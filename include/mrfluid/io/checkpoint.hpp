@@ -24,6 +24,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "mrfluid/core/checksum.hpp"
 #include "mrfluid/core/errors.hpp"
 
 namespace mrfluid {
@@ -54,14 +55,6 @@ constexpr std::uint32_t scalar_code() {
   else
     static_assert(sizeof(T) == 0, "checkpoint: unsupported scalar type");
 }
-
-struct fnv1a {
-  std::uint64_t hash = 1469598103934665603ull;
-  void add(const void* data, std::size_t n) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (std::size_t k = 0; k < n; ++k) hash = (hash ^ p[k]) * 1099511628211ull;
-  }
-};
 
 // Scalars of an array of scalars or of Eigen fixed-size vectors (stored contiguously, no padding).
 template <class T>
@@ -128,13 +121,21 @@ class checkpoint_writer {
       }
       out.write(reinterpret_cast<const char*>(&sum.hash), sizeof sum.hash);
       out.flush();
-      if (!out) throw io_error("mrfluid: writing checkpoint file '" + tmp.string() + "' failed");
+      if (!out) {
+        out.close();
+        std::error_code ignored;
+        std::filesystem::remove(tmp, ignored);
+        throw io_error("mrfluid: writing checkpoint file '" + tmp.string() + "' failed");
+      }
     }
     std::error_code ec;
     std::filesystem::rename(tmp, path, ec);
-    if (ec)
+    if (ec) {
+      std::error_code ignored;
+      std::filesystem::remove(tmp, ignored);
       throw io_error("mrfluid: cannot rename '" + tmp.string() + "' to '" + path.string() +
                      "': " + ec.message());
+    }
   }
 
  private:
@@ -159,8 +160,12 @@ class checkpoint_reader {
     std::uint64_t stored = 0;
     std::memcpy(&stored, data.data() + data.size() - 8, 8);
     std::size_t pos = 0;
+    const std::size_t end = data.size() - 8;  // the checksum follows the sections
+    // every length read from the file is compared with what is left before it is used (in a
+    // form that cannot overflow), so no stored length can make the reader allocate or read
+    // past the end
     auto get = [&](void* dst, std::size_t n) {
-      if (pos + n > data.size() - 8) fail("truncated section");
+      if (n > end - pos) fail("truncated section");
       std::memcpy(dst, data.data() + pos, n);
       pos += n;
     };
@@ -177,19 +182,26 @@ class checkpoint_reader {
     if (stored != sum.hash) fail("checksum mismatch (file corrupted)");
     std::uint64_t n = 0;
     get(&n, 8);
+    // a section takes at least 16 bytes (name length, type, count)
+    if (n > (end - pos) / 16) fail("section count " + std::to_string(n) + " exceeds what the file can hold");
     for (std::uint64_t k = 0; k < n; ++k) {
       std::uint32_t len = 0;
       get(&len, 4);
+      if (len > end - pos) fail("section name length " + std::to_string(len) + " runs past the end");
       std::string name(len, '\0');
       get(name.data(), len);
       entry e;
       get(&e.type, 4);
       get(&e.count, 8);
       e.offset = pos;
-      pos += static_cast<std::size_t>(e.count) * type_size(e.type);
-      if (pos > data.size() - 8) fail("section '" + name + "' runs past the end");
-      entries_.emplace(std::move(name), e);
+      const std::size_t size = type_size(e.type);
+      if (e.count > (end - pos) / size)
+        fail("section '" + name + "' holds " + std::to_string(e.count) + " values of " + std::to_string(size) +
+             " bytes, more than the " + std::to_string(end - pos) + " bytes left in the file");
+      pos += static_cast<std::size_t>(e.count) * size;
+      if (!entries_.emplace(std::move(name), e).second) fail("a section name appears twice");
     }
+    if (pos != end) fail(std::to_string(end - pos) + " bytes after the last section");
     data_ = std::move(data);
   }
 

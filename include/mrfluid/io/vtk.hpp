@@ -46,6 +46,7 @@
 #include <vector>
 
 #include "mrfluid/core/errors.hpp"
+#include "mrfluid/core/sizes.hpp"
 
 namespace mrfluid {
 
@@ -178,7 +179,10 @@ data_array make_array(std::string name, int components, std::size_t tuples) {
   a.components = components;
   a.type = type_name<T>();
   a.value_size = sizeof(T);
-  a.bytes.resize(tuples * static_cast<std::size_t>(components) * sizeof(T));
+  // overflow-checked: a wrapped size would write a tiny file that looks valid
+  const std::size_t values = checked_multiply(tuples, static_cast<std::size_t>(components),
+                                              "VTK array '" + a.name + "' points", tuples);
+  a.bytes.resize(require_allocation(values, sizeof(T), "VTK array '" + a.name + "' points", tuples));
   a.print = &print_values<T>;
   return a;
 }
@@ -390,6 +394,10 @@ class vtk_image {
       require(spacing_[a] > 0.0 && spacing_[a] < std::numeric_limits<double>::infinity(), spacing_names[a],
               spacing_[a], "must be positive and finite");
     }
+    // every field holds size() values: the product must not overflow (nor the bytes of a vector
+    // field, 3 doubles per point)
+    const std::size_t n = checked_product(points_, "points");
+    (void)checked_multiply(n, 3 * sizeof(double), "points", detail::extent_text(points_));
   }
 
   /// A grid of lattice nodes in the library's convention: the lattice fills [0, n h) along

@@ -41,6 +41,7 @@
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <sstream>
 #include <string>
@@ -51,6 +52,7 @@
 #include "mrfluid/concepts/lattice.hpp"
 #include "mrfluid/config.hpp"
 #include "mrfluid/core/errors.hpp"
+#include "mrfluid/core/sizes.hpp"
 #include "mrfluid/lattice/invariants.hpp"
 #include "mrfluid/lattice/unroll.hpp"
 #include "mrfluid/lbm/bgk.hpp"
@@ -121,7 +123,7 @@ class lattice_fluid {
         nx_(p.extent[0]),
         ny_(p.extent[1]),
         nz_(D == 3 ? p.extent[D - 1] : 1),
-        n_(nx_ * ny_ * nz_),
+        n_(checked_nodes(p_)),
         omega_(Real(1) / p.tau),
         collision_(std::move(collision)),
         a_(Q, n_) {
@@ -202,8 +204,18 @@ class lattice_fluid {
     return a_.bytes() + (in_place ? 0 : b_.bytes());
   }
 
-  /// Density and Guo velocity at one node (gathers its Q incoming populations).
-  [[nodiscard]] state at(const coordinates& x) const noexcept {
+  /// Density and Guo velocity at one node (gathers its Q incoming populations). Checked: a
+  /// coordinate outside the lattice throws invalid_parameter naming it ("at: coordinate y").
+  [[nodiscard]] state at(const coordinates& x) const {
+    static constexpr const char* axis_names[3] = {"at: coordinate x", "at: coordinate y", "at: coordinate z"};
+    for (std::size_t a = 0; a < D; ++a) {
+      if (x[a] >= p_.extent[a])
+        throw_invalid(axis_names[a], x[a], "must be below the extent " + detail::to_text(p_.extent[a]));
+    }
+    return at_unchecked(x);
+  }
+  /// at() without the coordinate check, for loops that stay inside the extent.
+  [[nodiscard]] state at_unchecked(const coordinates& x) const noexcept {
     std::array<Real, Q> f;
     gather(x, f);
     Real rho;
@@ -221,7 +233,7 @@ class lattice_fluid {
       for (std::size_t y = 0; y < ny_; ++y)
         for (std::size_t x = 0; x < nx_; ++x) {
           const std::size_t n = x + nx_ * (y + ny_ * z);
-          const state s = at(coords(x, y, z));
+          const state s = at_unchecked(coords(x, y, z));
           m.rho[n] = s.rho;
           for (std::size_t a = 0; a < D; ++a) m.u[a][n] = s.u[a];
         }
@@ -249,7 +261,7 @@ class lattice_fluid {
     for (std::size_t z = 0; z < nz_; ++z)
       for (std::size_t y = 0; y < ny_; ++y)
         for (std::size_t x = 0; x < nx_; ++x) {
-          const state s = at(coords(x, y, z));
+          const state s = at_unchecked(coords(x, y, z));
           for (std::size_t a = 0; a < D; ++a) j[a] += double(s.rho) * double(s.u[a]);
         }
     return j;
@@ -278,10 +290,13 @@ class lattice_fluid {
   /// Restores a state written by save() from a reader with scalar<T>(name) and read(name, vector&).
   /// A checkpoint of another extent or floating-point type is refused (invalid_parameter) before
   /// anything is changed.
+  /// Every section is read into a buffer of the size this fluid expects (a stored length that
+  /// differs is refused by the reader, naming the section and both lengths) and checked before
+  /// anything is changed: a refused load leaves the fluid as it was.
   template <class Reader>
   void load(const Reader& r, const std::string& prefix) {
     std::vector<std::uint64_t> ext(D);
-    r.read(prefix + "extent", ext);
+    r.read(prefix + "extent", std::span<std::uint64_t>(ext));
     for (std::size_t a = 0; a < D; ++a)
       require(ext[a] == p_.extent[a], prefix + "extent", ext[a],
               "the checkpoint was written for another extent");
@@ -289,11 +304,17 @@ class lattice_fluid {
     require(bytes == sizeof(Real), prefix + "real_bytes", bytes,
             "the checkpoint was written with another floating-point type");
     std::vector<Real> pop(Q * n_);
-    r.read(prefix + "populations", pop);
+    r.read(prefix + "populations", std::span<Real>(pop));
     std::vector<double> wf(2 * D * D);
-    r.read(prefix + "wall_force", wf);
+    r.read(prefix + "wall_force", std::span<double>(wf));
     const auto steps = r.template scalar<std::uint64_t>(prefix + "steps");
     const auto swapped = r.template scalar<std::uint8_t>(prefix + "swapped");
+    require(swapped <= 1 && (in_place || swapped == 1), prefix + "swapped", int(swapped),
+            in_place ? "must be 0 or 1" : "must be 1 with two_lattice streaming");
+    for (std::size_t k = 0; k < pop.size(); ++k) {
+      if (!std::isfinite(pop[k]))
+        throw_invalid(prefix + "populations[" + std::to_string(k) + "]", pop[k], "must be finite");
+    }
     for (std::size_t i = 0; i < Q; ++i)
       std::copy(pop.begin() + std::ptrdiff_t(i * n_), pop.begin() + std::ptrdiff_t((i + 1) * n_), a_[i]);
     for (std::size_t f = 0; f < 2 * D; ++f)
@@ -368,6 +389,18 @@ class lattice_fluid {
     require(p.max_density_ratio > Real(1) && std::isfinite(p.max_density_ratio), "max_density_ratio",
             p.max_density_ratio, "must exceed 1");
     return p;
+  }
+
+  /// The node count, refused (invalid_parameter naming the extent and the bytes needed) when the
+  /// product of the extents overflows or the populations would not fit the machine's memory.
+  static std::size_t checked_nodes(const params& p) {
+    const std::size_t n = checked_product(p.extent, "extent");
+    // Q populations per node, in one or two lattices, plus the padding of population_storage
+    const std::string ext = detail::extent_text(p.extent);
+    const std::size_t copies = in_place ? 1 : 2, slack = 64;
+    require(n <= std::numeric_limits<std::size_t>::max() - slack, "extent", ext, "too many nodes");
+    (void)require_allocation(checked_multiply(n + slack, Q * copies, "extent", ext), sizeof(Real), "extent", ext);
+    return n;
   }
 
   [[nodiscard]] coordinates coords(std::size_t x, std::size_t y, std::size_t z) const noexcept {

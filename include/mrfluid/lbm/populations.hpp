@@ -10,10 +10,12 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <limits>
 #include <memory>
 #include <new>
 
 #include "mrfluid/core/errors.hpp"
+#include "mrfluid/core/sizes.hpp"
 
 namespace mrfluid {
 
@@ -25,10 +27,17 @@ class population_storage {
 
   population_storage() = default;
   population_storage(std::size_t q, std::size_t nodes, std::size_t pad_lines = 3)
-      : q_(q), nodes_(nodes), stride_(round_up(nodes) + pad_lines * per_line) {
+      : q_(q), nodes_(nodes) {
     require(nodes > 0, "nodes", nodes, "a population array needs at least one node");
-    require(pad_lines > 0, "pad_lines", pad_lines, "at least one cache line of padding is needed");
-    size_ = lead() + q_ * stride_ + per_line;
+    require(pad_lines > 0 && pad_lines < 1024, "pad_lines", pad_lines, "must lie in [1, 1024)");
+    // every size below is overflow-checked: a wrapped stride would make a small buffer
+    require(nodes <= std::numeric_limits<std::size_t>::max() / 2 - 1024 * per_line, "nodes", nodes,
+            "too many nodes for one population array");
+    stride_ = round_up(nodes) + pad_lines * per_line;
+    size_ = checked_multiply(q_, stride_, "nodes", nodes);
+    require(size_ <= std::numeric_limits<std::size_t>::max() - 2 * per_line, "nodes", nodes, "too many nodes");
+    size_ += lead() + per_line;
+    (void)require_allocation(size_, sizeof(Real), "nodes", nodes);
     data_.reset(static_cast<Real*>(::operator new[](size_ * sizeof(Real), std::align_val_t{cache_line})));
     std::fill(data_.get(), data_.get() + size_, Real(0));
   }

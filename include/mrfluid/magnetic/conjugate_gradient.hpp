@@ -29,6 +29,7 @@ struct conjugate_gradient {
 
   template <int Dim, class Real>
   solve_result solve(const dipole_system<Dim, Real>& sys, std::span<Eigen::Matrix<Real, Dim, 1>> x) {
+    if (sys.inert()) return detail::solve_inert<Dim, Real>(x);  // mu_r = 1: m = 0 at once
     detail::solve_start st(prm, name, 2);  // CG's residual is not monotone: twice the growth window
     solve_result& res = st.res;
     auto& w = workspace<Dim, Real>();

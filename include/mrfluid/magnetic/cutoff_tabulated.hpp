@@ -34,7 +34,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <numbers>
@@ -47,6 +49,7 @@
 #include <vector>
 
 #include "mrfluid/concepts/magnetic_model.hpp"
+#include "mrfluid/core/checksum.hpp"
 #include "mrfluid/core/errors.hpp"
 #include "mrfluid/dem/pair_loop.hpp"
 #include "mrfluid/magnetic/dipole.hpp"
@@ -76,7 +79,8 @@ struct two_sphere_factors {
 class two_sphere_table {
  public:
   static constexpr int columns = 5;  // f_par f_perp f_gamma m_par m_perp
-  static constexpr const char* magic = "# mrfluid two_sphere_table v1";
+  static constexpr const char* magic = "# mrfluid two_sphere_table v2";
+  static constexpr const char* checksum_key = "# fnv1a ";
 
   two_sphere_table() = default;
 
@@ -105,13 +109,30 @@ class two_sphere_table {
     return t;
   }
 
-  /// Reads a table written by save(); throws io_error naming the file and the problem.
+  /// Reads a table written by save(); throws io_error naming the file and the problem. The last
+  /// line is the FNV-1a checksum of every byte before it: a modified or truncated file is refused,
+  /// as is a header out of range (the parameters the table was built for: mu_r, min_gap,
+  /// table_cutoff, nodes, tolerance, max_multipoles) or a row off the stated grid.
   static two_sphere_table load(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw io_error("mrfluid: cannot open two_sphere_table file '" + path + "'");
+    std::ifstream file(path, std::ios::binary);
+    if (!file) throw io_error("mrfluid: cannot open two_sphere_table file '" + path + "'");
     const auto fail = [&](const std::string& what) -> void {
       throw io_error("mrfluid: bad two_sphere_table file '" + path + "': " + what);
     };
+    const std::string all((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    {
+      const std::size_t tail = all.rfind(checksum_key);
+      if (tail == std::string::npos || (tail != 0 && all[tail - 1] != '\n'))
+        fail("no checksum line (a table written by another version, or truncated: rebuild it)");
+      std::uint64_t stored = 0;
+      std::istringstream cs(all.substr(tail + std::string(checksum_key).size()));
+      std::string rest;
+      if (!(cs >> std::hex >> stored) || (cs >> rest)) fail("unreadable checksum line");
+      detail::fnv1a sum;
+      sum.add(all.data(), tail);
+      if (sum.hash != stored) fail("checksum mismatch (the file was modified after it was written)");
+    }
+    std::istringstream in(all);
     std::string line;
     if (!std::getline(in, line) || line != magic) fail("missing header line '" + std::string(magic) + "'");
     two_sphere_table_params p;
@@ -132,9 +153,14 @@ class two_sphere_table {
     read_kv("tolerance", p.tolerance);
     read_kv("max_multipoles", p.max_multipoles);
     if (grid != "uniform_log_gap") fail("unknown grid '" + grid + "'");
-    if (!(mu_r > 0) || !(p.min_gap > 0) || !(p.table_cutoff > 2 + p.min_gap) || p.nodes < 6 ||
-        p.nodes > 1000000)
-      fail("header values out of range");
+    if (!(mu_r > 0) || !std::isfinite(mu_r)) fail("mu_r = " + detail::to_text(mu_r) + " out of range");
+    if (!(p.min_gap > 0) || !(p.min_gap < 1e3)) fail("min_gap = " + detail::to_text(p.min_gap) + " out of range");
+    if (!(p.table_cutoff > 2 + p.min_gap) || !std::isfinite(p.table_cutoff))
+      fail("table_cutoff = " + detail::to_text(p.table_cutoff) + " out of range");
+    if (p.nodes < 6 || p.nodes > 1000000) fail("nodes = " + std::to_string(p.nodes) + " out of range [6, 1e6]");
+    if (!(p.tolerance > 0) || !std::isfinite(p.tolerance))
+      fail("tolerance = " + detail::to_text(p.tolerance) + " out of range");
+    if (p.max_multipoles < 1) fail("max_multipoles = " + std::to_string(p.max_multipoles) + " out of range");
     if (!std::getline(in, columns_line) || columns_line.rfind("# d_over_a", 0) != 0)
       fail("missing column line");
     two_sphere_table t;
@@ -151,17 +177,22 @@ class two_sphere_table {
         fail("unreadable row " + std::to_string(i));
       for (double v : y)
         if (!std::isfinite(v) || v <= 0) fail("non-positive or non-finite value in row " + std::to_string(i));
-      if (std::abs(d - t.node_d(i)) > 1e-9 * d)
+      if (!(std::abs(d - t.node_d(i)) <= 1e-9 * d))
         fail("row " + std::to_string(i) + " is not on the stated grid");
+      if (t.L_[static_cast<std::size_t>(i)] < 1)
+        fail("multipoles out of range in row " + std::to_string(i));
     }
+    if (std::getline(in, line) && line.rfind(checksum_key, 0) != 0)
+      fail("more rows than the stated nodes = " + std::to_string(p.nodes));
     t.finish();
     return t;
   }
 
   /// Writes the table (text, 17 significant digits) with its header; throws io_error on failure.
+  /// Written to "<path>.tmp" and renamed over path when complete (an interrupted save never
+  /// leaves a half-written table), with the checksum line last.
   void save(const std::string& path) const {
-    std::ofstream out(path);
-    if (!out) throw io_error("mrfluid: cannot write two_sphere_table file '" + path + "'");
+    std::ostringstream out;
     out.precision(17);
     out << magic << '\n'
         << "mu_r " << mu_r_ << '\n'
@@ -177,8 +208,32 @@ class two_sphere_table {
       out << node_d(i) << ' ' << y[0] << ' ' << y[1] << ' ' << y[2] << ' ' << y[3] << ' ' << y[4] << ' '
           << L_[static_cast<std::size_t>(i)] << '\n';
     }
-    out.flush();
-    if (!out) throw io_error("mrfluid: writing two_sphere_table file '" + path + "' failed");
+    std::string text = out.str();
+    detail::fnv1a sum;
+    sum.add(text.data(), text.size());
+    std::ostringstream tail;
+    tail << checksum_key << std::hex << sum.hash << '\n';
+    text += tail.str();
+    const std::string tmp = path + ".tmp";
+    {
+      std::ofstream file(tmp, std::ios::binary | std::ios::trunc);
+      if (!file) throw io_error("mrfluid: cannot write two_sphere_table file '" + tmp + "'");
+      file.write(text.data(), static_cast<std::streamsize>(text.size()));
+      file.flush();
+      if (!file) {
+        file.close();
+        std::error_code ignored;
+        std::filesystem::remove(tmp, ignored);
+        throw io_error("mrfluid: writing two_sphere_table file '" + path + "' failed");
+      }
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) {
+      std::error_code ignored;
+      std::filesystem::remove(tmp, ignored);
+      throw io_error("mrfluid: cannot rename '" + tmp + "' to two_sphere_table file '" + path + "': " + ec.message());
+    }
   }
 
   [[nodiscard]] bool empty() const noexcept { return y_.empty(); }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <span>
 #include <string>
 
@@ -38,6 +39,10 @@ struct magnetic_model_params {
     magnetic.validate();
     require(cutoff >= Real(0), std::string(who) + ".cutoff", cutoff, "must be >= 0");
     require(cutoff_radii > Real(0), std::string(who) + ".cutoff_radii", cutoff_radii, "must be positive");
+    // below the contact distance 2R no pair of touching spheres interacts: the model would be inert
+    require(cutoff_radii >= Real(2) && std::isfinite(cutoff_radii), std::string(who) + ".cutoff_radii",
+            cutoff_radii, "must be at least 2 (the contact distance 2R) and finite");
+    require(std::isfinite(cutoff), std::string(who) + ".cutoff", cutoff, "must be finite");
   }
 };
 

@@ -91,7 +91,13 @@ class dipole_system {
     H0_ = H0;
     inv_cp_.resize(n);
     cp_.assign(cp.begin(), cp.end());
-    for (std::size_t i = 0; i < n; ++i) inv_cp_[i] = Real(1) / cp[i];
+    // C_p = 0 (mu_r = 1, beta = 0): that particle is not magnetised, m = 0; with every C_p zero the
+    // system is inert and the solvers return m = 0 at once (solve_inert) instead of dividing by 0
+    inert_ = n > 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      inv_cp_[i] = cp[i] != Real(0) ? Real(1) / cp[i] : Real(0);
+      inert_ = inert_ && cp[i] == Real(0);
+    }
     offset_.assign(n + 1, 0);
     const Real cut2 = cutoff * cutoff;
     // pass 1: distances once, count per particle
@@ -127,6 +133,8 @@ class dipole_system {
   [[nodiscard]] std::span<const kept_pair> kept_pairs() const noexcept { return kept_; }
 
   [[nodiscard]] std::size_t size() const noexcept { return inv_cp_.size(); }
+  /// Every C_p is zero (mu_r = 1, beta = 0): the moments are zero, nothing to solve.
+  [[nodiscard]] bool inert() const noexcept { return inert_; }
   [[nodiscard]] std::size_t pairs() const noexcept { return kept_.size(); }
   [[nodiscard]] const vector& H0() const noexcept { return H0_; }
   [[nodiscard]] Real inv_cp(std::size_t i) const noexcept { return inv_cp_[i]; }
@@ -186,6 +194,7 @@ class dipole_system {
   static constexpr Real inv_four_pi = Real(1) / (Real(4) * std::numbers::pi_v<Real>);
   vector H0_ = vector::Zero();
   std::vector<Real> inv_cp_, cp_;
+  bool inert_ = false;
   std::vector<std::uint32_t> offset_, fill_;
   std::vector<neighbour> table_;
   std::vector<kept_pair> kept_;
@@ -266,6 +275,13 @@ struct solve_start {
 };
 
 /// The start and the stopping rule of the sweep solvers (Gauss-Seidel, Jacobi).
+/// The solve of an inert system (every C_p zero, mu_r = 1): m = 0, converged, no iteration.
+template <int Dim, class Real>
+solve_result solve_inert(std::span<Eigen::Matrix<Real, Dim, 1>> m) {
+  for (auto& mi : m) mi.setZero();
+  return {solver_status::converged, 0, 0.0};
+}
+
 struct sweep_start : solve_start {
   double scale;  ///< the fixed norm of the divergence monitor (start_scale)
 

@@ -28,6 +28,7 @@ struct gauss_seidel {
 
   template <int Dim, class Real>
   solve_result solve(const dipole_system<Dim, Real>& sys, std::span<Eigen::Matrix<Real, Dim, 1>> m) {
+    if (sys.inert()) return detail::solve_inert<Dim, Real>(m);  // mu_r = 1: m = 0 at once
     using vector = Eigen::Matrix<Real, Dim, 1>;
     detail::sweep_start st(prm, name, sys, std::span<const vector>(m.data(), m.size()));
     const vector H0 = sys.H0();

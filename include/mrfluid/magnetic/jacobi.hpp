@@ -26,6 +26,7 @@ struct jacobi {
 
   template <int Dim, class Real>
   solve_result solve(const dipole_system<Dim, Real>& sys, std::span<Eigen::Matrix<Real, Dim, 1>> m) {
+    if (sys.inert()) return detail::solve_inert<Dim, Real>(m);  // mu_r = 1: m = 0 at once
     using vector = Eigen::Matrix<Real, Dim, 1>;
     detail::sweep_start st(prm, name, sys, std::span<const vector>(m.data(), m.size()));
     const auto next = detail::solver_scratch<jacobi, 0, Dim, Real>(sys.size());

@@ -10,7 +10,10 @@
 // iterations summed over the run are kept for observers and checkpoints.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <utility>
 
@@ -32,8 +35,11 @@ class magnetic_interaction {
 
   /// The list spans model.cutoff(particles) + skin [m] (skin 0: a fresh search at every update;
   /// default_skin(max_radius) is what coupled_stepper uses).
+  /// Refused (invalid_parameter, in the terms set: the magnetic cutoff, the skin, the box length)
+  /// when the cutoff is below the contact distance 2 R_max or cutoff + skin exceeds half a
+  /// periodic box length (the minimum image).
   magnetic_interaction(Model model, const box_type& box, const particles_type& particles, real skin)
-      : model_(std::move(model)), pairs_(box, model_.cutoff(particles), skin) {}
+      : model_(std::move(model)), pairs_(checked_list(model_, box, particles, skin)) {}
 
   /// The default skin, a quarter of the largest particle radius.
   [[nodiscard]] static constexpr real default_skin(real max_radius) noexcept {
@@ -67,15 +73,46 @@ class magnetic_interaction {
     w.add_scalar(prefix + "last_iterations", static_cast<std::int64_t>(report_.iterations));
     w.add_scalar(prefix + "last_residual", report_.residual);
   }
+  /// Restores what save() wrote; everything is read and checked before anything changes (the
+  /// neighbour list's pairs against its reference positions, verlet_list::load), so a refused
+  /// load leaves the interaction as it was.
   template <class Reader>
   void load(const Reader& r, const std::string& prefix) {
-    pairs_.load(r, prefix + "pairs.");
-    iterations_ = r.template scalar<std::int64_t>(prefix + "iterations");
-    report_.iterations = static_cast<int>(r.template scalar<std::int64_t>(prefix + "last_iterations"));
-    report_.residual = r.template scalar<double>(prefix + "last_residual");
+    const auto iterations = r.template scalar<std::int64_t>(prefix + "iterations");
+    const auto last = r.template scalar<std::int64_t>(prefix + "last_iterations");
+    const double residual = r.template scalar<double>(prefix + "last_residual");
+    require(iterations >= 0, prefix + "iterations", iterations, "must be non-negative");
+    require(last >= 0 && last <= std::numeric_limits<int>::max(), prefix + "last_iterations", last,
+            "must be a non-negative int");
+    pairs_.load(r, prefix + "pairs.");  // the last step: it changes nothing unless it succeeds
+    iterations_ = iterations;
+    report_.iterations = static_cast<int>(last);
+    report_.residual = residual;
   }
 
  private:
+  static verlet_list<dimension, real> checked_list(const Model& model, const box_type& box,
+                                                   const particles_type& particles, real skin) {
+    const real rc = model.cutoff(particles);
+    real rmax = 0;
+    for (real r : particles.radius) rmax = std::max(rmax, r);
+    require(rc >= real(2) * rmax && std::isfinite(rc), "magnetic cutoff r_c", rc,
+            "must be finite and at least the contact distance 2 R_max = " + detail::to_text(real(2) * rmax) +
+                " (set by cutoff_radii or cutoff; below it the model does nothing)");
+    require(skin >= real(0) && std::isfinite(skin), "magnetic skin", skin, "must be non-negative and finite");
+    for (int a = 0; a < dimension; ++a) {
+      if (!box.periodic(a)) continue;
+      const real half = real(0.5) * box.length()[a];
+      if (!(rc + skin <= half))
+        throw_invalid("magnetic cutoff r_c + skin", rc + skin,
+                      "the magnetic cutoff r_c = " + detail::to_text(rc) + " plus the skin " + detail::to_text(skin) +
+                          " must be at most half the periodic box length along axis " + std::to_string(a) +
+                          " (L = " + detail::to_text(box.length()[a]) +
+                          "): use a larger box, a smaller cutoff_radii/cutoff or a smaller skin");
+    }
+    return verlet_list<dimension, real>(box, rc, skin);
+  }
+
   Model model_;
   verlet_list<dimension, real> pairs_;
   magnetic_report report_{};
