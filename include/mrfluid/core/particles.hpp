@@ -62,8 +62,10 @@ class particle_set {
     particle_set s;
     r.read(prefix + "position", s.position), r.read(prefix + "velocity", s.velocity),
         r.read(prefix + "omega", s.omega);
-    r.read(prefix + "force", s.force), r.read(prefix + "torque", s.torque), r.read(prefix + "moment", s.moment);
-    r.read(prefix + "radius", s.radius), r.read(prefix + "mass", s.mass), r.read(prefix + "inertia", s.inertia);
+    r.read(prefix + "force", s.force), r.read(prefix + "torque", s.torque),
+        r.read(prefix + "moment", s.moment);
+    r.read(prefix + "radius", s.radius), r.read(prefix + "mass", s.mass),
+        r.read(prefix + "inertia", s.inertia);
     r.read(prefix + "damping", s.damping), r.read(prefix + "angular_damping", s.angular_damping);
     s.validate();
     *this = std::move(s);
@@ -78,7 +80,8 @@ class particle_set {
     if (!(std::isfinite(r) && std::isfinite(density)))
       throw_invalid(std::string(std::isfinite(r) ? "density[" : "radius[") + std::to_string(index) + "]",
                     std::isfinite(r) ? density : r, "must be positive and finite");
-    if (!x.allFinite()) throw_invalid("position[" + std::to_string(index) + "]", x.transpose(), "must be finite");
+    if (!x.allFinite())
+      throw_invalid("position[" + std::to_string(index) + "]", x.transpose(), "must be finite");
     const Real m = density * Real(4) / Real(3) * std::numbers::pi_v<Real> * r * r * r;
     position.push_back(x);
     velocity.push_back(vector::Zero());
@@ -103,7 +106,8 @@ class particle_set {
     if (!(m > Real(0) && std::isfinite(m))) {
       throw_invalid("mass[" + std::to_string(index) + "]", m, "must be positive and finite");
     }
-    if (!v.allFinite()) throw_invalid("velocity[" + std::to_string(index) + "]", v.transpose(), "must be finite");
+    if (!v.allFinite())
+      throw_invalid("velocity[" + std::to_string(index) + "]", v.transpose(), "must be finite");
     const Real density = m / (Real(4) / Real(3) * std::numbers::pi_v<Real> * r * r * r);
     add(x, r, density);
     mass[index] = m;

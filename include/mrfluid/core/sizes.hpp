@@ -34,7 +34,8 @@ std::string extent_text(const std::array<T, N>& e) {
 
 /// a * b, or invalid_parameter naming `name` (with `value`) when the product overflows size_t.
 template <class V>
-[[nodiscard]] std::size_t checked_multiply(std::size_t a, std::size_t b, std::string_view name, const V& value) {
+[[nodiscard]] std::size_t checked_multiply(std::size_t a, std::size_t b, std::string_view name,
+                                           const V& value) {
   if (b != 0 && a > std::numeric_limits<std::size_t>::max() / b)
     throw_invalid(name, value,
                   "the size " + detail::to_text(a) + " x " + detail::to_text(b) +
@@ -78,7 +79,8 @@ std::size_t require_allocation(std::size_t count, std::size_t element_bytes, std
   const std::uint64_t limit = max_allocation_bytes();
   if (static_cast<std::uint64_t>(bytes) > limit)
     throw_invalid(name, value,
-                  "needs " + detail::to_text(bytes) + " bytes (" + detail::to_text(double(bytes) / 1073741824.0) +
+                  "needs " + detail::to_text(bytes) + " bytes (" +
+                      detail::to_text(double(bytes) / 1073741824.0) +
                       " GiB), more than this machine's memory (" + detail::to_text(limit) + " bytes)");
   return bytes;
 }

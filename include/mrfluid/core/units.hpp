@@ -49,10 +49,9 @@ class unit_converter {
     dt_ = (tau_ - 0.5) * h_ * h_ / (3.0 * nu_);
     // The inputs can each be fine and still give a time step or a unit that underflows to zero
     // or overflows: every derived scale is checked, naming the inputs it comes from.
-    const std::string inputs = "(from lattice_spacing = " + detail::to_text(h_) +
-                               ", relaxation_time = " + detail::to_text(tau_) +
-                               ", kinematic_viscosity = " + detail::to_text(nu_) +
-                               ", density = " + detail::to_text(rho_) + ")";
+    const std::string inputs =
+        "(from lattice_spacing = " + detail::to_text(h_) + ", relaxation_time = " + detail::to_text(tau_) +
+        ", kinematic_viscosity = " + detail::to_text(nu_) + ", density = " + detail::to_text(rho_) + ")";
     require(std::isfinite(dt_) && dt_ > 0.0, "time step dt = (tau - 1/2) h^2 / (3 nu)", dt_,
             "must be positive and finite " + inputs);
     require(std::isfinite(h_ / dt_) && h_ / dt_ > 0.0, "lattice speed h/dt", h_ / dt_,

@@ -137,8 +137,9 @@ class collision_substepping {
     require(contact.size() == slow.size(), prefix + "slow_force (count)", slow.size(),
             "must equal the count of " + prefix + "contact_force, " + std::to_string(contact.size()));
     for (std::size_t k = 0; k < contact.size(); ++k)
-      require(contact[k].allFinite() && slow[k].allFinite(), prefix + "contact_force/slow_force [" +
-              std::to_string(k) + "]", contact[k].transpose(), "must be finite");
+      require(contact[k].allFinite() && slow[k].allFinite(),
+              prefix + "contact_force/slow_force [" + std::to_string(k) + "]", contact[k].transpose(),
+              "must be finite");
     contact_force = std::move(contact), slow_force = std::move(slow);
     redone_ = static_cast<std::size_t>(redone);
   }

@@ -351,9 +351,10 @@ class dem_system {
     std::vector<typename wall_type::vector> point, velocity, force;
     r.read(prefix + "walls.point", point), r.read(prefix + "walls.velocity", velocity),
         r.read(prefix + "walls.force", force);
-    require(point.size() == walls_.size() && velocity.size() == walls_.size() && force.size() == walls_.size(),
-            prefix + "walls (count)", point.size(),
-            "must equal the walls of this system (" + std::to_string(walls_.size()) + ")");
+    require(
+        point.size() == walls_.size() && velocity.size() == walls_.size() && force.size() == walls_.size(),
+        prefix + "walls (count)", point.size(),
+        "must equal the walls of this system (" + std::to_string(walls_.size()) + ")");
     for (std::size_t k = 0; k < walls_.size(); ++k) {
       require(point[k].allFinite() && velocity[k].allFinite() && force[k].allFinite(),
               prefix + "walls[" + std::to_string(k) + "]", point[k].transpose(), "must be finite");
@@ -383,10 +384,11 @@ class dem_system {
     for (int a = 0; a < Dim; ++a) {
       if (box.periodic(a) && !(range <= real(0.5) * box.length()[a]))
         throw_invalid("2 R_max + skin_fraction R_max (contact search range)", range,
-                      "the largest radius R_max = " + detail::to_text(r_max) + " with skin_fraction = " +
-                          detail::to_text(prm.skin_fraction) +
-                          " must fit half the periodic box length along axis " + std::to_string(a) + " (L = " +
-                          detail::to_text(box.length()[a]) + "): use a larger box or smaller particles");
+                      "the largest radius R_max = " + detail::to_text(r_max) +
+                          " with skin_fraction = " + detail::to_text(prm.skin_fraction) +
+                          " must fit half the periodic box length along axis " + std::to_string(a) +
+                          " (L = " + detail::to_text(box.length()[a]) +
+                          "): use a larger box or smaller particles");
     }
     return verlet_list<Dim, real>(box, real(2) * r_max, prm.skin_fraction * r_max);
   }

@@ -106,7 +106,8 @@ class verlet_list {
     }
     for (std::size_t k = 0; k < n; ++k) {
       if (!reference[k].allFinite())
-        throw_invalid(prefix + "reference[" + std::to_string(k) + "]", reference[k].transpose(), "must be finite");
+        throw_invalid(prefix + "reference[" + std::to_string(k) + "]", reference[k].transpose(),
+                      "must be finite");
     }
     require(valid <= 1, prefix + "valid", int(valid), "must be 0 or 1");
     pairs_.clear();

@@ -196,8 +196,9 @@ class checkpoint_reader {
       e.offset = pos;
       const std::size_t size = type_size(e.type);
       if (e.count > (end - pos) / size)
-        fail("section '" + name + "' holds " + std::to_string(e.count) + " values of " + std::to_string(size) +
-             " bytes, more than the " + std::to_string(end - pos) + " bytes left in the file");
+        fail("section '" + name + "' holds " + std::to_string(e.count) + " values of " +
+             std::to_string(size) + " bytes, more than the " + std::to_string(end - pos) +
+             " bytes left in the file");
       pos += static_cast<std::size_t>(e.count) * size;
       if (!entries_.emplace(std::move(name), e).second) fail("a section name appears twice");
     }

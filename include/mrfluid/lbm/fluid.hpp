@@ -399,7 +399,8 @@ class lattice_fluid {
     const std::string ext = detail::extent_text(p.extent);
     const std::size_t copies = in_place ? 1 : 2, slack = 64;
     require(n <= std::numeric_limits<std::size_t>::max() - slack, "extent", ext, "too many nodes");
-    (void)require_allocation(checked_multiply(n + slack, Q * copies, "extent", ext), sizeof(Real), "extent", ext);
+    (void)require_allocation(checked_multiply(n + slack, Q * copies, "extent", ext), sizeof(Real), "extent",
+                             ext);
     return n;
   }
 

@@ -26,8 +26,7 @@ class population_storage {
   static constexpr std::size_t per_line = cache_line / sizeof(Real);
 
   population_storage() = default;
-  population_storage(std::size_t q, std::size_t nodes, std::size_t pad_lines = 3)
-      : q_(q), nodes_(nodes) {
+  population_storage(std::size_t q, std::size_t nodes, std::size_t pad_lines = 3) : q_(q), nodes_(nodes) {
     require(nodes > 0, "nodes", nodes, "a population array needs at least one node");
     require(pad_lines > 0 && pad_lines < 1024, "pad_lines", pad_lines, "must lie in [1, 1024)");
     // every size below is overflow-checked: a wrapped stride would make a small buffer
@@ -35,7 +34,8 @@ class population_storage {
             "too many nodes for one population array");
     stride_ = round_up(nodes) + pad_lines * per_line;
     size_ = checked_multiply(q_, stride_, "nodes", nodes);
-    require(size_ <= std::numeric_limits<std::size_t>::max() - 2 * per_line, "nodes", nodes, "too many nodes");
+    require(size_ <= std::numeric_limits<std::size_t>::max() - 2 * per_line, "nodes", nodes,
+            "too many nodes");
     size_ += lead() + per_line;
     (void)require_allocation(size_, sizeof(Real), "nodes", nodes);
     data_.reset(static_cast<Real*>(::operator new[](size_ * sizeof(Real), std::align_val_t{cache_line})));

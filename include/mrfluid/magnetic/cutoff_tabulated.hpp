@@ -154,10 +154,12 @@ class two_sphere_table {
     read_kv("max_multipoles", p.max_multipoles);
     if (grid != "uniform_log_gap") fail("unknown grid '" + grid + "'");
     if (!(mu_r > 0) || !std::isfinite(mu_r)) fail("mu_r = " + detail::to_text(mu_r) + " out of range");
-    if (!(p.min_gap > 0) || !(p.min_gap < 1e3)) fail("min_gap = " + detail::to_text(p.min_gap) + " out of range");
+    if (!(p.min_gap > 0) || !(p.min_gap < 1e3))
+      fail("min_gap = " + detail::to_text(p.min_gap) + " out of range");
     if (!(p.table_cutoff > 2 + p.min_gap) || !std::isfinite(p.table_cutoff))
       fail("table_cutoff = " + detail::to_text(p.table_cutoff) + " out of range");
-    if (p.nodes < 6 || p.nodes > 1000000) fail("nodes = " + std::to_string(p.nodes) + " out of range [6, 1e6]");
+    if (p.nodes < 6 || p.nodes > 1000000)
+      fail("nodes = " + std::to_string(p.nodes) + " out of range [6, 1e6]");
     if (!(p.tolerance > 0) || !std::isfinite(p.tolerance))
       fail("tolerance = " + detail::to_text(p.tolerance) + " out of range");
     if (p.max_multipoles < 1) fail("max_multipoles = " + std::to_string(p.max_multipoles) + " out of range");
@@ -179,8 +181,7 @@ class two_sphere_table {
         if (!std::isfinite(v) || v <= 0) fail("non-positive or non-finite value in row " + std::to_string(i));
       if (!(std::abs(d - t.node_d(i)) <= 1e-9 * d))
         fail("row " + std::to_string(i) + " is not on the stated grid");
-      if (t.L_[static_cast<std::size_t>(i)] < 1)
-        fail("multipoles out of range in row " + std::to_string(i));
+      if (t.L_[static_cast<std::size_t>(i)] < 1) fail("multipoles out of range in row " + std::to_string(i));
     }
     if (std::getline(in, line) && line.rfind(checksum_key, 0) != 0)
       fail("more rows than the stated nodes = " + std::to_string(p.nodes));
@@ -232,7 +233,8 @@ class two_sphere_table {
     if (ec) {
       std::error_code ignored;
       std::filesystem::remove(tmp, ignored);
-      throw io_error("mrfluid: cannot rename '" + tmp + "' to two_sphere_table file '" + path + "': " + ec.message());
+      throw io_error("mrfluid: cannot rename '" + tmp + "' to two_sphere_table file '" + path +
+                     "': " + ec.message());
     }
   }
 

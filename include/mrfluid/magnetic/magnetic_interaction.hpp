@@ -105,7 +105,8 @@ class magnetic_interaction {
       const real half = real(0.5) * box.length()[a];
       if (!(rc + skin <= half))
         throw_invalid("magnetic cutoff r_c + skin", rc + skin,
-                      "the magnetic cutoff r_c = " + detail::to_text(rc) + " plus the skin " + detail::to_text(skin) +
+                      "the magnetic cutoff r_c = " + detail::to_text(rc) + " plus the skin " +
+                          detail::to_text(skin) +
                           " must be at most half the periodic box length along axis " + std::to_string(a) +
                           " (L = " + detail::to_text(box.length()[a]) +
                           "): use a larger box, a smaller cutoff_radii/cutoff or a smaller skin");

@@ -14,13 +14,13 @@ TEST_CASE("sizes: products of extents are overflow-checked, allocations bounded 
   CHECK(mrfluid::checked_product(std::array<std::size_t, 3>{2, 3, 4}, "extent") == 24);
   CHECK_THROWS_WITH_AS((void)mrfluid::checked_product(std::array<std::size_t, 2>{big, 4}, "extent"),
                        doctest::Contains("invalid extent = ("), mrfluid::invalid_parameter);
-  CHECK_THROWS_WITH_AS((void)mrfluid::checked_product(std::array<int, 2>{-1, 4}, "n"), doctest::Contains("n = (-1, 4)"),
-                       mrfluid::invalid_parameter);
+  CHECK_THROWS_WITH_AS((void)mrfluid::checked_product(std::array<int, 2>{-1, 4}, "n"),
+                       doctest::Contains("n = (-1, 4)"), mrfluid::invalid_parameter);
   CHECK(mrfluid::require_allocation(10, 8, "count", 10) == 80);
-  CHECK_THROWS_WITH_AS((void)mrfluid::require_allocation(big, 8, "count", big), doctest::Contains("overflows"),
-                       mrfluid::invalid_parameter);
-  CHECK_THROWS_WITH_AS((void)mrfluid::require_allocation(std::size_t(1) << 60, 8, "count", 1), doctest::Contains("bytes"),
-                       mrfluid::invalid_parameter);
+  CHECK_THROWS_WITH_AS((void)mrfluid::require_allocation(big, 8, "count", big),
+                       doctest::Contains("overflows"), mrfluid::invalid_parameter);
+  CHECK_THROWS_WITH_AS((void)mrfluid::require_allocation(std::size_t(1) << 60, 8, "count", 1),
+                       doctest::Contains("bytes"), mrfluid::invalid_parameter);
   CHECK(mrfluid::max_allocation_bytes() > 0);
 }
 
@@ -32,8 +32,8 @@ TEST_CASE("bad input, units: a time step that underflows, overflows or is NaN is
   CHECK_THROWS_WITH_AS(mrfluid::unit_converter(1e200, 0.8, 1e-6, 1000.0), doctest::Contains("time step dt"),
                        mrfluid::invalid_parameter);
   // the message names the inputs it comes from
-  CHECK_THROWS_WITH_AS(mrfluid::unit_converter(1e-200, 0.8, 1e-6, 1000.0), doctest::Contains("lattice_spacing = 1e-200"),
-                       mrfluid::invalid_parameter);
+  CHECK_THROWS_WITH_AS(mrfluid::unit_converter(1e-200, 0.8, 1e-6, 1000.0),
+                       doctest::Contains("lattice_spacing = 1e-200"), mrfluid::invalid_parameter);
   // a finite dt but a force unit that overflows
   CHECK_THROWS_WITH_AS(mrfluid::unit_converter(1e60, 0.8, 1e120, 1e300), doctest::Contains("unit"),
                        mrfluid::invalid_parameter);

@@ -33,9 +33,11 @@ mrfluid::particle_set<2> particles(int n) {
 
 TEST_CASE("bad input, dem: NaN or infinite positions and velocities are refused at initialisation") {
   mrfluid::particle_set<2> p;
-  CHECK_THROWS_WITH_AS(p.add(v2(nan, 1), 0.5, 1.0), doctest::Contains("position[0]"), mrfluid::invalid_parameter);
+  CHECK_THROWS_WITH_AS(p.add(v2(nan, 1), 0.5, 1.0), doctest::Contains("position[0]"),
+                       mrfluid::invalid_parameter);
   CHECK_THROWS_WITH_AS(p.add(v2(1, 1), inf, 1.0), doctest::Contains("radius[0]"), mrfluid::invalid_parameter);
-  CHECK_THROWS_WITH_AS(p.add(v2(1, 1), 0.5, inf), doctest::Contains("density[0]"), mrfluid::invalid_parameter);
+  CHECK_THROWS_WITH_AS(p.add(v2(1, 1), 0.5, inf), doctest::Contains("density[0]"),
+                       mrfluid::invalid_parameter);
   CHECK_THROWS_WITH_AS(p.add_with_mass(v2(1, 1), 0.5, 1.0, v2(inf, 0)), doctest::Contains("velocity[0]"),
                        mrfluid::invalid_parameter);
   CHECK(p.empty());  // nothing was added by a refused call
@@ -86,7 +88,8 @@ TEST_CASE("bad input, dem: a restart into a system of another particle count is 
   two.step(1e-3), two.step(1e-3);
   const auto x0 = two.particles().position;
   const mrfluid::checkpoint_reader r(path);
-  CHECK_THROWS_WITH_AS(two.load(r, "dem."), doctest::Contains("dem.particles (count)"), mrfluid::invalid_parameter);
+  CHECK_THROWS_WITH_AS(two.load(r, "dem."), doctest::Contains("dem.particles (count)"),
+                       mrfluid::invalid_parameter);
   CHECK(two.particles().size() == 2);
   CHECK(two.particles().position == x0);
   CHECK(two.steps() == 2);

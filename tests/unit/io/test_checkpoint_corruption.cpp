@@ -107,8 +107,10 @@ void try_load(const fs::path& path, const std::vector<char>& bytes, outcome& out
     return;
   }
   outcome fo, so;
-  check_load(f, [&](fluid_t& x) { x.load(*r, "fluid."); }, fo);
-  check_load(s, [&](sys_t& x) { x.load(*r, "dem."); }, so);
+  check_load(
+      f, [&](fluid_t& x) { x.load(*r, "fluid."); }, fo);
+  check_load(
+      s, [&](sys_t& x) { x.load(*r, "dem."); }, so);
   if (fo.refused + so.refused > 0) {
     ++out.refused;
   } else {

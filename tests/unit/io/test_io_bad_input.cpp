@@ -20,8 +20,8 @@ namespace {
 constexpr std::size_t huge = std::numeric_limits<std::size_t>::max() / 2;
 
 // A checkpoint with one section whose header is written by hand, checksum valid.
-void write_crafted(const fs::path& path, std::uint64_t sections, std::uint32_t name_length, std::uint32_t type,
-                   std::uint64_t count, std::size_t payload) {
+void write_crafted(const fs::path& path, std::uint64_t sections, std::uint32_t name_length,
+                   std::uint32_t type, std::uint64_t count, std::size_t payload) {
   std::vector<char> b;
   auto put = [&](const void* p, std::size_t n) {
     const auto* c = static_cast<const char*>(p);
@@ -41,12 +41,14 @@ void write_crafted(const fs::path& path, std::uint64_t sections, std::uint32_t n
 }  // namespace
 
 TEST_CASE("bad input, io: VTK sizes that overflow are refused before allocating, naming the extent") {
-  CHECK_THROWS_WITH_AS(mrfluid::vtk_image({huge, 4, 1}), doctest::Contains("points"), mrfluid::invalid_parameter);
+  CHECK_THROWS_WITH_AS(mrfluid::vtk_image({huge, 4, 1}), doctest::Contains("points"),
+                       mrfluid::invalid_parameter);
   CHECK_THROWS_WITH_AS(mrfluid::vtk_image({std::size_t(1) << 40, std::size_t(1) << 30, 1}),
                        doctest::Contains("overflows"), mrfluid::invalid_parameter);
   // a count that does not overflow but would not fit in memory: refused with the bytes needed
-  CHECK_THROWS_WITH_AS(mrfluid::vtk_points(std::size_t(1) << 50, [](std::size_t) { return Eigen::Vector2d(0, 0); }),
-                       doctest::Contains("bytes"), mrfluid::invalid_parameter);
+  CHECK_THROWS_WITH_AS(
+      mrfluid::vtk_points(std::size_t(1) << 50, [](std::size_t) { return Eigen::Vector2d(0, 0); }),
+      doctest::Contains("bytes"), mrfluid::invalid_parameter);
   // a small image still works
   mrfluid::vtk_image ok({2, 2, 1});
   CHECK(ok.size() == 4);
@@ -56,7 +58,8 @@ TEST_CASE("bad input, io: crafted checkpoint lengths are refused (io_error namin
   const fs::path path = fs::temp_directory_path() / "mrfluid_test_crafted.ckpt";
   // a count whose byte size overflows size_t (count * 8 wraps to a small number)
   write_crafted(path, 1, 2, 2, (std::uint64_t(1) << 61) + 1, 8);
-  CHECK_THROWS_WITH_AS(mrfluid::checkpoint_reader{path}, doctest::Contains("section 'ab'"), mrfluid::io_error);
+  CHECK_THROWS_WITH_AS(mrfluid::checkpoint_reader{path}, doctest::Contains("section 'ab'"),
+                       mrfluid::io_error);
   // a count larger than the file
   write_crafted(path, 1, 2, 2, 1000, 8);
   CHECK_THROWS_WITH_AS(mrfluid::checkpoint_reader{path}, doctest::Contains("bytes left"), mrfluid::io_error);
@@ -65,10 +68,12 @@ TEST_CASE("bad input, io: crafted checkpoint lengths are refused (io_error namin
   CHECK_THROWS_WITH_AS(mrfluid::checkpoint_reader{path}, doctest::Contains("name length"), mrfluid::io_error);
   // a section count the file cannot hold
   write_crafted(path, std::uint64_t(1) << 60, 2, 2, 1, 8);
-  CHECK_THROWS_WITH_AS(mrfluid::checkpoint_reader{path}, doctest::Contains("section count"), mrfluid::io_error);
+  CHECK_THROWS_WITH_AS(mrfluid::checkpoint_reader{path}, doctest::Contains("section count"),
+                       mrfluid::io_error);
   // an unknown type code
   write_crafted(path, 1, 2, 99, 1, 8);
-  CHECK_THROWS_WITH_AS(mrfluid::checkpoint_reader{path}, doctest::Contains("type code 99"), mrfluid::io_error);
+  CHECK_THROWS_WITH_AS(mrfluid::checkpoint_reader{path}, doctest::Contains("type code 99"),
+                       mrfluid::io_error);
   // bytes after the last section
   write_crafted(path, 1, 2, 2, 1, 16);
   CHECK_THROWS_WITH_AS(mrfluid::checkpoint_reader{path}, doctest::Contains("after the last section"),
@@ -77,8 +82,8 @@ TEST_CASE("bad input, io: crafted checkpoint lengths are refused (io_error namin
   write_crafted(path, 1, 2, 2, 1, 8);
   const mrfluid::checkpoint_reader r(path);
   std::vector<double> two(2);
-  CHECK_THROWS_WITH_AS(r.read("ab", std::span<double>(two)), doctest::Contains("'ab' holds 1 values, expected 2"),
-                       mrfluid::io_error);
+  CHECK_THROWS_WITH_AS(r.read("ab", std::span<double>(two)),
+                       doctest::Contains("'ab' holds 1 values, expected 2"), mrfluid::io_error);
   fs::remove(path);
 }
 

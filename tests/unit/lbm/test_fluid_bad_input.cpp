@@ -46,8 +46,10 @@ TEST_CASE("bad input, lbm: at() checks its coordinates, at_unchecked() does not"
   const f2 f(p);
   CHECK(f.at({7, 3}).rho == doctest::Approx(1.0));
   CHECK(f.at_unchecked({7, 3}).rho == f.at({7, 3}).rho);
-  CHECK_THROWS_WITH_AS((void)f.at({8, 0}), doctest::Contains("at: coordinate x = 8"), mrfluid::invalid_parameter);
-  CHECK_THROWS_WITH_AS((void)f.at({0, 4}), doctest::Contains("at: coordinate y = 4"), mrfluid::invalid_parameter);
+  CHECK_THROWS_WITH_AS((void)f.at({8, 0}), doctest::Contains("at: coordinate x = 8"),
+                       mrfluid::invalid_parameter);
+  CHECK_THROWS_WITH_AS((void)f.at({0, 4}), doctest::Contains("at: coordinate y = 4"),
+                       mrfluid::invalid_parameter);
   f3::params q;
   q.extent = {4, 4, 2};
   const f3 g(q);
@@ -72,7 +74,8 @@ TEST_CASE("bad input, lbm: a checkpoint of another lattice is refused and the fl
   other.run(1);
   const double mass = other.total_mass();
   const mrfluid::checkpoint_reader r(path);
-  CHECK_THROWS_WITH_AS(other.load(r, "fluid."), doctest::Contains("fluid.extent"), mrfluid::invalid_parameter);
+  CHECK_THROWS_WITH_AS(other.load(r, "fluid."), doctest::Contains("fluid.extent"),
+                       mrfluid::invalid_parameter);
   CHECK(other.total_mass() == mass);
   CHECK(other.steps_done() == 1);
   // a populations section of another length (another prefix's extent forged to match) is refused

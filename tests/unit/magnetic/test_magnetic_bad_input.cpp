@@ -35,7 +35,8 @@ TEST_CASE("bad input, magnetic: a cutoff below the contact distance 2R is refuse
   CHECK_NOTHROW(magnetic_interaction<fixed_dipole<2>>(ok, box, p, 0.25));
 }
 
-TEST_CASE("bad input, magnetic: cutoff + skin beyond half the box is reported as such, not as cell_list.range") {
+TEST_CASE(
+    "bad input, magnetic: cutoff + skin beyond half the box is reported as such, not as cell_list.range") {
   const periodic_box<2> box(V2::Zero(), V2(10, 10), {true, true});
   particle_set<2> p;
   p.add(V2(1, 1), 1.0, 7000);
@@ -51,8 +52,8 @@ TEST_CASE("bad input, magnetic: cutoff + skin beyond half the box is reported as
     CHECK(what.find("L = 10") != std::string::npos);
     CHECK(what.find("cell_list") == std::string::npos);
   }
-  CHECK_THROWS_WITH_AS(magnetic_interaction<fixed_dipole<2>>(model, box, p, -1.0), doctest::Contains("magnetic skin"),
-                       invalid_parameter);
+  CHECK_THROWS_WITH_AS(magnetic_interaction<fixed_dipole<2>>(model, box, p, -1.0),
+                       doctest::Contains("magnetic skin"), invalid_parameter);
 }
 
 TEST_CASE("mu_r = 1 (beta = 0): every solver returns zero moments at once, no NaN, no iterations") {
