@@ -21,8 +21,8 @@ using sys_t = mrfluid::dem_system<2, law_t, mrfluid::velocity_verlet>;
 namespace {
 const mrfluid::periodic_box<2> box(v2(0, 0), v2(10, 10), {true, false});
 const law_t law({.stiffness = 10.0});
-constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-constexpr double inf = std::numeric_limits<double>::infinity();
+constexpr double qnan = std::numeric_limits<double>::quiet_NaN();
+constexpr double pinf = std::numeric_limits<double>::infinity();
 
 mrfluid::particle_set<2> particles(int n) {
   mrfluid::particle_set<2> p;
@@ -33,22 +33,22 @@ mrfluid::particle_set<2> particles(int n) {
 
 TEST_CASE("bad input, dem: NaN or infinite positions and velocities are refused at initialisation") {
   mrfluid::particle_set<2> p;
-  CHECK_THROWS_WITH_AS(p.add(v2(nan, 1), 0.5, 1.0), doctest::Contains("position[0]"),
+  CHECK_THROWS_WITH_AS(p.add(v2(qnan, 1), 0.5, 1.0), doctest::Contains("position[0]"),
                        mrfluid::invalid_parameter);
-  CHECK_THROWS_WITH_AS(p.add(v2(1, 1), inf, 1.0), doctest::Contains("radius[0]"), mrfluid::invalid_parameter);
-  CHECK_THROWS_WITH_AS(p.add(v2(1, 1), 0.5, inf), doctest::Contains("density[0]"),
+  CHECK_THROWS_WITH_AS(p.add(v2(1, 1), pinf, 1.0), doctest::Contains("radius[0]"), mrfluid::invalid_parameter);
+  CHECK_THROWS_WITH_AS(p.add(v2(1, 1), 0.5, pinf), doctest::Contains("density[0]"),
                        mrfluid::invalid_parameter);
-  CHECK_THROWS_WITH_AS(p.add_with_mass(v2(1, 1), 0.5, 1.0, v2(inf, 0)), doctest::Contains("velocity[0]"),
+  CHECK_THROWS_WITH_AS(p.add_with_mass(v2(1, 1), 0.5, 1.0, v2(pinf, 0)), doctest::Contains("velocity[0]"),
                        mrfluid::invalid_parameter);
   CHECK(p.empty());  // nothing was added by a refused call
   auto q = particles(3);
-  q.velocity[1] = v2(0, nan);
+  q.velocity[1] = v2(0, qnan);
   CHECK_THROWS_WITH_AS(sys_t(q, box, law), doctest::Contains("velocity[1]"), mrfluid::invalid_parameter);
   q = particles(3);
-  q.omega[2] = inf;
+  q.omega[2] = pinf;
   CHECK_THROWS_WITH_AS(sys_t(q, box, law), doctest::Contains("omega[2]"), mrfluid::invalid_parameter);
   q = particles(3);
-  q.moment[0] = v2(nan, 0);
+  q.moment[0] = v2(qnan, 0);
   CHECK_THROWS_WITH_AS(sys_t(q, box, law), doctest::Contains("moment[0]"), mrfluid::invalid_parameter);
 }
 
