@@ -37,7 +37,13 @@
 // particles_*.vtp (ParaView), particles_final.csv (x, y, R, chain), summary.csv, and
 // chains.png when python3 and scripts/plot_chains.py are found.
 //
+// --hydrodynamics resolved runs the same start on the planned PSM lattice (474 x 200 nodes at the
+// seed's h, the seed's PSM pair, central differences; docs/planning.md) and adds fluid_*.vti
+// (fluid velocity in m/s) and fluid.pvd; particles.pvd holds the particle series in either mode.
+// Kinetic energies are the real system's (the planner's mass scaling removed).
+//
 //   chain_formation --fraction 10 --seed 1 --out out/chains_10
+//   chain_formation --fraction 10 --hydrodynamics resolved --out out/chains_10_psm
 //   chain_formation --fraction 10 --model tabulated-mutual --out out/chains_10_tabm
 //   chain_formation --table out/chains_5 out/chains_10 ...   (the table vs the seed's times)
 #include <chrono>
@@ -66,7 +72,7 @@
 #include "mrfluid/magnetic/mutual_dipole.hpp"
 #include "mrfluid/observe/chains.hpp"
 #include "mrfluid/observe/steady_state.hpp"
-#include "mrfluid/plan/scene_planner.hpp"
+#include "mrfluid/plan/planned_stepper.hpp"
 
 namespace fs = std::filesystem;
 using namespace mrfluid;
@@ -87,6 +93,7 @@ struct options {
   std::string plot_script = "scripts/plot_chains.py";
   std::string model = "mutual";                            // mutual | fixed | tabulated | tabulated-mutual
   std::string table_file = "two_sphere_table_mu2000.txt";  // the tabulated models' cache
+  bool resolved = false;  // --hydrodynamics resolved: the PSM fluid on the planned lattice
 };
 
 using tabulated_fixed = cutoff_tabulated<2>;
@@ -182,15 +189,45 @@ int run_scene(Stepper& sys, const options& o, const scene_plan& plan, const peri
   int snap = 0;
   bool steady = false;
   std::size_t steps = 0;
+  std::vector<std::pair<double, std::string>> particle_series, fluid_series;
   auto snapshot = [&]() {
     char name[64];
-    std::snprintf(name, sizeof name, "particles_%04d.vtp", snap++);
+    std::snprintf(name, sizeof name, "particles_%04d.vtp", snap);
     write_vtk_particles(fs::path(o.out) / name, sys.particles());
+    particle_series.emplace_back(sys.dem().time(), name);
+    write_vtk_series(fs::path(o.out) / "particles.pvd", particle_series);
+    if constexpr (Stepper::resolved) {  // the fluid velocity [m/s] behind the particles
+      const auto& fl = sys.fluid();
+      const auto m = fl.macroscopic();
+      const double c = plan.velocity_scale();
+      std::vector<double> ux(m.u[0].size()), uy(m.u[1].size());
+      for (std::size_t k = 0; k < ux.size(); ++k) ux[k] = c * m.u[0][k], uy[k] = c * m.u[1][k];
+      std::snprintf(name, sizeof name, "fluid_%04d.vti", snap);
+      vtk_image::lattice({fl.extent()[0], fl.extent()[1], 1}, plan.scene.lattice_spacing)
+          .add_vector("velocity_m_per_s", ux, uy)
+          .write((fs::path(o.out) / name).string());
+      fluid_series.emplace_back(sys.dem().time(), name);
+      write_vtk_series(fs::path(o.out) / "fluid.pvd", fluid_series);
+    }
+    ++snap;
   };
+  auto last_report = std::chrono::steady_clock::now();
   const auto& dem = sys.dem();
   while (dem.time() < o.max_time) {
     sys.step();
     ++steps;
+    if (steps % 500 == 0) {  // progress every ~10 s of wall time
+      const auto now = std::chrono::steady_clock::now();
+      if (std::chrono::duration<double>(now - last_report).count() >= 10.0) {
+        last_report = now;
+        const double wall_s = std::chrono::duration<double>(now - wall0).count();
+        const double rate = static_cast<double>(steps) / wall_s;
+        std::printf("  t = %.4g s (%.1f %% of the %.3g s limit), %.0f steps/s, at most %.0f s to go\n",
+                    dem.time(), 100 * dem.time() / o.max_time, o.max_time, rate,
+                    (o.max_time - dem.time()) / sys.time_step() / rate);
+        std::fflush(stdout);
+      }
+    }
     const magnetic_report& rep = sys.last_magnetic_report();
     fall_backs += rep.fell_back ? 1 : 0;
     iters_max = std::max(iters_max, rep.iterations);
@@ -198,7 +235,7 @@ int run_scene(Stepper& sys, const options& o, const scene_plan& plan, const peri
     if (steps % sample == 0) {
       step_fmag = magnetic_force_max();
       max_fmag = std::max(max_fmag, step_fmag);
-      const double e = dem.kinetic_energy();
+      const double e = plan.kinetic_energy_to_real(dem.kinetic_energy());  // mass-scaled runs: real J
       ke << dem.time() << ',' << e << ',' << rep.iterations << ',' << rep.residual << ','
          << dem.contact_stats().max_overlap_ratio << ',' << step_fmag << ',' << dem.contacts() << '\n';
       contact_history.emplace_back(dem.time(), dem.contacts());
@@ -318,7 +355,12 @@ int main(int argc, char** argv) {
       o.model = next();
     else if (k == "--table-file")
       o.table_file = next();
-    else if (k == "--table") {
+    else if (k == "--hydrodynamics") {
+      const std::string h = next();
+      if (h != "resolved" && h != "free")
+        throw std::runtime_error("--hydrodynamics must be free or resolved");
+      o.resolved = h == "resolved";
+    } else if (k == "--table") {
       while (a + 1 < argc) table.push_back(argv[++a]);
     } else {
       std::fprintf(stderr, "unknown option %s\n", k.c_str());
@@ -406,7 +448,7 @@ int main(int argc, char** argv) {
   bounds.overlap = o.overlap_fraction;
   bounds.load_factor = bounds.load_factor_tabulated = o.force_factor;
   plan_choices choices;
-  choices.hydrodynamics = hydrodynamics_choice::free_draining;
+  choices.hydrodynamics = o.resolved ? hydrodynamics_choice::resolved : hydrodynamics_choice::free_draining;
   choices.magnetic = o.model == "fixed"              ? magnetic_choice::fixed
                      : o.model == "tabulated"        ? magnetic_choice::tabulated
                      : o.model == "tabulated-mutual" ? magnetic_choice::tabulated_mutual
@@ -423,6 +465,7 @@ int main(int argc, char** argv) {
     std::ofstream f(fs::path(o.out) / "plan.txt");
     plan.write_record(f);
   }
+  if (o.resolved) plan.print(std::cout);
 
   dem_params<double> dp;
   dp.allow_above_critical_time_step =
@@ -441,10 +484,19 @@ int main(int argc, char** argv) {
   std::printf("  drag gamma = %.4e kg/s, m/gamma = %.3g s; dt = %.4e s; r_c = %.3g R\n", gamma, t_relax, dt,
               rc / R);
 
-  // ---- run: the coupled stepper without a fluid lattice, for the chosen magnetic model -------
+  // ---- run: the coupled stepper for the chosen magnetic model: without a fluid lattice, or on
+  // the planned PSM lattice (plan/planned_stepper.hpp) from the same start ----------------------
   return std::visit(
       [&](const auto& model) {
         using model_t = std::decay_t<decltype(model)>;
+        if (o.resolved) {
+          particle_set<2> q;  // the same start, at the plan's (mass-scaled) density
+          for (std::size_t i = 0; i < p.size(); ++i) q.add(p.position[i], p.radius[i], plan.particle_density);
+          return with_planned_collision(plan, [&]<class Psm>(std::type_identity<Psm>) {
+            auto sys = make_planned_stepper<Psm>(plan, std::move(q), model);
+            return run_scene(sys, o, plan, box, mp, n, seed_time, dt, E, f_max, R);
+          });
+        }
         using stepper_t =
             coupled_stepper<no_lattice<2>, no_collision, hertz<double>, model_t, overdamped<>, stokes_drag<>>;
         dem_system<2, hertz<double>, overdamped<>> dem0(p, box, hertz<double>({E, nu}), overdamped<>(drag),

@@ -174,3 +174,26 @@ TEST_CASE(
   CHECK(a == doctest::Approx(b).epsilon(0.03));
   CHECK(a > newtonian);  // the chain adds to the carrier's stress
 }
+
+TEST_CASE("plan: the superposition operator with free particles is detected and stopped, not run on") {
+  // docs/coupling.md: the hydrodynamic force on a free particle oscillates and grows with the
+  // superposition solid operator. The run must stop with a named error (a blow-up, a density out of
+  // range or a diverging moment solver) within the plan's steps, never finish with garbage.
+  const auto s = test::pair_scene();
+  auto c = mutual_resolved();
+  c.collision = psm_variant::bgk_superposition;
+  plan_bounds b;
+  b.min_density_ratio = 7;  // the seed's ratio: unstable all the same
+  const auto plan = plan_scene(s, b, c);
+  CHECK(std::any_of(plan.reasons.begin(), plan.reasons.end(),
+                    [](const std::string& r) { return r.find("unstable") != std::string::npos; }));
+  bool stopped = false;
+  try {
+    (void)test::resolved_pair_time(plan);
+  } catch (const instability_error&) {
+    stopped = true;
+  } catch (const solver_divergence&) {
+    stopped = true;
+  }
+  CHECK(stopped);
+}
