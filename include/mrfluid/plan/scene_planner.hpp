@@ -250,7 +250,8 @@ inline void physical_scene::validate() const {
   positive("scene.fluid_density", fluid_density, "[kg/m^3]");
   positive("scene.mu_f", mu_f, "[H/m]");
   positive("scene.field", field, "[A/m]");
-  positive("scene.lattice_spacing", lattice_spacing, "[m]");
+  require(std::isfinite(lattice_spacing) && lattice_spacing >= 0, "scene.lattice_spacing", lattice_spacing,
+          "must be positive [m], or 0 to let the planner choose the resolution");
   positive("scene.duration", duration, "");
   require(permeability_ratio > 1.0 && std::isfinite(permeability_ratio), "scene.permeability_ratio",
           permeability_ratio, "must exceed 1 (paramagnetic particles form chains)");
@@ -308,9 +309,38 @@ inline double scene_plan::predict_wall_seconds(const cost_model& c) const {
   return 1e-9 * per_step * static_cast<double>(steps);
 }
 
+namespace detail {
+scene_plan plan_at_resolution(const physical_scene& s, const plan_bounds& b, const plan_choices& c,
+                              const cost_model& costs);
+}  // namespace detail
+
+/// The resolution, when the scene leaves it open (lattice_spacing = 0): the fastest plan among
+/// the resolutions with drag data, R/h = 3 (the seed's) and 8, that meets every bound.
 inline scene_plan plan_scene(const physical_scene& s, const plan_bounds& b, const plan_choices& c,
                              const cost_model& costs) {
   s.validate();
+  if (s.lattice_spacing > 0) return detail::plan_at_resolution(s, b, c, costs);
+  std::optional<scene_plan> best;
+  std::optional<plan_infeasible> first_refusal;
+  for (const double radius_in_cells : {3.0, 8.0}) {
+    physical_scene at = s;
+    at.lattice_spacing = s.radius / radius_in_cells;
+    try {
+      auto p = detail::plan_at_resolution(at, b, c, costs);
+      if (!best || p.predicted_wall_seconds < best->predicted_wall_seconds) best = std::move(p);
+    } catch (const plan_infeasible& e) {
+      if (!first_refusal) first_refusal = e;
+    }
+  }
+  if (!best) throw *first_refusal;
+  best->reasons.emplace_back(
+      "resolution R/h = " + detail::to_text(best->scene.radius / best->scene.lattice_spacing) +
+      ": the fastest of R/h = 3 and 8 (the drag data) within the bounds");
+  return *best;
+}
+
+inline scene_plan detail::plan_at_resolution(const physical_scene& s, const plan_bounds& b,
+                                             const plan_choices& c, const cost_model& costs) {
   constexpr double pi = std::numbers::pi;
   scene_plan p;
   p.scene = s;

@@ -173,3 +173,22 @@ TEST_CASE("planner: the planned components carry the plan") {
   CHECK(mp.H0.y() == doctest::Approx(1.33e4));
   CHECK(p.steps == static_cast<std::size_t>(std::ceil(0.01 / p.time_step * (1 - 1e-12))));
 }
+
+TEST_CASE("planner: an open resolution is the fastest with drag data that meets the drag bound") {
+  physical_scene s;
+  s.lattice_spacing = 0;  // let the planner choose R/h
+  auto p = plan_scene(s, {}, mutual_resolved());
+  CHECK(s.radius / p.scene.lattice_spacing == doctest::Approx(3.0));  // the seed's R = 3h is cheapest
+  plan_bounds tight;
+  tight.drag_error = 0.05;  // no variant meets 5 % at R = 3 (the seed's pair: 10.4 %), R = 8 does
+  p = plan_scene(s, tight, mutual_resolved());
+  CHECK(s.radius / p.scene.lattice_spacing == doctest::Approx(8.0));
+  CHECK(p.drag_error <= 0.05);
+  tight.drag_error = 0.001;  // nothing meets 0.1 %: refused naming the drag error
+  try {
+    (void)plan_scene(s, tight, mutual_resolved());
+    FAIL("not refused");
+  } catch (const plan_infeasible& e) {
+    CHECK(e.parameter() == "PSM drag error");
+  }
+}
