@@ -34,15 +34,30 @@ MRFLUID_ALWAYS_INLINE constexpr Real equilibrium(Real rho,
   return (L::template w<Real>)[I] * rho * (Real(1) + Real(3) * cu + Real(4.5) * cu * cu - usq15);
 }
 
-/// All Q equilibria.
+/// All Q equilibria, equilibrium<L, i> for every i bit for bit. Opposite directions (c_o = -c_i)
+/// share w rho, 3 c.u and 4.5 (c.u)^2: c_o.u is -(c_i.u) exactly (rounding is symmetric), so
+/// 3 c_o.u = -(3 c_i.u) and (4.5 c_o.u) c_o.u = (4.5 c_i.u) c_i.u, and 1 + 3 c_o.u = 1 - 3 c_i.u.
 template <Lattice L, class Real>
-constexpr std::array<Real, static_cast<std::size_t>(L::q)> equilibria(
+MRFLUID_ALWAYS_INLINE constexpr std::array<Real, static_cast<std::size_t>(L::q)> equilibria(
     Real rho, const std::array<Real, static_cast<std::size_t>(L::d)>& u) noexcept {
   Real usq = sum_start<Real>;
   for (const Real ua : u) usq += ua * ua;
   const Real usq15 = Real(1.5) * usq;
   std::array<Real, static_cast<std::size_t>(L::q)> feq{};
-  unroll<static_cast<std::size_t>(L::q)>([&](auto i) { feq[i] = equilibrium<L, i>(rho, u, usq15); });
+  unroll<static_cast<std::size_t>(L::q)>([&](auto i) {
+    constexpr auto o = static_cast<std::size_t>(L::opposite[i]);
+    if constexpr (i == o) {
+      feq[i] = equilibrium<L, i>(rho, u, usq15);
+    } else if constexpr (i < o) {
+      static_assert((L::template w<Real>)[i] == (L::template w<Real>)[o],
+                    "opposite directions must have equal weights");
+      const Real cu = dot_c<L, i>(u);
+      const Real wrho = (L::template w<Real>)[i] * rho;
+      const Real cu3 = Real(3) * cu, sq = Real(4.5) * cu * cu;
+      feq[i] = wrho * (Real(1) + cu3 + sq - usq15);
+      feq[o] = wrho * (Real(1) - cu3 + sq - usq15);
+    }
+  });
   return feq;
 }
 

@@ -246,51 +246,93 @@ class psm {
 
   // Forced = false: ctx.force == 0 and the vanishing Guo source terms are dropped (they would add
   // +-0 to nonzero populations, which changes no bit).
+  //
+  // Nearly every covered node has one covering particle: that case is inlined into the sweep with
+  // the node's arrays in registers; the general case (a shared cell) stays out of line. Both do the
+  // same operations in the same order, so they agree bit for bit.
   template <bool Forced, Lattice L, class Real, class Cell>
-  [[gnu::noinline]] void solid_collide(const collision_context<L, Real, Cell>& ctx,
-                                       population_array<L, Real>& f) const noexcept {
-    constexpr auto q = static_cast<std::size_t>(L::q);
-    constexpr auto d = static_cast<std::size_t>(L::d);
-    auto* const entries = ctx.cell.entries;
-    const auto at = [entries](auto e) -> auto& { return entries[static_cast<std::size_t>(e)]; };
-    const Real omega = ctx.omega;
-    const Real tau = Real(1) / omega;
-    Real gsum(0);
-    for (auto e = ctx.cell.head; e != Cell::none; e = at(e).next) gsum += at(e).gamma;
-    const Real gamma = std::min(gsum, Real(1));
-    const Real b = Weighting::weight(gamma, tau);
+  MRFLUID_ALWAYS_INLINE void solid_collide(const collision_context<L, Real, Cell>& ctx,
+                                           population_array<L, Real>& f) const noexcept {
+    auto& first = ctx.cell.entries[static_cast<std::size_t>(ctx.cell.head)];
+    if (first.next == Cell::none) [[likely]] {
+      solid_collide_one<Forced>(ctx, f, first);
+    } else {
+      solid_collide_shared<Forced>(ctx, f);
+    }
+  }
+
+  template <bool Forced, Lattice L, class Real, class Cell, class Entry>
+  MRFLUID_ALWAYS_INLINE void solid_collide_one(const collision_context<L, Real, Cell>& ctx,
+                                               population_array<L, Real>& f, Entry& en) const noexcept {
+    const Real gsum = Real(0) + en.gamma;
+    const Real b = Weighting::weight(std::min(gsum, Real(1)), Real(1) / ctx.omega);
     const Real share = gsum > Real(0) ? b / gsum : Real(0);
     const population_array<L, Real> feq = equilibria<L, Real>(ctx.rho, ctx.u);
-    // The solid operators see u_B = u - B F / (2 rho): only the fluid share (1 - B) of the body
-    // force shifts the velocity (see the file comment). Unforced, u_B = u.
-    population_array<L, Real> feq_b;
-    if constexpr (Forced) {
-      std::array<Real, d> ub = ctx.u;
-      const Real k = Real(0.5) * b / ctx.rho;
-      for (std::size_t a = 0; a < d; ++a) ub[a] -= k * ctx.force[a];
-      feq_b = equilibria<L, Real>(ctx.rho, ub);
-    }
-    const population_array<L, Real>& feq_solid_op = Forced ? feq_b : feq;
+    const population_array<L, Real> feq_op = Forced ? solid_view_equilibria(ctx, b) : feq;
+    population_array<L, Real> solid{};
+    add_solid_term(ctx, f, feq_op, en, share * en.gamma, solid);
+    fluid_share<Forced>(ctx, f, feq, b, solid);
+  }
+
+  template <bool Forced, Lattice L, class Real, class Cell>
+  [[gnu::noinline]] void solid_collide_shared(const collision_context<L, Real, Cell>& ctx,
+                                              population_array<L, Real>& f) const noexcept {
+    auto* const entries = ctx.cell.entries;
+    const auto at = [entries](auto e) -> auto& { return entries[static_cast<std::size_t>(e)]; };
+    Real gsum(0);
+    for (auto e = ctx.cell.head; e != Cell::none; e = at(e).next) gsum += at(e).gamma;
+    const Real b = Weighting::weight(std::min(gsum, Real(1)), Real(1) / ctx.omega);
+    const Real share = gsum > Real(0) ? b / gsum : Real(0);
+    const population_array<L, Real> feq = equilibria<L, Real>(ctx.rho, ctx.u);
+    const population_array<L, Real> feq_op = Forced ? solid_view_equilibria(ctx, b) : feq;
     population_array<L, Real> solid{};
     for (auto e = ctx.cell.head; e != Cell::none; e = at(e).next) {
-      auto& en = at(e);
-      const Real bp = share * en.gamma;
-      std::array<Real, d> us{};
-      for (std::size_t a = 0; a < d; ++a) us[a] = en.velocity[static_cast<std::ptrdiff_t>(a)];
-      const population_array<L, Real> feq_solid = equilibria<L, Real>(ctx.rho, us);
-      std::array<Real, d> force{};
-      unroll<q>([&](auto i) {
-        const Real v = bp * SolidOperator::template term<L, i>(f, feq_solid_op, feq_solid, omega);
-        solid[i] += v;
-        unroll<d>([&](auto a) {
-          constexpr int ca = L::c[i][a];
-          if constexpr (ca == 1) force[a] -= v;
-          if constexpr (ca == -1) force[a] += v;
-        });
-      });
-      for (std::size_t a = 0; a < d; ++a) en.force[static_cast<std::ptrdiff_t>(a)] = force[a];
+      add_solid_term(ctx, f, feq_op, at(e), share * at(e).gamma, solid);
     }
-    // The fluid share: the fluid collision's change of f, weighted by 1 - B.
+    fluid_share<Forced>(ctx, f, feq, b, solid);
+  }
+
+  // The solid operators see u_B = u - B F / (2 rho): only the fluid share (1 - B) of the body
+  // force shifts the velocity (see the file comment).
+  template <Lattice L, class Real, class Cell>
+  MRFLUID_ALWAYS_INLINE static population_array<L, Real> solid_view_equilibria(
+      const collision_context<L, Real, Cell>& ctx, Real b) noexcept {
+    std::array<Real, static_cast<std::size_t>(L::d)> ub = ctx.u;
+    const Real k = Real(0.5) * b / ctx.rho;
+    for (std::size_t a = 0; a < ub.size(); ++a) ub[a] -= k * ctx.force[a];
+    return equilibria<L, Real>(ctx.rho, ub);
+  }
+
+  /// One covering particle's share bp of the solid term, added to `solid`; its force to the entry.
+  template <Lattice L, class Real, class Cell, class Entry>
+  MRFLUID_ALWAYS_INLINE static void add_solid_term(const collision_context<L, Real, Cell>& ctx,
+                                                   const population_array<L, Real>& f,
+                                                   const population_array<L, Real>& feq_op, Entry& en,
+                                                   Real bp, population_array<L, Real>& solid) noexcept {
+    constexpr auto q = static_cast<std::size_t>(L::q);
+    constexpr auto d = static_cast<std::size_t>(L::d);
+    std::array<Real, d> us{};
+    for (std::size_t a = 0; a < d; ++a) us[a] = en.velocity[static_cast<std::ptrdiff_t>(a)];
+    const population_array<L, Real> feq_solid = equilibria<L, Real>(ctx.rho, us);
+    std::array<Real, d> force{};
+    unroll<q>([&](auto i) {
+      const Real v = bp * SolidOperator::template term<L, i>(f, feq_op, feq_solid, ctx.omega);
+      solid[i] += v;
+      unroll<d>([&](auto a) {
+        constexpr int ca = L::c[i][a];
+        if constexpr (ca == 1) force[a] -= v;
+        if constexpr (ca == -1) force[a] += v;
+      });
+    });
+    for (std::size_t a = 0; a < d; ++a) en.force[static_cast<std::ptrdiff_t>(a)] = force[a];
+  }
+
+  /// The fluid share: the fluid collision's change of f weighted by 1 - B, plus the solid term.
+  template <bool Forced, Lattice L, class Real, class Cell>
+  MRFLUID_ALWAYS_INLINE void fluid_share(const collision_context<L, Real, Cell>& ctx,
+                                         population_array<L, Real>& f, const population_array<L, Real>& feq,
+                                         Real b, const population_array<L, Real>& solid) const noexcept {
+    constexpr auto q = static_cast<std::size_t>(L::q);
     const Real fluid = Real(1) - b;
     population_array<L, Real> relax, source;
     const collision_context<L, Real> plain{ctx.node, ctx.rho, ctx.u, ctx.force, ctx.omega, {}};
