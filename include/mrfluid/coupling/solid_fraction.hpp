@@ -135,7 +135,8 @@ MRFLUID_ALWAYS_INLINE Real disc_rectangle_area_from(Real cx, Real cy, Real r, Re
   if (!(r > Real(0)) || !(x1 > x0) || !(y1 > y0)) return Real(0);
   const Real ax = x0 - cx, bx = x1 - cx, ay = y0 - cy, by = y1 - cy;
   // Nearest and farthest points of the rectangle from the centre: empty and full cells are exact.
-  const Real nx = std::max({ax, Real(0), -bx}), ny = std::max({ay, Real(0), -by});
+  // std::max({a, b, c}) folds left with operator< like the nested form, which inlines better.
+  const Real nx = std::max(std::max(ax, Real(0)), -bx), ny = std::max(std::max(ay, Real(0)), -by);
   if (nx * nx + ny * ny >= r * r) return Real(0);
   const Real fx = std::max(-ax, bx), fy = std::max(-ay, by);
   if (fx * fx + fy * fy <= r * r) return (x1 - x0) * (y1 - y0);
@@ -291,6 +292,13 @@ void for_each_covered_cell(const lattice_extent<Dim>& lat, const Eigen::Matrix<R
         col[std::size_t(c)] = detail::corner_line<Real>::column(Real(lo[0] + c) - x[0], r);
       for (int w = 0; w < rows; ++w)
         row[std::size_t(w)] = detail::corner_line<Real>::row(Real(lo[1] + w) - x[1], r);
+      std::array<int, max_corner_lines> fold_x, fold_y;  // NOLINT: set before use
+      const auto fold = [](int v, int n) {
+        const int w = v % n;
+        return w < 0 ? w + n : w;
+      };
+      for (int c = 0; c + 1 < columns; ++c) fold_x[std::size_t(c)] = fold(lo[0] + c, lat.n[0]);
+      for (int w = 0; w + 1 < rows; ++w) fold_y[std::size_t(w)] = fold(lo[1] + w, lat.n[1]);
       for (int j = lo[1]; j <= hi[1]; ++j) {
         for (int i = lo[0]; i <= hi[0]; ++i) {
           const auto c0 = std::size_t(i - lo[0]), w0 = std::size_t(j - lo[1]);
@@ -303,12 +311,7 @@ void for_each_covered_cell(const lattice_extent<Dim>& lat, const Eigen::Matrix<R
               });
           if (!(g > Real(0))) continue;
           const vec offset(Real(i) + Real(0.5) - x[0], Real(j) + Real(0.5) - x[1]);
-          std::array<int, Dim> node{};
-          for (std::size_t k = 0; k < 2; ++k) {
-            const int w = (k == 0 ? i : j) % lat.n[k];
-            node[k] = w < 0 ? w + lat.n[k] : w;
-          }
-          f(node, static_cast<const vec&>(offset), g);
+          f(std::array<int, Dim>{fold_x[c0], fold_y[w0]}, static_cast<const vec&>(offset), g);
         }
       }
       return;
@@ -454,15 +457,15 @@ class solid_coverage {
             "positions, radii, velocities and angular velocities must have the same length");
     clear();
     for (std::size_t p = 0; p < x.size(); ++p) {
-      require(r[p] > Real(0), "radius[" + std::to_string(p) + "]", r[p], "must be positive");
+      if (!(r[p] > Real(0))) require(false, "radius[" + std::to_string(p) + "]", r[p], "must be positive");
       for_each_covered_cell<Dim, Real>(lat_, x[p], r[p],
                                        [&](const std::array<int, Dim>& cell, const vector& off, Real g) {
                                          const std::size_t node = lat_.linear(cell);
-                                         entry e{node, static_cast<index>(p),   head_[node],   g,
-                                                 off,  v[p] + cross(w[p], off), vector::Zero()};
+                                         const index next = head_[node];
                                          head_[node] = static_cast<index>(entries_.size());
                                          mark(cell);
-                                         entries_.push_back(e);
+                                         entries_.push_back({node, static_cast<index>(p), next, g, off,
+                                                             v[p] + cross(w[p], off), vector::Zero()});
                                        });
     }
     require(entries_.size() < std::size_t(INT32_MAX), "coverage entries", entries_.size(),
