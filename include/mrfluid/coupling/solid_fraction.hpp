@@ -458,15 +458,15 @@ class solid_coverage {
     clear();
     for (std::size_t p = 0; p < x.size(); ++p) {
       if (!(r[p] > Real(0))) require(false, "radius[" + std::to_string(p) + "]", r[p], "must be positive");
-      for_each_covered_cell<Dim, Real>(lat_, x[p], r[p],
-                                       [&](const std::array<int, Dim>& cell, const vector& off, Real g) {
-                                         const std::size_t node = lat_.linear(cell);
-                                         const index next = head_[node];
-                                         head_[node] = static_cast<index>(entries_.size());
-                                         mark(cell);
-                                         entries_.push_back({node, static_cast<index>(p), next, g, off,
-                                                             v[p] + cross(w[p], off), vector::Zero()});
-                                       });
+      for_each_covered_cell<Dim, Real>(
+          lat_, x[p], r[p], [&](const std::array<int, Dim>& cell, const vector& off, Real g) {
+            const std::size_t node = lat_.linear(cell);
+            const index next = head_[node];
+            head_[node] = static_cast<index>(entries_.size());
+            mark(cell);
+            entries_.push_back(
+                {node, static_cast<index>(p), next, g, off, v[p] + cross(w[p], off), vector::Zero()});
+          });
     }
     require(entries_.size() < std::size_t(INT32_MAX), "coverage entries", entries_.size(),
             "at most 2^31 - 1 (node, particle) overlaps");

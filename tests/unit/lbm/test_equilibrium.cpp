@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <mrfluid/lattice/D2Q9.hpp>
@@ -35,6 +36,33 @@ void check_equilibrium_moments() {
     }
 }
 
+// equilibria computes opposite directions together; each value must be equilibrium<L, i>'s bit
+// for bit (the PSM and initialisation results depend on it), zero and signed velocities included.
+template <class L>
+void check_equilibria_match_single() {
+  constexpr auto D = std::size_t(L::d);
+  std::uint64_t s = 0x9e3779b97f4a7c15ULL;
+  const auto next = [&s] {
+    s ^= s << 13, s ^= s >> 7, s ^= s << 17;
+    return double(s >> 11) * 0x1.0p-53;  // [0, 1)
+  };
+  for (int k = 0; k < 20000; ++k) {
+    std::array<double, D> u{};
+    for (std::size_t a = 0; a < D; ++a)
+      u[a] = std::size_t(k % 7) == a ? 0.0 : (next() - 0.5) * (k % 3 == 0 ? 1e-9 : 0.3);
+    const double rho = 0.5 + next();
+    const auto feq = mrfluid::equilibria<L>(rho, u);
+    double usq = -0.0;
+    for (const double ua : u) usq += ua * ua;
+    bool same = true;
+    mrfluid::unroll<std::size_t(L::q)>([&](auto i) {
+      const double one = mrfluid::equilibrium<L, i>(rho, u, 1.5 * usq);
+      same = same && std::bit_cast<std::uint64_t>(one) == std::bit_cast<std::uint64_t>(feq[i]);
+    });
+    CHECK(same);
+  }
+}
+
 template <class L>
 void check_guo_source() {
   constexpr auto D = std::size_t(L::d);
@@ -59,6 +87,11 @@ void check_guo_source() {
 TEST_CASE("equilibrium moments: density, momentum, momentum flux") {
   check_equilibrium_moments<mrfluid::D2Q9>();
   check_equilibrium_moments<mrfluid::D3Q19>();
+}
+
+TEST_CASE("equilibria: every direction bit for bit equilibrium<L, i>") {
+  check_equilibria_match_single<mrfluid::D2Q9>();
+  check_equilibria_match_single<mrfluid::D3Q19>();
 }
 
 TEST_CASE("Guo source: zero mass, momentum F") {
