@@ -60,6 +60,20 @@
 // bit (so that the result does not depend on how a row is split, nor on the streaming scheme).
 // Without the hook (mrfluid::bgk), or in a plain step(), the row loop is the plain one, unchanged.
 //
+// Optional: run cells, for a field whose runs come in two kinds. A run marked `uniform` (node_run::
+// uniform) holds only nodes whose data the field also keeps by run, in arrays indexed by
+// node_run::slot + (node - lo) (solid_coverage: the nodes covered by exactly one particle), so that
+// a loop over the run reads them contiguously and vectorises. A field that marks runs uniform has
+//
+//     run_cell(std::size_t slot)   -> the cell of that node, a second cell type (RunCell)
+//     finish()                     -> called once after every sweep that used run cells (e.g.
+//                                     to copy what the policy wrote there back)
+//
+// and the solver, when its policy accepts that cell type, collides the nodes of a uniform run with
+// ctx.cell = run_cell(slot) instead of cell(node); the two must give the same result bit for bit.
+// A uniform run never holds the first or last node of an x-row (the solver may collide those one
+// by one through cell(node)).
+//
 // Optional: prepare(omega). lattice_fluid calls policy.prepare(1/tau) once, in its constructor, so
 // that a policy can keep what depends only on the fluid's relaxation rate (mrfluid::trt keeps
 // tau-); collide must still give the same result for any ctx.omega without it.
@@ -117,6 +131,8 @@ concept CollisionModel = Lattice<L> && std::floating_point<Real> && std::copy_co
 struct node_run {
   std::size_t lo;
   std::size_t hi;
+  std::size_t slot = 0;  ///< a uniform run: the run-cell index of node lo (see run cells above)
+  bool uniform = false;  ///< whether the run's nodes have run cells
 };
 
 /// Per-node data for lattice_fluid::step(field) (see the contract above).
@@ -124,6 +140,13 @@ template <class F>
 concept NodeField = requires(F& field, std::size_t node, std::size_t first, std::size_t count) {
   field.cell(node);
   { field.runs(first, count) } -> std::convertible_to<std::span<const node_run>>;
+};
+
+/// A node field with run cells (see the contract above).
+template <class F>
+concept RunCellField = NodeField<F> && requires(F& field, std::size_t slot) {
+  field.run_cell(slot);
+  field.finish();
 };
 
 /// The cell data type of a node field.

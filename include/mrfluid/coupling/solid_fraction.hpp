@@ -126,22 +126,33 @@ struct gauss_legendre_01 {
 }  // namespace detail
 
 namespace detail {
-/// disc_rectangle_area with the corner areas from corner(k), k = 0..3 for the corners (x1, y1),
-/// (x0, y1), (x1, y0), (x0, y0) relative to the centre, so that a caller may share the corners of
-/// neighbouring cells; the same operations in the same order as disc_rectangle_area.
+/// A cell's extent [x0, x1] along one axis relative to the disc centre c: what the area's tests
+/// need from that axis (a caller may compute it once per column or row and share it).
+template <class Real>
+struct cell_extent {
+  Real lo, hi;    ///< x0 - c, x1 - c
+  Real near2;     ///< squared distance of the nearest point of [x0, x1] from c
+  Real far2;      ///< squared distance of the farthest point
+  Real width;     ///< x1 - x0
+  bool nonempty;  ///< x1 > x0
+  static MRFLUID_ALWAYS_INLINE cell_extent of(Real x0, Real x1, Real c) noexcept {
+    const Real a = x0 - c, b = x1 - c;
+    const Real n = std::max(std::max(a, Real(0)), -b), f = std::max(-a, b);
+    return {a, b, n * n, f * f, x1 - x0, x1 > x0};
+  }
+};
+
+/// The disc's area in the cell ex x ey (radius r), with the corner areas from corner(k), k = 0..3
+/// for the corners (x1, y1), (x0, y1), (x1, y0), (x0, y0) relative to the centre, so that a
+/// caller may share the corners of neighbouring cells. Empty and full cells are exact.
 template <class Real, class Corner>
-MRFLUID_ALWAYS_INLINE Real disc_rectangle_area_from(Real cx, Real cy, Real r, Real x0, Real x1, Real y0,
-                                                    Real y1, Corner&& corner) noexcept {
-  if (!(r > Real(0)) || !(x1 > x0) || !(y1 > y0)) return Real(0);
-  const Real ax = x0 - cx, bx = x1 - cx, ay = y0 - cy, by = y1 - cy;
-  // Nearest and farthest points of the rectangle from the centre: empty and full cells are exact.
-  // std::max({a, b, c}) folds left with operator< like the nested form, which inlines better.
-  const Real nx = std::max(std::max(ax, Real(0)), -bx), ny = std::max(std::max(ay, Real(0)), -by);
-  if (nx * nx + ny * ny >= r * r) return Real(0);
-  const Real fx = std::max(-ax, bx), fy = std::max(-ay, by);
-  if (fx * fx + fy * fy <= r * r) return (x1 - x0) * (y1 - y0);
-  const Real a = corner(0, bx, by) - corner(1, ax, by) - corner(2, bx, ay) + corner(3, ax, ay);
-  return std::clamp(a, Real(0), (x1 - x0) * (y1 - y0));
+MRFLUID_ALWAYS_INLINE Real disc_cell_area(const cell_extent<Real>& ex, const cell_extent<Real>& ey, Real r,
+                                          Corner&& corner) noexcept {
+  if (!(r > Real(0)) || !ex.nonempty || !ey.nonempty) return Real(0);
+  if (ex.near2 + ey.near2 >= r * r) return Real(0);
+  if (ex.far2 + ey.far2 <= r * r) return ex.width * ey.width;
+  const Real a = corner(0) - corner(1) - corner(2) + corner(3);
+  return std::clamp(a, Real(0), ex.width * ey.width);
 }
 }  // namespace detail
 
@@ -150,8 +161,10 @@ template <class Real>
 [[nodiscard]] Real disc_rectangle_area(Real cx, Real cy, Real r, Real x0, Real x1, Real y0,
                                        Real y1) noexcept {
   static_assert(std::is_floating_point_v<Real>, "disc_rectangle_area: Real must be a floating-point type");
-  return detail::disc_rectangle_area_from(
-      cx, cy, r, x0, x1, y0, y1, [r](int, Real x, Real y) { return detail::disc_corner_area(x, y, r); });
+  const auto ex = detail::cell_extent<Real>::of(x0, x1, cx), ey = detail::cell_extent<Real>::of(y0, y1, cy);
+  return detail::disc_cell_area(ex, ey, r, [&](int k) {
+    return detail::disc_corner_area(k == 0 || k == 2 ? ex.hi : ex.lo, k < 2 ? ey.hi : ey.lo, r);
+  });
 }
 
 /// Volume of the ball (centre c, radius r) inside the box [lo, hi], by Gauss-Legendre quadrature
@@ -292,25 +305,38 @@ void for_each_covered_cell(const lattice_extent<Dim>& lat, const Eigen::Matrix<R
         col[std::size_t(c)] = detail::corner_line<Real>::column(Real(lo[0] + c) - x[0], r);
       for (int w = 0; w < rows; ++w)
         row[std::size_t(w)] = detail::corner_line<Real>::row(Real(lo[1] + w) - x[1], r);
-      std::array<int, max_corner_lines> fold_x, fold_y;  // NOLINT: set before use
+      // Per column and row of cells: the folded node coordinate, the tests' extent and the offset
+      // of the cell centre (the same values as the per-cell path's).
+      std::array<int, max_corner_lines> fold_x, fold_y;                      // NOLINT: set before use
+      std::array<detail::cell_extent<Real>, max_corner_lines> ext_x, ext_y;  // NOLINT: set before use
+      std::array<Real, max_corner_lines> off_x, off_y;                       // NOLINT: set before use
       const auto fold = [](int v, int n) {
         const int w = v % n;
         return w < 0 ? w + n : w;
       };
-      for (int c = 0; c + 1 < columns; ++c) fold_x[std::size_t(c)] = fold(lo[0] + c, lat.n[0]);
-      for (int w = 0; w + 1 < rows; ++w) fold_y[std::size_t(w)] = fold(lo[1] + w, lat.n[1]);
-      for (int j = lo[1]; j <= hi[1]; ++j) {
-        for (int i = lo[0]; i <= hi[0]; ++i) {
-          const auto c0 = std::size_t(i - lo[0]), w0 = std::size_t(j - lo[1]);
-          const Real x0 = Real(i), y0 = Real(j);
-          const Real g = detail::disc_rectangle_area_from(
-              x[0], x[1], r, x0, x0 + Real(1), y0, y0 + Real(1), [&](int k, Real, Real) {
-                // corner k: 0 (x1, y1), 1 (x0, y1), 2 (x1, y0), 3 (x0, y0)
-                const std::size_t ci = c0 + (k == 0 || k == 2 ? 1 : 0), wi = w0 + (k < 2 ? 1 : 0);
-                return detail::corner_line<Real>::area(col[ci], row[wi], r);
-              });
+      for (int c = 0; c + 1 < columns; ++c) {
+        const auto k = std::size_t(c);
+        const Real x0 = Real(lo[0] + c);
+        fold_x[k] = fold(lo[0] + c, lat.n[0]);
+        ext_x[k] = detail::cell_extent<Real>::of(x0, x0 + Real(1), x[0]);
+        off_x[k] = x0 + Real(0.5) - x[0];
+      }
+      for (int w = 0; w + 1 < rows; ++w) {
+        const auto k = std::size_t(w);
+        const Real y0 = Real(lo[1] + w);
+        fold_y[k] = fold(lo[1] + w, lat.n[1]);
+        ext_y[k] = detail::cell_extent<Real>::of(y0, y0 + Real(1), x[1]);
+        off_y[k] = y0 + Real(0.5) - x[1];
+      }
+      for (std::size_t w0 = 0; w0 + 1 < std::size_t(rows); ++w0) {
+        for (std::size_t c0 = 0; c0 + 1 < std::size_t(columns); ++c0) {
+          const Real g = detail::disc_cell_area(ext_x[c0], ext_y[w0], r, [&](int k) {
+            // corner k: 0 (x1, y1), 1 (x0, y1), 2 (x1, y0), 3 (x0, y0)
+            const std::size_t ci = c0 + (k == 0 || k == 2 ? 1 : 0), wi = w0 + (k < 2 ? 1 : 0);
+            return detail::corner_line<Real>::area(col[ci], row[wi], r);
+          });
           if (!(g > Real(0))) continue;
-          const vec offset(Real(i) + Real(0.5) - x[0], Real(j) + Real(0.5) - x[1]);
+          const vec offset(off_x[c0], off_y[w0]);
           f(std::array<int, Dim>{fold_x[c0], fold_y[w0]}, static_cast<const vec&>(offset), g);
         }
       }
@@ -359,7 +385,12 @@ void for_each_covered_cell(const lattice_extent<Dim>& lat, const Eigen::Matrix<R
 /// loop uses so that the uncovered nodes take the vectorised fluid path
 /// (concepts/collision.hpp, covered runs). build() finds them from a bit per node (rows padded to
 /// 64-bit words, scanned a word at a time for 0/1 transitions: O(nodes / 64 + runs)); no
-/// allocation once the capacity of the largest map so far is reached.
+/// allocation once the capacity of the largest map so far is reached. The runs are split where a
+/// node's covering changes between one particle and several: the one-particle runs are uniform
+/// (concepts/collision.hpp, run cells), their nodes' fraction and velocity copied field by field
+/// in run order (run_cell), and finish() copies the forces psm left there into the entries. So
+/// a hand edit of an entry's gamma or velocity does not reach the sweep: rebuild, or call
+/// set_velocities().
 template <int Dim, class Real = double>
 class solid_coverage {
  public:
@@ -405,6 +436,35 @@ class solid_coverage {
   /// The node field's cell (lattice_fluid::step(coverage) calls it at the nodes of the runs).
   [[nodiscard]] cell_view cell(std::size_t node) noexcept { return {entries_.data(), head_[node]}; }
 
+  /// The run cell of a node covered by one particle (concepts/collision.hpp, run cells): that
+  /// particle's fraction (in (0, 1]: a single particle's share of a cell is never scaled) and
+  /// velocity, copied by build() field by field in run order so that the sweep reads them
+  /// contiguously, and the slot its force goes to (finish() copies it into the entry).
+  struct run_cell_view {
+    using real = Real;
+    static constexpr int dimension = Dim;
+    const Real* gamma;
+    std::array<const Real*, Dim> velocity;
+    std::array<Real*, Dim> force;
+    std::size_t slot;
+  };
+  [[nodiscard]] run_cell_view run_cell(std::size_t slot) noexcept {
+    run_cell_view c{slot_gamma_.data(), {}, {}, slot};
+    for (std::size_t a = 0; a < std::size_t(Dim); ++a) {
+      c.velocity[a] = slot_velocity_[a].data();
+      c.force[a] = slot_force_[a].data();
+    }
+    return c;
+  }
+  /// After a sweep with run cells: their forces into the entries.
+  void finish() noexcept {
+    for (std::size_t k = 0; k < slots_; ++k) {
+      entry& e = entries_[static_cast<std::size_t>(slot_entry_[k])];
+      for (std::size_t a = 0; a < std::size_t(Dim); ++a)
+        e.force[static_cast<Eigen::Index>(a)] = slot_force_[a][k];
+    }
+  }
+
   /// First entry of a node (none for a pure fluid node); follow entry::next.
   [[nodiscard]] index head(std::size_t node) const noexcept { return head_[node]; }
   [[nodiscard]] const std::vector<index>& heads() const noexcept { return head_; }
@@ -446,6 +506,7 @@ class solid_coverage {
     }
     if (!runs_.empty()) std::fill(row_first_.begin(), row_first_.end(), std::size_t(0));
     runs_.clear();
+    slots_ = 0;
   }
 
   /// Rebuilds the map from particle centres x, radii r, velocities v and angular velocities w, all
@@ -485,6 +546,12 @@ class solid_coverage {
         }
       }
     }
+    if (slot_entry_.size() < entries_.size()) {  // room for a run cell per entry (grows only)
+      slot_entry_.resize(entries_.size());
+      slot_gamma_.resize(entries_.size());
+      for (std::size_t a = 0; a < std::size_t(Dim); ++a)
+        slot_velocity_[a].resize(entries_.size()), slot_force_[a].resize(entries_.size());
+    }
     if (bits_dirty_) find_runs();
   }
 
@@ -496,6 +563,11 @@ class solid_coverage {
       const auto p = static_cast<std::size_t>(e.particle);
       require(p < v.size() && p < w.size(), "particle velocities", v.size(), "one per particle of the map");
       e.velocity = v[p] + cross(w[p], e.offset);
+    }
+    for (std::size_t k = 0; k < slots_; ++k) {
+      const entry& e = entries_[static_cast<std::size_t>(slot_entry_[k])];
+      for (std::size_t a = 0; a < std::size_t(Dim); ++a)
+        slot_velocity_[a][k] = e.velocity[static_cast<Eigen::Index>(a)];
     }
   }
 
@@ -546,16 +618,46 @@ class solid_coverage {
           if (!in) {
             lo = x;
           } else {
-            runs_.push_back(node_run{off + lo, off + x});
+            add_run(off, off + lo, off + x);
           }
           in = !in;
           t &= t - 1;
         }
       }
-      if (in) runs_.push_back(node_run{off + lo, off + nx_});  // a run that ends the row
+      if (in) add_run(off, off + lo, off + nx_);  // a run that ends the row
     }
     row_first_[rows] = runs_.size();
     bits_dirty_ = false;
+  }
+
+  /// Whether a covered node gets a run cell: one covering particle, not at either end of its row.
+  [[nodiscard]] bool one_particle(std::size_t node, std::size_t row_offset) const noexcept {
+    const std::size_t x = node - row_offset;
+    return x != 0 && x + 1 != nx_ && entries_[static_cast<std::size_t>(head_[node])].next == none;
+  }
+
+  /// The covered run [lo, hi) of the row at row_offset, split into uniform runs (one particle per
+  /// node, their data appended to the run cells) and the others.
+  void add_run(std::size_t row_offset, std::size_t lo, std::size_t hi) {
+    for (std::size_t b = lo; b < hi;) {
+      const bool one = one_particle(b, row_offset);
+      std::size_t e = b + 1;
+      while (e < hi && one_particle(e, row_offset) == one) ++e;
+      node_run r{b, e};
+      if (one) {
+        r.uniform = true;
+        r.slot = slots_;
+        for (std::size_t n = b; n < e; ++n, ++slots_) {
+          const entry& en = entries_[static_cast<std::size_t>(head_[n])];
+          slot_entry_[slots_] = head_[n];
+          slot_gamma_[slots_] = en.gamma;
+          for (std::size_t a = 0; a < std::size_t(Dim); ++a)
+            slot_velocity_[a][slots_] = en.velocity[static_cast<Eigen::Index>(a)];
+        }
+      }
+      runs_.push_back(r);
+      b = e;
+    }
   }
 
   lattice_extent<Dim> lat_;
@@ -567,6 +669,12 @@ class solid_coverage {
   bool bits_dirty_ = false;             ///< bits set since the last find_runs()
   std::vector<node_run> runs_;          ///< covered nodes as runs along x, sorted
   std::vector<std::size_t> row_first_;  ///< per row: its first run in runs_ (rows + 1 entries)
+  // Run cells (nodes covered by one particle), in the order of the uniform runs: the entry, its
+  // fraction and velocity, and the force the sweep leaves for finish().
+  std::size_t slots_ = 0;  ///< run cells in use
+  std::vector<index> slot_entry_;
+  std::vector<Real> slot_gamma_;
+  std::array<std::vector<Real>, Dim> slot_velocity_, slot_force_;
 };
 
 }  // namespace mrfluid

@@ -19,7 +19,10 @@
 // the policy's collide sees gets field.cell(node) in its context. With the covered-runs hook
 // (mrfluid::SplitCollisionModel; psm) each row is split at field.runs(...): the nodes outside them
 // go through the policy's plain() collision in the vectorised loop, the runs through its collide;
-// other policies, and a plain step(), get the single loop unchanged.
+// other policies, and a plain step(), get the single loop unchanged. A field with run cells
+// (mrfluid::RunCellField; solid_coverage: nodes covered by one particle) has its uniform runs
+// collided with ctx.cell = field.run_cell(slot), data stored by run, so that they vectorise too,
+// and field.finish() called after the sweep.
 //
 // One step() is one fused stream-collide sweep over all nodes (no allocation, no virtual call),
 // then the momentum-exchange wall forces of that step are summed over the wall rows, and every
@@ -328,6 +331,7 @@ class lattice_fluid {
       sweep_rows<stream_kind::pull>(nodes);
       std::swap(a_, b_);
     }
+    if constexpr (uses_run_cells<Field>()) nodes.finish();
     ++t_;
     if (has_walls_) measure_wall_forces();
     if (p_.check_interval != 0 && t_ % p_.check_interval == 0) check_stability();
@@ -448,29 +452,53 @@ class lattice_fluid {
     }
   }
 
-  /// The context's cell type: the field's cells, or no_cell (plain step, or a plain stretch).
-  template <class Field, bool Plain>
+  /// Where a node's context cell comes from: none (plain step, or a plain stretch: coll is the
+  /// policy's plain() collision), the field's cell(node), or its run_cell(slot) (a uniform run).
+  enum class cell_source { none, field, run };
+  template <class Field, cell_source Source>
   static auto cell_type_of() {
-    if constexpr (Plain || std::is_same_v<Field, no_field>) {
+    if constexpr (Source == cell_source::none || std::is_same_v<Field, no_field>) {
       return no_cell{};
-    } else {
+    } else if constexpr (Source == cell_source::field) {
       return field_cell_t<Field>{};
+    } else {
+      return std::remove_cvref_t<decltype(std::declval<Field&>().run_cell(std::size_t{}))>{};
     }
   }
-  template <class Field, bool Plain>
-  using cell_t = decltype(cell_type_of<Field, Plain>());
+  template <class Field, cell_source Source>
+  using cell_t = decltype(cell_type_of<Field, Source>());
 
-  /// Moments, Guo velocity and the collision policy `coll` at one node (Plain: coll is the policy's
-  /// plain() collision, at a node outside the field's runs).
-  template <bool Force, bool Plain, class C, class Field>
-  MRFLUID_ALWAYS_INLINE void collide_node(C& coll, std::size_t node, std::array<Real, Q>& f,
+  /// Whether the uniform runs of the field go through the policy's collide with run cells.
+  template <class Field>
+  static constexpr bool uses_run_cells() {
+    if constexpr (split_rows && RunCellField<Field>) {
+      return requires(const Collision& c,
+                      const collision_context<L, Real, cell_t<Field, cell_source::run>>& ctx,
+                      std::array<Real, Q>& f) {
+        c.collide(ctx, f);
+      };
+    } else {
+      return false;
+    }
+  }
+
+  /// Moments, Guo velocity and the collision policy `coll` at one node; the context's cell comes
+  /// from `Source` (slot: the run-cell index, for cell_source::run).
+  template <bool Force, cell_source Source, class C, class Field>
+  MRFLUID_ALWAYS_INLINE void collide_node(C& coll, std::size_t node, std::size_t slot, std::array<Real, Q>& f,
                                           const vector& force, Real omega, Field& nodes) {
     Real rho;
     vector j;
     moments<L>(f, rho, j);
-    using cell = cell_t<Field, Plain>;
+    using cell = cell_t<Field, Source>;
     collision_context<L, Real, cell> ctx{node, rho, {}, {}, omega, {}};
-    if constexpr (!std::is_same_v<cell, no_cell>) ctx.cell = nodes.cell(node);
+    if constexpr (std::is_same_v<cell, no_cell>) {
+      (void)slot;
+    } else if constexpr (Source == cell_source::field) {
+      ctx.cell = nodes.cell(node);
+    } else {
+      ctx.cell = nodes.run_cell(slot);
+    }
     const Real inv = Real(1) / rho;
     if constexpr (Force) {
       ctx.force = force;
@@ -526,7 +554,8 @@ class lattice_fluid {
         return no_cell{};
       }
     }();
-    const auto span = [&](auto plain, std::ptrdiff_t begin, std::ptrdiff_t end) {
+    // slot0 + x: the run-cell index of node x (cell_source::run only).
+    const auto span = [&](auto source, std::ptrdiff_t begin, std::ptrdiff_t end, std::ptrdiff_t slot0) {
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC ivdep
 #endif
@@ -537,10 +566,12 @@ class lattice_fluid {
           f[i] = src[i][x - cx];
           if constexpr (Wall) f[i] += radd[i];
         });
-        if constexpr (decltype(plain)::value) {
-          collide_node<Force, true>(plain_coll, offset + std::size_t(x), f, force, omega, nodes);
+        constexpr cell_source src_kind = decltype(source)::value;
+        if constexpr (src_kind == cell_source::none) {
+          collide_node<Force, src_kind>(plain_coll, offset + std::size_t(x), 0, f, force, omega, nodes);
         } else {
-          collide_node<Force, false>(coll, offset + std::size_t(x), f, force, omega, nodes);
+          collide_node<Force, src_kind>(coll, offset + std::size_t(x), std::size_t(slot0 + x), f, force,
+                                        omega, nodes);
         }
         unroll<Q>([&](auto i) {
           constexpr int cx = WriteShift ? L::c[i][0] : 0;
@@ -552,6 +583,8 @@ class lattice_fluid {
         });
       }
     };
+    using none_t = std::integral_constant<cell_source, cell_source::none>;
+    using field_t = std::integral_constant<cell_source, cell_source::field>;
     if constexpr (split) {
       const std::span<const node_run> runs = nodes.runs(offset, length);
       const auto off = std::ptrdiff_t(offset);
@@ -560,13 +593,22 @@ class lattice_fluid {
         const std::ptrdiff_t lo = std::max(std::ptrdiff_t(r.lo) - off, x);
         const std::ptrdiff_t hi = std::min(std::ptrdiff_t(r.hi) - off, x1);
         if (lo >= hi) continue;
-        span(std::true_type{}, x, lo);
-        span(std::false_type{}, lo, hi);
+        span(none_t{}, x, lo, 0);
+        if constexpr (uses_run_cells<Field>()) {
+          if (r.uniform) {
+            const std::ptrdiff_t slot0 = std::ptrdiff_t(r.slot) - (std::ptrdiff_t(r.lo) - off);
+            span(std::integral_constant<cell_source, cell_source::run>{}, lo, hi, slot0);
+          } else {
+            span(field_t{}, lo, hi, 0);
+          }
+        } else {
+          span(field_t{}, lo, hi, 0);
+        }
         x = hi;
       }
-      span(std::true_type{}, x, x1);
+      span(none_t{}, x, x1, 0);
     } else {
-      span(std::false_type{}, x0, x1);
+      span(field_t{}, x0, x1, 0);
     }
     if constexpr (shifts) {
       // The two end nodes of the row wrap around the periodic x axis.
@@ -580,7 +622,7 @@ class lattice_fluid {
           f[i] = src[i][xs];
           if constexpr (Wall) f[i] += radd[i];
         });
-        collide_node<Force, false>(coll, offset + std::size_t(x), f, force, omega, nodes);
+        collide_node<Force, cell_source::field>(coll, offset + std::size_t(x), 0, f, force, omega, nodes);
         unroll<Q>([&](auto i) {
           constexpr int cx = L::c[i][0];
           const std::ptrdiff_t xd =

@@ -56,7 +56,10 @@
 // Cost: psm declares the covered-runs hook of the CollisionModel contract (plain_collision = the
 // fluid collision), so lattice_fluid runs the nodes outside the coverage's runs through the inlined,
 // vectorised fluid loop and only the covered ones (~15 % of the lattice at 10 % solid area, R = 3)
-// through collide(); an empty map runs at the fluid collision's rate (docs/performance.md).
+// through collide(); an empty map runs at the fluid collision's rate (docs/performance.md). The
+// nodes covered by one particle (nearly all of them) come as run cells (their fraction and velocity
+// stored by run, concepts/collision.hpp): that path has no branch, so the loop over such a run
+// vectorises like the plain one, with the same operations as the general path bit for bit.
 #pragma once
 
 #include <algorithm>
@@ -165,6 +168,17 @@ concept PsmCell = requires(const C& c) {
   { c.entries[0].next } -> std::convertible_to<typename C::index>;
 };
 
+/// A run cell (coupling/solid_fraction.hpp's solid_coverage::run_cell_view, concepts/collision.hpp):
+/// a node covered by one particle, whose fraction gamma[slot] (in (0, 1]) and velocity
+/// velocity[a][slot] psm reads and whose force it writes to force[a][slot].
+template <class C>
+concept PsmRunCell = requires(const C& c) {
+  { C::dimension } -> std::convertible_to<int>;
+  c.gamma[c.slot];
+  c.velocity[0][c.slot];
+  c.force[0][c.slot] = c.gamma[c.slot];
+};
+
 /// The PSM collision policy. It reads the node's covering particles (their fractions and solid
 /// velocities) from the collision context's cell and writes, for each covered node, the force on
 /// each covering particle into the cell's entries (solid_coverage::entry::force);
@@ -218,6 +232,15 @@ class psm {
                                           population_array<L, R>& f) const noexcept {
     if constexpr (std::is_same_v<Cell, no_cell>) {
       fluid_collide<Forced>(ctx, f);
+    } else if constexpr (PsmRunCell<Cell>) {
+      static_assert(Cell::dimension == L::d && std::is_same_v<typename Cell::real, R>,
+                    "mrfluid::psm: the run cell's dimension and Real must match the lattice and solver");
+      constexpr auto d = static_cast<std::size_t>(L::d);
+      const std::size_t s = ctx.cell.slot;
+      std::array<R, d> us;
+      for (std::size_t a = 0; a < d; ++a) us[a] = ctx.cell.velocity[a][s];
+      const auto force = solid_collide_one<Forced, true>(ctx, f, ctx.cell.gamma[s], us);
+      for (std::size_t a = 0; a < d; ++a) ctx.cell.force[a][s] = force[a];
     } else {
       static_assert(PsmCell<Cell>, "mrfluid::psm: the node field's cells are not PSM cells (solid_coverage)");
       static_assert(Cell::dimension == L::d,
@@ -255,23 +278,35 @@ class psm {
                                            population_array<L, Real>& f) const noexcept {
     auto& first = ctx.cell.entries[static_cast<std::size_t>(ctx.cell.head)];
     if (first.next == Cell::none) [[likely]] {
-      solid_collide_one<Forced>(ctx, f, first);
+      const auto force = solid_collide_one<Forced, false>(ctx, f, first.gamma, velocity_of<L, Real>(first));
+      for (std::size_t a = 0; a < force.size(); ++a) first.force[static_cast<std::ptrdiff_t>(a)] = force[a];
     } else {
       solid_collide_shared<Forced>(ctx, f);
     }
   }
 
-  template <bool Forced, Lattice L, class Real, class Cell, class Entry>
-  MRFLUID_ALWAYS_INLINE void solid_collide_one(const collision_context<L, Real, Cell>& ctx,
-                                               population_array<L, Real>& f, Entry& en) const noexcept {
-    const Real gsum = Real(0) + en.gamma;
-    const Real b = Weighting::weight(std::min(gsum, Real(1)), Real(1) / ctx.omega);
-    const Real share = gsum > Real(0) ? b / gsum : Real(0);
+  /// One covering particle (fraction g, velocity us at the node): its force is returned. Run:
+  /// g is known to be in (0, 1] (a run cell), so min(g, 1) = g and g > 0, and dropping both tests
+  /// changes no bit; without them the loop over a uniform run vectorises.
+  template <bool Forced, bool Run, Lattice L, class Real, class Cell>
+  MRFLUID_ALWAYS_INLINE std::array<Real, static_cast<std::size_t>(L::d)> solid_collide_one(
+      const collision_context<L, Real, Cell>& ctx, population_array<L, Real>& f, Real g,
+      const std::array<Real, static_cast<std::size_t>(L::d)>& us) const noexcept {
+    const Real gsum = Real(0) + g;
+    Real b, share;
+    if constexpr (Run) {
+      b = Weighting::weight(gsum, Real(1) / ctx.omega);
+      share = b / gsum;
+    } else {
+      b = Weighting::weight(std::min(gsum, Real(1)), Real(1) / ctx.omega);
+      share = gsum > Real(0) ? b / gsum : Real(0);
+    }
     const population_array<L, Real> feq = equilibria<L, Real>(ctx.rho, ctx.u);
     const population_array<L, Real> feq_op = Forced ? solid_view_equilibria(ctx, b) : feq;
     population_array<L, Real> solid{};
-    add_solid_term(ctx, f, feq_op, en, share * en.gamma, solid);
+    const auto force = add_solid_term(ctx, f, feq_op, us, share * g, solid);
     fluid_share<Forced>(ctx, f, feq, b, solid);
+    return force;
   }
 
   template <bool Forced, Lattice L, class Real, class Cell>
@@ -287,7 +322,9 @@ class psm {
     const population_array<L, Real> feq_op = Forced ? solid_view_equilibria(ctx, b) : feq;
     population_array<L, Real> solid{};
     for (auto e = ctx.cell.head; e != Cell::none; e = at(e).next) {
-      add_solid_term(ctx, f, feq_op, at(e), share * at(e).gamma, solid);
+      const auto force =
+          add_solid_term(ctx, f, feq_op, velocity_of<L, Real>(at(e)), share * at(e).gamma, solid);
+      for (std::size_t a = 0; a < force.size(); ++a) at(e).force[static_cast<std::ptrdiff_t>(a)] = force[a];
     }
     fluid_share<Forced>(ctx, f, feq, b, solid);
   }
@@ -303,16 +340,23 @@ class psm {
     return equilibria<L, Real>(ctx.rho, ub);
   }
 
-  /// One covering particle's share bp of the solid term, added to `solid`; its force to the entry.
-  template <Lattice L, class Real, class Cell, class Entry>
-  MRFLUID_ALWAYS_INLINE static void add_solid_term(const collision_context<L, Real, Cell>& ctx,
-                                                   const population_array<L, Real>& f,
-                                                   const population_array<L, Real>& feq_op, Entry& en,
-                                                   Real bp, population_array<L, Real>& solid) noexcept {
+  template <Lattice L, class Real, class Entry>
+  MRFLUID_ALWAYS_INLINE static std::array<Real, static_cast<std::size_t>(L::d)> velocity_of(
+      const Entry& en) noexcept {
+    std::array<Real, static_cast<std::size_t>(L::d)> us{};
+    for (std::size_t a = 0; a < us.size(); ++a) us[a] = en.velocity[static_cast<std::ptrdiff_t>(a)];
+    return us;
+  }
+
+  /// One covering particle's share bp of the solid term (solid velocity us), added to `solid`; the
+  /// force on the particle is returned.
+  template <Lattice L, class Real, class Cell>
+  MRFLUID_ALWAYS_INLINE static std::array<Real, static_cast<std::size_t>(L::d)> add_solid_term(
+      const collision_context<L, Real, Cell>& ctx, const population_array<L, Real>& f,
+      const population_array<L, Real>& feq_op, const std::array<Real, static_cast<std::size_t>(L::d)>& us,
+      Real bp, population_array<L, Real>& solid) noexcept {
     constexpr auto q = static_cast<std::size_t>(L::q);
     constexpr auto d = static_cast<std::size_t>(L::d);
-    std::array<Real, d> us{};
-    for (std::size_t a = 0; a < d; ++a) us[a] = en.velocity[static_cast<std::ptrdiff_t>(a)];
     const population_array<L, Real> feq_solid = equilibria<L, Real>(ctx.rho, us);
     std::array<Real, d> force{};
     unroll<q>([&](auto i) {
@@ -324,7 +368,7 @@ class psm {
         if constexpr (ca == -1) force[a] += v;
       });
     });
-    for (std::size_t a = 0; a < d; ++a) en.force[static_cast<std::ptrdiff_t>(a)] = force[a];
+    return force;
   }
 
   /// The fluid share: the fluid collision's change of f weighted by 1 - B, plus the solid term.
