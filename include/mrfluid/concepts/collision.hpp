@@ -75,8 +75,9 @@
 // by one through cell(node)).
 //
 // Optional: prepare(omega). lattice_fluid calls policy.prepare(1/tau) once, in its constructor, so
-// that a policy can keep what depends only on the fluid's relaxation rate (mrfluid::trt keeps
-// tau-); collide must still give the same result for any ctx.omega without it.
+// that a policy can keep what depends only on the fluid's relaxation rate; collide must still give
+// the same result for any ctx.omega without it. (mrfluid::trt keeps nothing: a test of a cached
+// value per node would keep the vectorised loops scalar.)
 //
 // Optional: the weighted hook, for a policy used as the fluid part of mrfluid::psm (bgk, trt):
 //

@@ -61,16 +61,12 @@ class trt {
     const Real t = Real(1) / omega_plus - Real(0.5);
     return Real(1) / (Real(0.5) + Real(magic_) / t);
   }
-  /// The optional prepare hook of the CollisionModel contract: lattice_fluid calls it once with its
-  /// w+, and w- is kept (computed in Real, so the cached value is the one collide would compute).
-  /// The weighted hook (psm's covered nodes, one at a time) takes it when ctx.omega equals that w+
-  /// and computes it otherwise: the same result either way, without three chained divisions per
-  /// covered node.
+  /// The optional prepare hook of the CollisionModel contract. trt keeps nothing: every path
+  /// computes w- from ctx.omega, which lattice_fluid's loops (the plain ones and psm's run-cell
+  /// ones, both vectorised) hoist out as loop-invariant, while a test of a cached value would be a
+  /// branch per node and keep them scalar. Calling it changes no result.
   template <class Real>
-  void prepare(Real omega_plus) noexcept {
-    omega_plus_ = double(omega_plus);
-    omega_minus_ = double(omega_minus(omega_plus));
-  }
+  void prepare(Real /*omega_plus*/) noexcept {}
 
   /// The CollisionModel entry point (body force ctx.force applied).
   template <Lattice L, class Real, class Cell>
@@ -90,8 +86,6 @@ class trt {
       usq += ctx.u[a] * ctx.u[a];
       if constexpr (Forced) uF += ctx.u[a] * ctx.force[a];
     });
-    // Not the prepared value here: in lattice_fluid's vectorised loop w- of a loop-invariant w+ is
-    // hoisted out of the loop, while a test of the cache would be a branch per node (no SIMD).
     const rates<Real> k{ctx.omega, omega_minus(ctx.omega)};
     const Real usq15 = Real(1.5) * usq;
     Real feq_rest = ctx.rho;  // rho minus the others: sum_i f_i^eq = rho to one rounding (see bgk)
@@ -114,7 +108,7 @@ class trt {
                                                 population_array<L, Real>& source,
                                                 std::bool_constant<Forced>) const noexcept {
     constexpr auto q = static_cast<std::size_t>(L::q);
-    const Real om = rate_minus(ctx.omega);
+    const Real om = omega_minus(ctx.omega);
     const Real wp = weight * ctx.omega, wm = weight * om;
     Real uF(0);
     if constexpr (Forced)
@@ -134,12 +128,6 @@ class trt {
   }
 
  private:
-  template <class Real>
-  [[nodiscard]] MRFLUID_ALWAYS_INLINE Real rate_minus(Real omega_plus) const noexcept {
-    if (omega_plus == Real(omega_plus_)) return Real(omega_minus_);  // prepared for this w+
-    return omega_minus(omega_plus);
-  }
-
   template <class Real>
   struct rates {
     Real plus, minus;
@@ -182,7 +170,6 @@ class trt {
   }
 
   double magic_ = default_magic;
-  double omega_plus_ = 0, omega_minus_ = 0;  ///< prepare(): w+ and its w- (w+ = 0: none)
 };
 
 }  // namespace mrfluid
