@@ -75,13 +75,19 @@ MRFLUID_ALWAYS_INLINE Real disc_corner_area(Real x, Real y, Real r) noexcept {
 template <class Real>
 struct corner_line {
   Real t, q, angle, sign;
+  // A line at or beyond the circle (t = r > 0, q = +0) has the angles atan2(t, +0) = pi/2 and
+  // atan2(+0, t) = +0, constants of the math library: they are taken without the call (the first
+  // and last line of every bounding box).
   static corner_line column(Real x, Real r) noexcept {
+    static const Real half_pi = std::atan2(Real(1), Real(0));
     const Real t = std::min(std::abs(x), r), q = std::sqrt((r - t) * (r + t));
-    return {t, q, std::atan2(t, q), x < Real(0) ? Real(-1) : Real(1)};
+    const Real angle = q == Real(0) && t > Real(0) ? half_pi : std::atan2(t, q);
+    return {t, q, angle, x < Real(0) ? Real(-1) : Real(1)};
   }
   static corner_line row(Real y, Real r) noexcept {
     const Real t = std::min(std::abs(y), r), q = std::sqrt((r - t) * (r + t));
-    return {t, q, std::atan2(q, t), y < Real(0) ? Real(-1) : Real(1)};
+    const Real angle = q == Real(0) && t > Real(0) ? std::atan2(Real(0), Real(1)) : std::atan2(q, t);
+    return {t, q, angle, y < Real(0) ? Real(-1) : Real(1)};
   }
   static MRFLUID_ALWAYS_INLINE Real area(const corner_line& c, const corner_line& w, Real r) noexcept {
     Real a;
