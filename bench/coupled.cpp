@@ -3,6 +3,7 @@
 // fraction, R = 3 h), PSM coupling, Hertz contact with iron's E and nu, dipole forces.
 //
 //   BM_coupled_seed_shear/mutual   the full scene with mutual dipoles (Gauss-Seidel): steps_per_s
+//   BM_coupled_seed_shear/mutual_aa  the same with the in-place AA streaming
 //   BM_stepper/fixed               the stepper with fixed dipoles
 //   BM_hand_composed/fixed         the same work written out by hand from the same components, in
 //                                  the same order (map particles, PSM fluid step, sum loads, DEM
@@ -40,13 +41,14 @@ const unit_converter& units() {
   return u;
 }
 
-fluid_t make_fluid() {
+template <class Streaming = two_lattice>
+lattice_fluid<D2Q9, psm_t, double, Streaming> make_fluid() {
   fluid_params<2, double> p;
   p.extent = {nx, ny};
   p.tau = tau;
   p.boundary[1].walls = true;
   p.boundary[1].upper_velocity = {u_wall_lattice, 0.0};
-  return fluid_t(p);
+  return lattice_fluid<D2Q9, psm_t, double, Streaming>(p);
 }
 
 dem_t make_dem() {
@@ -79,8 +81,9 @@ magnetic_properties<2> seed_magnetism() {
   return mp;
 }
 
-template <class Magnet>
-using stepper_t = coupled_stepper<D2Q9, psm_t, hertz<double>, Magnet, central_difference, resolved_lattice>;
+template <class Magnet, class Streaming = two_lattice>
+using stepper_t = coupled_stepper<D2Q9, psm_t, hertz<double>, Magnet, central_difference, resolved_lattice,
+                                  double, Streaming>;
 
 void set_counters(benchmark::State& state, int substeps) {
   state.counters["steps_per_s"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
@@ -89,19 +92,26 @@ void set_counters(benchmark::State& state, int substeps) {
   state.counters["substeps"] = substeps;
 }
 
+template <class Streaming>
 void BM_coupled_seed_shear(benchmark::State& state) {
   using magnet = mutual_dipole<2>;
   auto dem = make_dem();
   const double dt_dem = dem.recommended_time_step();
-  stepper_t<magnet> s(make_fluid(), units(), std::move(dem),
-                      magnet({seed_magnetism(), 4.0, 0.0, on_failure::fall_back}, gauss_seidel{{1e-5, 100}}),
-                      dt_dem);
+  stepper_t<magnet, Streaming> s(
+      make_fluid<Streaming>(), units(), std::move(dem),
+      magnet({seed_magnetism(), 4.0, 0.0, on_failure::fall_back}, gauss_seidel{{1e-5, 100}}), dt_dem);
   for (int k = 0; k < 5; ++k) s.step();  // warm: neighbour lists and coverage at capacity
   for (auto _ : state) s.step();
   set_counters(state, s.substeps());
   state.counters["gs_iterations"] = s.last_magnetic_report().iterations;
 }
-BENCHMARK(BM_coupled_seed_shear)->Name("BM_coupled_seed_shear/mutual")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_coupled_seed_shear<two_lattice>)
+    ->Name("BM_coupled_seed_shear/mutual")
+    ->Unit(benchmark::kMillisecond);
+// the same scene with the in-place AA streaming (one population array: half the memory traffic)
+BENCHMARK(BM_coupled_seed_shear<aa_pattern>)
+    ->Name("BM_coupled_seed_shear/mutual_aa")
+    ->Unit(benchmark::kMillisecond);
 
 void BM_stepper(benchmark::State& state) {
   using magnet = fixed_dipole<2>;

@@ -1,7 +1,7 @@
 // The resolved coupled stepper of a plan, built in one call from the planned components
 // (plan/planned_components.hpp): the planned box, Hertz contacts with the softened modulus (and
-// rigid plates in a shear cell), the planned DEM parameters, the planned lattice, central
-// differences and the planned DEM sub-step.
+// rigid plates in a shear cell), the planned DEM parameters, the planned lattice (streamed in
+// place), central differences and the planned DEM sub-step.
 //
 //   with_planned_collision(plan, [&]<class Psm>(std::type_identity<Psm>) {
 //     auto s = make_planned_stepper<Psm>(plan, random_planned_particles<2>(plan, seed), magnet);

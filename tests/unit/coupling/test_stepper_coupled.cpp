@@ -104,3 +104,46 @@ TEST_CASE("stepper: a moving particle in a periodic fluid slows down and total m
   // more than 10 % of its momentum to the fluid).
   CHECK((end - start).norm() <= 1e-10 * start.norm());
 }
+
+TEST_CASE("stepper: PSM with the in-place AA streaming gives the two-lattice result bit for bit") {
+  // Two free spheres in a wall-bounded cell with a moving top plate, odd and even steps: the AA
+  // scheme only changes where populations live between steps, not the arithmetic, so particles and
+  // fluid must agree exactly.
+  const unit_converter units(h, tau, nu, rho_f);
+  const std::size_t nx = 24, ny = 20;
+  auto fluid_params_walls = [&] {
+    fluid_params<2, double> p;
+    p.extent = {nx, ny};
+    p.tau = tau;
+    p.boundary[1].walls = true;
+    p.boundary[1].upper_velocity = {0.01, 0.0};
+    return p;
+  };
+  particle_set<2> p;
+  p.add(V2(8.3 * h, 9.6 * h), R, 3000.0);
+  p.add(V2(15.7 * h, 10.2 * h), R, 3000.0);
+  const periodic_box<2> box(V2(0, 0), V2(nx * h, ny * h), {true, false});
+  const std::vector<flat_wall<2>> walls{flat_wall<2>::make(V2(0, 0), V2(0, 1)),
+                                        flat_wall<2>::make(V2(0, ny * h), V2(0, -1))};
+  dem_t::params dp;
+  dp.allow_above_critical_time_step = true;
+  const hertz<double> law({2e6, 0.29});
+  using aa_fluid_t = lattice_fluid<D2Q9, psm_t, double, aa_pattern>;
+  using aa_stepper_t = coupled_stepper<D2Q9, psm_t, hertz<double>, no_magnetism, central_difference,
+                                       resolved_lattice, double, aa_pattern>;
+  stepper_t two(fluid_t(fluid_params_walls()), units, dem_t(p, box, law, law, walls, {}, dp), {}, 1e-10);
+  aa_stepper_t aa(aa_fluid_t(fluid_params_walls()), units, dem_t(p, box, law, law, walls, {}, dp), {}, 1e-10);
+  for (int k = 0; k < 41; ++k) {
+    two.step();
+    aa.step();
+  }
+  for (std::size_t i = 0; i < 2; ++i) {
+    CHECK(two.particles().position[i] == aa.particles().position[i]);
+    CHECK(two.particles().velocity[i] == aa.particles().velocity[i]);
+    CHECK(two.particles().force[i] == aa.particles().force[i]);
+  }
+  const auto m2 = two.fluid().macroscopic(), ma = aa.fluid().macroscopic();
+  CHECK(m2.rho == ma.rho);
+  CHECK(m2.u[0] == ma.u[0]);
+  CHECK(std::abs(two.particles().velocity[0].x()) > 0);  // the fluid moved them: not a trivial pass
+}
