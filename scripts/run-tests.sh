@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds everything (Release) and runs the default test suite through ctest.
+# Builds the test programs (Release) and runs the default test suite through ctest. The examples
+# and benchmarks are built by `cmake --build build` (CI does it after this script).
 # Long validations carry the ctest label "long" and are left out here: run them with
 #   ctest --test-dir build -L long
 set -euo pipefail
@@ -7,5 +8,5 @@ cd "$(dirname "$0")/.."
 scripts/setup-debian.sh
 jobs=$(nproc 2>/dev/null || echo 2)
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMRFLUID_WERROR=ON
-cmake --build build -j "$jobs"
+cmake --build build -j "$jobs" --target mrfluid_tests
 ctest --test-dir build --output-on-failure -j "$jobs" -LE long

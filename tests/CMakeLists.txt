@@ -11,6 +11,7 @@ function(mrfluid_add_test)
   cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LABELS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE mrfluid_doctest_main)
+  set_property(GLOBAL APPEND PROPERTY mrfluid_test_programs ${T_NAME})
   add_test(NAME ${T_NAME} COMMAND ${T_NAME})
   if(NOT T_LABELS)
     set(T_LABELS unit)
@@ -48,3 +49,9 @@ foreach(dir ${mrfluid_test_dirs})
   endif()
 endforeach()
 add_subdirectory(packaging)
+
+# `cmake --build build --target mrfluid_tests` builds the test programs only (scripts/run-tests.sh):
+# the examples and benchmarks are not needed by ctest and CI builds them in a later stage.
+get_property(mrfluid_test_programs GLOBAL PROPERTY mrfluid_test_programs)
+add_custom_target(mrfluid_tests)
+add_dependencies(mrfluid_tests ${mrfluid_test_programs})

@@ -6,6 +6,7 @@
 //   planned_dem_params<Real>(plan)   the overlap the DEM step was planned for, blow-up limits
 //   planned_fluid_params<Dim>(plan)  the lattice extent, tau, walls and moving plate (shear)
 //   with_planned_collision(plan, f)  calls f(std::type_identity<Psm>{}) with the planned PSM type
+//                                    (the seed's operator on BGK or TRT: the ones for free particles)
 //   planned_box<Dim>(plan)           the scene's box: periodic, or walls across the last axis (shear)
 //   planned_walls<Dim>(plan)         (shear) the fixed bottom plate and the top plate moving at v0
 //   random_planned_particles<Dim>(plan, seed)  N non-overlapping spheres, uniformly random
@@ -156,22 +157,23 @@ template <int Dim, class Real = double>
   return p;
 }
 
+/// The PSM type of a psm_variant that free particles can use (the seed's solid operator).
+template <psm_variant V>
+using planned_psm_t = psm<std::conditional_t<uses_trt(V), trt, bgk>, psm_weighting::noble_torczynski,
+                          psm_solid::noble_torczynski>;
+
 /// Calls f(std::type_identity<P>{}) with P the planned PSM collision type; returns what f returns.
+/// Only the seed's solid operator is instantiated (on BGK and TRT): the superposition operator is
+/// unstable for free particles (docs/coupling.md), so a plan naming it is refused here; a scene of
+/// fixed particles names psm<..., psm_solid::superposition> itself.
 template <class F>
 decltype(auto) with_planned_collision(const scene_plan& plan, F&& f) {
-  namespace W = psm_weighting;
-  namespace S = psm_solid;
-  switch (plan.collision) {
-    case psm_variant::bgk_seed:
-      return f(std::type_identity<psm<bgk, W::noble_torczynski, S::noble_torczynski>>{});
-    case psm_variant::bgk_superposition:
-      return f(std::type_identity<psm<bgk, W::noble_torczynski, S::superposition>>{});
-    case psm_variant::trt_seed:
-      return f(std::type_identity<psm<trt, W::noble_torczynski, S::noble_torczynski>>{});
-    case psm_variant::trt_superposition:
-      break;
-  }
-  return f(std::type_identity<psm<trt, W::noble_torczynski, S::superposition>>{});
+  require(plan.collision == psm_variant::bgk_seed || plan.collision == psm_variant::trt_seed,
+          "plan.collision", to_string(plan.collision),
+          "is unstable for freely moving particles (docs/coupling.md)");
+  if (plan.collision == psm_variant::trt_seed)
+    return f(std::type_identity<planned_psm_t<psm_variant::trt_seed>>{});
+  return f(std::type_identity<planned_psm_t<psm_variant::bgk_seed>>{});
 }
 
 }  // namespace mrfluid

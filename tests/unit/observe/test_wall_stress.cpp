@@ -30,7 +30,9 @@ TEST_CASE("plate stress: a dilute sheared cell carries the carrier's eta gamma_d
   plan_bounds b;
   b.magnetic_error = 1.0;
   const auto plan = plan_scene(sc, b, c);
-  with_planned_collision(plan, [&]<class Psm>(std::type_identity<Psm>) {
+  REQUIRE(plan.collision == psm_variant::bgk_seed);
+  {
+    using Psm = planned_psm_t<psm_variant::bgk_seed>;
     particle_set<2> p;
     p.add(Eigen::Vector2d(0.5 * sc.box[0], 0.5 * sc.box[1]), sc.radius, plan.particle_density);
     auto s = make_planned_stepper<Psm>(plan, std::move(p),
@@ -43,5 +45,5 @@ TEST_CASE("plate stress: a dilute sheared cell carries the carrier's eta gamma_d
     CHECK(sigma.contacts == 0.0);
     CHECK(sigma.total() == sigma.fluid);
     MESSAGE("sigma / (eta gamma_dot) = " << sigma.fluid / newtonian);
-  });
+  }
 }

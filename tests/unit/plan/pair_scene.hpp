@@ -62,12 +62,17 @@ double run_to_contact(Stepper& s, double R, std::size_t max_steps) {
   throw std::runtime_error("pair did not aggregate within max_steps");
 }
 
-/// Aggregation time [s] of the resolved pair (PSM fluid, central differences) under `plan`.
-inline double resolved_pair_time(const scene_plan& plan) {
-  return with_planned_collision(plan, [&]<class Psm>(std::type_identity<Psm>) {
-    auto s = make_planned_stepper<Psm>(plan, pair_particles(plan), pair_magnet(plan));
-    return run_to_contact(s, plan.scene.radius, 4 * plan.steps);
-  });
+/// The PSM variant these scenes plan (the seed's pair on BGK at R = 3h), the one the tests
+/// instantiate (each variant costs a minute of compile time).
+using tested_psm = planned_psm_t<psm_variant::bgk_seed>;
+
+/// Aggregation time [s] of the resolved pair (PSM fluid Psm, central differences) under `plan`.
+template <class Psm = tested_psm>
+double resolved_pair_time(const scene_plan& plan) {
+  if (std::is_same_v<Psm, tested_psm> && plan.collision != psm_variant::bgk_seed)
+    throw std::logic_error("the pair tests instantiate the seed's pair on BGK; this plan chose another");
+  auto s = make_planned_stepper<Psm>(plan, pair_particles(plan), pair_magnet(plan));
+  return run_to_contact(s, plan.scene.radius, 4 * plan.steps);
 }
 
 /// Aggregation time [s] of the free-draining pair (overdamped, Stokes drag) under `plan`.

@@ -75,8 +75,10 @@ struct chain_result {
 };
 
 chain_result small_chain_formation(const scene_plan& plan, double duration_tm) {
-  return with_planned_collision(plan, [&]<class Psm>(std::type_identity<Psm>) {
-    auto s = make_planned_stepper<Psm>(plan, random_planned_particles<2>(plan, 7), chain_magnet(plan));
+  REQUIRE(plan.collision == psm_variant::bgk_seed);
+  {
+    auto s = make_planned_stepper<test::tested_psm>(plan, random_planned_particles<2>(plan, 7),
+                                                    chain_magnet(plan));
     const double tm = plan.scene.magnetic_time();
     std::vector<std::pair<double, std::size_t>> history;
     while (s.time() < duration_tm * tm) {
@@ -99,7 +101,7 @@ chain_result small_chain_formation(const scene_plan& plan, double duration_tm) {
         find_chains(q, s.dem().box(), std::span<const index_pair>(pairs), planned_magnetism<2>(plan).H0, 0.05)
             .chains;
     return r;
-  });
+  }
 }
 }  // namespace
 
@@ -133,12 +135,13 @@ namespace {
 // Mn = 0.05. Observable: the plate's shear stress (fluid + contacts) averaged over strain 1-3, in
 // units of mu_f beta^2 H0^2.
 double sheared_chain_stress(const scene_plan& plan) {
-  return with_planned_collision(plan, [&]<class Psm>(std::type_identity<Psm>) {
+  REQUIRE(plan.collision == psm_variant::bgk_seed);
+  {
     const double R = plan.scene.radius;
     particle_set<2> p;
     for (int k = 0; k < 8; ++k)
       p.add(Eigen::Vector2d(0.5 * plan.scene.box[0], R + 2 * R * k), R, plan.particle_density);
-    auto s = make_planned_stepper<Psm>(plan, std::move(p), chain_magnet(plan));
+    auto s = make_planned_stepper<test::tested_psm>(plan, std::move(p), chain_magnet(plan));
     const double gd = plan.scene.shear_rate;
     double sum = 0;
     std::size_t n = 0;
@@ -151,7 +154,7 @@ double sheared_chain_stress(const scene_plan& plan) {
     }
     const auto& sc = plan.scene;
     return sum / static_cast<double>(n) / magnetic_stress(sc.mu_f, sc.beta(), sc.field);
-  });
+  }
 }
 }  // namespace
 
@@ -189,7 +192,7 @@ TEST_CASE("plan: the superposition operator with free particles is detected and 
                     [](const std::string& r) { return r.find("unstable") != std::string::npos; }));
   bool stopped = false;
   try {
-    (void)test::resolved_pair_time(plan);
+    (void)test::resolved_pair_time<psm<bgk, psm_weighting::noble_torczynski, psm_solid::superposition>>(plan);
   } catch (const instability_error&) {
     stopped = true;
   } catch (const solver_divergence&) {
