@@ -35,7 +35,8 @@
 // Output in --out DIR: kinetic_energy.csv (t, KE, iterations, residual, max overlap / R, largest
 // magnetic force on a particle, contacts; every 20th step),
 // particles_*.vtp (ParaView), particles_final.csv (x, y, R, chain), summary.csv, and
-// chains.png when python3 and scripts/plot_chains.py are found.
+// chains.png, kinetic_energy.png and snapshots.png (the time sequence, particles by speed over the
+// fluid speed) when python3 and scripts/plot_chains.py, scripts/plot_snapshots.py are found.
 //
 // --hydrodynamics resolved runs the same start on the planned PSM lattice (474 x 200 nodes at the
 // seed's h, the seed's PSM pair, central differences; docs/planning.md) and adds fluid_*.vti
@@ -46,6 +47,11 @@
 //   chain_formation --fraction 10 --hydrodynamics resolved --out out/chains_10_psm
 //   chain_formation --fraction 10 --model tabulated-mutual --out out/chains_10_tabm
 //   chain_formation --table out/chains_5 out/chains_10 ...   (the table vs the seed's times)
+//   chain_formation --fraction 10 --field 6.65e3 --viscosity 0.05 ...   (another H0 and eta: the
+//       time options scale with t_m, so the run is the same dimensionless run; summary.csv
+//       records t_m so the response time can be compared in units of t_m)
+// scripts/chain_study.py runs the whole study (fractions x starts x hydrodynamics, two at a time,
+// resumable) and writes its tables and charts (docs/chain_formation.md).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -93,7 +99,9 @@ struct options {
   std::string plot_script = "scripts/plot_chains.py";
   std::string model = "mutual";                            // mutual | fixed | tabulated | tabulated-mutual
   std::string table_file = "two_sphere_table_mu2000.txt";  // the tabulated models' cache
-  bool resolved = false;  // --hydrodynamics resolved: the PSM fluid on the planned lattice
+  bool resolved = false;   // --hydrodynamics resolved: the PSM fluid on the planned lattice
+  double field = 1.33e4;   // H0 [A/m] (the seed's)
+  double viscosity = 0.1;  // eta [Pa s] (the seed's)
 };
 
 using tabulated_fixed = cutoff_tabulated<2>;
@@ -284,12 +292,15 @@ int run_scene(Stepper& sys, const options& o, const scene_plan& plan, const peri
     f << "fraction,particles,response_time_s,seed_response_time_s,chains,mean_length,mean_angle_deg,"
          "weighted_angle_deg,longest,spanning,max_overlap_over_R,wall_s,steady,steps,dt_s,E_Pa,mean_"
          "iterations,"
-         "max_iterations,fall_backs,max_magnetic_force_N,F_max_N,t90_contacts_s\n";
+         "max_iterations,fall_backs,max_magnetic_force_N,F_max_N,t90_contacts_s,isolated,resolved,"
+         "random_seed,cutoff_over_R,field_A_per_m,viscosity_Pa_s,magnetic_time_s\n";
     f << o.fraction << ',' << n << ',' << tr << ',' << seed_time << ',' << cs.chains << ',' << cs.mean_length
       << ',' << cs.mean_orientation_deg << ',' << cs.weighted_orientation_deg << ',' << cs.longest << ','
       << cs.spanning << ',' << max_overlap << ',' << wall << ',' << (steady ? 1 : 0) << ',' << steps << ','
       << dt << ',' << E << ',' << static_cast<double>(sys.magnetic_iterations()) / static_cast<double>(steps)
-      << ',' << iters_max << ',' << fall_backs << ',' << max_fmag << ',' << f_max << ',' << t90 << '\n';
+      << ',' << iters_max << ',' << fall_backs << ',' << max_fmag << ',' << f_max << ',' << t90 << ','
+      << cs.isolated << ',' << (o.resolved ? 1 : 0) << ',' << o.seed << ',' << o.cutoff_radii << ','
+      << plan.scene.field << ',' << plan.scene.viscosity << ',' << plan.scene.magnetic_time() << '\n';
   }
   std::printf("  %s after %zu steps, t = %.4f s (wall %.1f s)\n", steady ? "steady" : "NOT steady (max time)",
               steps, dem.time(), wall);
@@ -311,11 +322,17 @@ int run_scene(Stepper& sys, const options& o, const scene_plan& plan, const peri
               max_overlap, o.overlap_fraction, max_fmag, f_max);
 
   // the system python first (Debian's python3-matplotlib), then whatever python3 is on the PATH
+  std::fflush(stdout);  // before the plot scripts write to the same stream
   const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
   if (fs::exists(o.plot_script) && std::system(("command -v " + python + " > /dev/null 2>&1").c_str()) == 0) {
     const std::string cmd = python + " " + o.plot_script + " " + o.out + " > /dev/null";
     if (std::system(cmd.c_str()) != 0)
       std::fprintf(stderr, "  (plot script failed; the data files are written)\n");
+    // the time sequence (seed Figs. 4-7) beside it: snapshots.png
+    const fs::path snapshots = fs::path(o.plot_script).parent_path() / "plot_snapshots.py";
+    if (fs::exists(snapshots) &&
+        std::system((python + " " + snapshots.string() + " " + o.out + " > /dev/null").c_str()) != 0)
+      std::fprintf(stderr, "  (snapshot plot failed; the data files are written)\n");
   }
   return 0;
 }
@@ -355,6 +372,10 @@ int main(int argc, char** argv) {
       o.model = next();
     else if (k == "--table-file")
       o.table_file = next();
+    else if (k == "--field")
+      o.field = std::stod(next());
+    else if (k == "--viscosity")
+      o.viscosity = std::stod(next());
     else if (k == "--hydrodynamics") {
       const std::string h = next();
       if (h != "resolved" && h != "free")
@@ -377,13 +398,25 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "--model must be mutual, fixed, tabulated or tabulated-mutual\n");
     return 2;
   }
+  if (!(o.field > 0) || !(o.viscosity > 0)) {
+    std::fprintf(stderr, "--field (%g) and --viscosity (%g) must be positive\n", o.field, o.viscosity);
+    return 2;
+  }
   if (!(o.force_factor > 0)) o.force_factor = tabulated ? 1.5 : 6.0;
   const auto [n, seed_time] = seed_scene.at(o.fraction);
   fs::create_directories(o.out);
 
   // ---- the scene -------------------------------------------------------------------------
-  const double R = 1.5e-6, rho = 7000, eta = 0.1, H0 = 1.33e4;
+  const double R = 1.5e-6, rho = 7000, eta = o.viscosity, H0 = o.field;
   const double mu_f = 4e-7 * pi;
+  // The time options are given for the seed's fluid and field; at another H0 or eta they scale
+  // with the magnetic time t_m = eta / (mu_f beta^2 H0^2), so that the same dimensionless run is
+  // made (the seed's Sec. 6.1 closing remark: the response time in units of t_m is independent of
+  // H0 and eta).
+  const double time_scale = (eta / 0.1) * (1.33e4 / H0) * (1.33e4 / H0);
+  o.max_time *= time_scale;
+  o.window *= time_scale;
+  o.snapshot_every *= time_scale;
   const periodic_box<2> box(V2(0, 0), V2(0.237e-3, 0.1e-3), {true, true});
   particle_set<2> p;
   std::mt19937_64 rng(o.seed);
@@ -473,8 +506,10 @@ int main(int argc, char** argv) {
   dp.max_overlap = 0.2;
   dp.skin_fraction = 0.5;
 
-  std::printf("chain formation: %d %% area fraction, %d particles, seed %u, magnetic model %s\n", o.fraction,
-              n, o.seed, o.model.c_str());
+  std::printf(
+      "chain formation: %d %% area fraction, %d particles, seed %u, magnetic model %s, H0 = %.4g A/m, "
+      "eta = %.3g Pa s (t_m = %.4g s)\n",
+      o.fraction, n, o.seed, o.model.c_str(), H0, eta, plan.scene.magnetic_time());
   std::printf(
       "  m0 = %.4e A m^2, touching attraction: fixed %.4e N, mutual %.4e N, this model %.4e N\n"
       "  F_max = %.3g x %.4e N = %.4e N\n",

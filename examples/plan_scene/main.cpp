@@ -12,22 +12,13 @@
 //   plan_scene --scene examples/plan_scene/seed_shear.scene --shear_rate 100 --measure 200
 //   plan_scene --scene examples/plan_scene/seed_chains.scene --model mutual
 //
-// Keys: dimension, box_x, box_y, box_z, particles, radius, particle_density, youngs_modulus,
-// poisson_ratio, viscosity, fluid_density, mu_f, permeability_ratio, field, shear_rate, duration,
-// duration_in (seconds | magnetic_times | strain), lattice_spacing, closest_gap,
-// typical_separation; model (automatic | fixed | mutual | tabulated), hydrodynamics (automatic |
-// resolved | free_draining), collision (automatic | bgk_seed | trt_seed | bgk_superposition |
-// trt_superposition), acceleration; the bounds particle_reynolds, channel_reynolds, mach, stokes,
-// overlap, tau_max, drag_error, magnetic_error, free_draining_error, min_density_ratio; seed,
-// measure, out.
+// Keys: the planner's (mrfluid/plan/scene_file.hpp), and seed (random start), measure (steps), out.
 #include <chrono>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <map>
-#include <sstream>
 #include <string>
 
 #include "mrfluid/coupling/coupled_stepper.hpp"
@@ -36,134 +27,27 @@
 #include "mrfluid/magnetic/fixed_dipole.hpp"
 #include "mrfluid/magnetic/mutual_dipole.hpp"
 #include "mrfluid/plan/planned_stepper.hpp"
+#include "mrfluid/plan/scene_file.hpp"
 
 namespace fs = std::filesystem;
 using namespace mrfluid;
 
 namespace {
 
-using settings = std::map<std::string, std::string>;
-
-// key = value lines; '#' starts a comment
-settings read_scene_file(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read scene file " + path.string());
-  settings s;
-  std::string line;
-  for (int n = 1; std::getline(in, line); ++n) {
-    line = line.substr(0, line.find('#'));
-    const auto eq = line.find('=');
-    auto trim = [](std::string t) {
-      const auto a = t.find_first_not_of(" \t\r"), b = t.find_last_not_of(" \t\r");
-      return a == std::string::npos ? std::string() : t.substr(a, b - a + 1);
-    };
-    if (trim(line).empty()) continue;
-    if (eq == std::string::npos)
-      throw std::runtime_error(path.string() + ":" + std::to_string(n) + ": expected key = value");
-    s[trim(line.substr(0, eq))] = trim(line.substr(eq + 1));
-  }
-  return s;
-}
-
 struct request {
-  physical_scene scene;
-  plan_bounds bounds;
-  plan_choices choices;
+  scene_request planned;
   std::uint64_t seed = 1;
   std::size_t measure = 0;
   std::string out = "plan_scene_out";
 };
 
-request parse(settings s) {
+request parse(scene_settings s) {
   request r;
-  auto take = [&](const std::string& key, auto& field) {
-    const auto it = s.find(key);
-    if (it == s.end()) return;
-    std::istringstream is(it->second);
-    is >> field;
-    if (!is || !is.eof())
-      throw invalid_parameter(key, "mrfluid: scene key " + key + " = '" + it->second + "' is not a number");
-    s.erase(it);
-  };
-  auto word = [&](const std::string& key) -> std::string {
-    const auto it = s.find(key);
-    if (it == s.end()) return "";
-    std::string v = it->second;
-    s.erase(it);
-    return v;
-  };
-  auto& sc = r.scene;
-  take("dimension", sc.dimension);
-  take("box_x", sc.box[0]);
-  take("box_y", sc.box[1]);
-  take("box_z", sc.box[2]);
-  take("particles", sc.particles);
-  take("radius", sc.radius);
-  take("particle_density", sc.particle_density);
-  take("youngs_modulus", sc.youngs_modulus);
-  take("poisson_ratio", sc.poisson_ratio);
-  take("viscosity", sc.viscosity);
-  take("fluid_density", sc.fluid_density);
-  take("mu_f", sc.mu_f);
-  take("permeability_ratio", sc.permeability_ratio);
-  take("field", sc.field);
-  take("shear_rate", sc.shear_rate);
-  take("duration", sc.duration);
-  take("lattice_spacing", sc.lattice_spacing);
-  take("closest_gap", sc.closest_gap);
-  take("typical_separation", sc.typical_separation);
-  if (const auto d = word("duration_in"); !d.empty()) {
-    sc.duration_in =
-        d == "strain"           ? duration_unit::strain
-        : d == "magnetic_times" ? duration_unit::magnetic_times
-        : d == "seconds"
-            ? duration_unit::seconds
-            : throw invalid_parameter(
-                  "duration_in", "mrfluid: duration_in = '" + d + "' (seconds, magnetic_times or strain)");
-  }
-  auto& b = r.bounds;
-  take("particle_reynolds", b.particle_reynolds);
-  take("channel_reynolds", b.channel_reynolds);
-  take("mach", b.mach);
-  take("stokes", b.stokes);
-  take("overlap", b.overlap);
-  take("tau_max", b.tau_max);
-  take("drag_error", b.drag_error);
-  take("magnetic_error", b.magnetic_error);
-  take("free_draining_error", b.free_draining_error);
-  take("min_density_ratio", b.min_density_ratio);
-  take("acceleration", r.choices.acceleration);
-  take("seed", r.seed);
-  take("measure", r.measure);
-  if (const auto m = word("model"); !m.empty()) {
-    const std::map<std::string, magnetic_choice> names{
-        {"automatic", magnetic_choice::automatic},
-        {"fixed", magnetic_choice::fixed},
-        {"mutual", magnetic_choice::mutual},
-        {"tabulated", magnetic_choice::tabulated},
-        {"tabulated-mutual", magnetic_choice::tabulated_mutual}};
-    if (!names.count(m))
-      throw invalid_parameter("model", "mrfluid: model = '" + m + "' is not a magnetic model");
-    r.choices.magnetic = names.at(m);
-  }
-  if (const auto h = word("hydrodynamics"); !h.empty()) {
-    r.choices.hydrodynamics =
-        h == "resolved"        ? hydrodynamics_choice::resolved
-        : h == "free_draining" ? hydrodynamics_choice::free_draining
-        : h == "automatic"     ? hydrodynamics_choice::automatic
-                           : throw invalid_parameter("hydrodynamics", "mrfluid: hydrodynamics = '" + h + "'");
-  }
-  if (const auto c = word("collision"); !c.empty() && c != "automatic") {
-    const std::map<std::string, psm_variant> names{{"bgk_seed", psm_variant::bgk_seed},
-                                                   {"trt_seed", psm_variant::trt_seed},
-                                                   {"bgk_superposition", psm_variant::bgk_superposition},
-                                                   {"trt_superposition", psm_variant::trt_superposition}};
-    if (!names.count(c)) throw invalid_parameter("collision", "mrfluid: collision = '" + c + "'");
-    r.choices.collision = names.at(c);
-  }
-  if (const auto o = word("out"); !o.empty()) r.out = o;
-  if (!s.empty())
-    throw invalid_parameter(s.begin()->first, "mrfluid: unknown scene key '" + s.begin()->first + "'");
+  r.planned = take_scene_request(s);
+  r.seed = take_number(s, "seed", r.seed);
+  r.measure = take_number(s, "measure", r.measure);
+  r.out = take_word(s, "out", r.out);
+  require_all_used(s);
   return r;
 }
 
@@ -187,23 +71,19 @@ double measure_steps(const scene_plan& plan, Magnet magnet, std::uint64_t seed, 
 
 int main(int argc, char** argv) {
   try {
-    settings s;
     for (int a = 1; a < argc; ++a) {
       const std::string k = argv[a];
       if (k == "--help" || k == "-h") {
         std::printf(
-            "usage: plan_scene [--scene FILE] [--KEY VALUE ...]  (keys: see the header of main.cpp)\n");
+            "usage: plan_scene [--scene FILE] [--KEY VALUE ...]  (keys: mrfluid/plan/scene_file.hpp, and "
+            "seed, measure, out)\n");
         return 0;
       }
-      if (k.rfind("--", 0) != 0 || a + 1 >= argc) throw std::runtime_error("expected --key value, got " + k);
-      if (k == "--scene") {
-        for (const auto& [key, v] : read_scene_file(argv[++a])) s[key] = v;
-      } else {
-        s[k.substr(2)] = argv[++a];
-      }
     }
+    scene_settings s;
+    override_from_command_line(s, argc, argv);
     const request r = parse(s);
-    const scene_plan plan = plan_scene(r.scene, r.bounds, r.choices);
+    const scene_plan plan = plan_scene(r.planned.scene, r.planned.bounds, r.planned.choices);
     plan.print(std::cout);
     fs::create_directories(r.out);
     {

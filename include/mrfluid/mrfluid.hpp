@@ -62,5 +62,6 @@
 #include "mrfluid/plan/drag_error_table.hpp"
 #include "mrfluid/plan/planned_components.hpp"
 #include "mrfluid/plan/planned_stepper.hpp"
+#include "mrfluid/plan/scene_file.hpp"
 #include "mrfluid/plan/scene_planner.hpp"
 #include "mrfluid/version.hpp"

@@ -40,6 +40,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -211,7 +212,7 @@ class coupled_stepper {
       for (int s = 0; s < substeps_; ++s) {
         dem_.advance(dem_dt_);
         dem_.evaluate_contacts();
-        if constexpr (has_magnetism) magnetism_.update(p, dem_.box());
+        if constexpr (has_magnetism) magnetism_.update(p, magnetic_box());
         if constexpr (resolved) {
           if (s == 0) fluid_step();
           exchange_.add_loads(p);
@@ -235,6 +236,27 @@ class coupled_stepper {
       step();
       (maybe_notify(observers), ...);
     }
+  }
+
+  /// Makes the magnetic interaction periodic along every axis, also across the walls of a shear
+  /// cell: the seed's RVE (Sec. 6.2) is magnetically periodic in both directions, so a chain that
+  /// spans the gap attracts its image across the plates and is held against both. Contacts and
+  /// the fluid keep the particles' box. Called before the first step (the neighbour list is built
+  /// for the new box); a checkpoint does not record it, so a stepper restored from one calls it
+  /// again before load_checkpoint.
+  void set_magnetism_fully_periodic() requires has_magnetism {
+    require(steps_ == 0 && !dem_.forces_ready(), "steps", steps_,
+            "set_magnetism_fully_periodic is called before the first step");
+    std::array<bool, dimension> all{};
+    all.fill(true);
+    periodic_box<dimension, Real> b(dem_.box().lower(), dem_.box().upper(), all);
+    magnetism_ = magnetism_type(magnetism_.model(), b, dem_.particles(),
+                                magnetism_type::default_skin(dem_.max_radius()));
+    magnetic_box_ = b;
+  }
+  /// The box the magnetic interaction sees: the particles' box, or its fully periodic copy.
+  [[nodiscard]] const periodic_box<dimension, Real>& magnetic_box() const noexcept requires has_particles {
+    return magnetic_box_ ? *magnetic_box_ : dem_.box();
   }
 
   // ---- checkpoint and restart -----------------------------------------------------------------------
@@ -344,7 +366,7 @@ class coupled_stepper {
   void initial_forces() {
     auto& p = dem_.particles();
     dem_.evaluate_initial_contacts();
-    if constexpr (has_magnetism) magnetism_.update(p, dem_.box());
+    if constexpr (has_magnetism) magnetism_.update(p, magnetic_box());
     if constexpr (resolved) {
       if (steps_ > 0) exchange_.add_loads(p);
     }
@@ -373,6 +395,7 @@ class coupled_stepper {
   [[no_unique_address]] magnetism_type magnetism_;
   [[no_unique_address]] hydro_type hydro_;
   [[no_unique_address]] exchange_type exchange_;
+  std::optional<periodic_box<dimension, Real>> magnetic_box_;  // set: magnetism periodic on every axis
   std::size_t steps_ = 0;
   int substeps_ = 1;
   Real dem_dt_ = 0, step_dt_ = 1;

@@ -10,12 +10,14 @@
 //   planned_box<Dim>(plan)           the scene's box: periodic, or walls across the last axis (shear)
 //   planned_walls<Dim>(plan)         (shear) the fixed bottom plate and the top plate moving at v0
 //   random_planned_particles<Dim>(plan, seed)  N non-overlapping spheres, uniformly random
+//   spanning_planned_chains<Dim>(plan, chains)  a chained start: straight chains across the gap
 //
 // Particles are added with plan.particle_density (the simulated, mass-scaled density) and the
 // physical radius; positions, forces, stresses and times are in the real system's SI units.
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <type_traits>
@@ -154,6 +156,50 @@ template <int Dim, class Real = double>
     placed.push_back(x);
     p.add(x, R, static_cast<Real>(plan.particle_density));
   }
+  return p;
+}
+
+/// Spheres that fit in one straight chain of touching spheres across the last axis (the gap of a
+/// shear cell, or the periodic height).
+[[nodiscard]] inline std::size_t particles_per_spanning_chain(const physical_scene& scene) {
+  return static_cast<std::size_t>(std::floor(scene.box[static_cast<std::size_t>(scene.dimension - 1)] /
+                                             (2 * scene.radius) * (1 + 1e-12)));
+}
+
+/// A chained start: `chains` straight chains of touching spheres along the field (the last axis),
+/// each spanning the box (a shear cell: from plate to plate), evenly spaced along the first axis
+/// (3D: in a square arrangement over the first two). plan.scene.particles must be chains x
+/// particles_per_spanning_chain(plan.scene): the planner sized the scene for that many.
+template <int Dim, class Real = double>
+[[nodiscard]] particle_set<Dim, Real> spanning_planned_chains(const scene_plan& plan, std::size_t chains) {
+  using vector = Eigen::Matrix<Real, Dim, 1>;
+  const std::size_t n = particles_per_spanning_chain(plan.scene);
+  require(chains > 0 && n > 0, "chains", chains, "must be at least one chain of at least one sphere");
+  require(plan.scene.particles == chains * n, "scene.particles", plan.scene.particles,
+          "must be chains x spheres per chain = " + std::to_string(chains) + " x " + std::to_string(n) +
+              " = " + std::to_string(chains * n));
+  const auto R = static_cast<Real>(plan.scene.radius);
+  const auto L = static_cast<Real>(plan.scene.box[static_cast<std::size_t>(Dim - 1)]);
+  const Real first = (L - 2 * R * static_cast<Real>(n)) / 2 + R;  // centred across the gap
+  std::size_t per_row = chains;
+  if constexpr (Dim == 3)
+    per_row = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(chains))));
+  const std::size_t rows = (chains + per_row - 1) / per_row;
+  particle_set<Dim, Real> p;
+  p.reserve(chains * n);
+  for (std::size_t c = 0; c < chains; ++c) {
+    vector x = vector::Zero();
+    x[0] = static_cast<Real>(plan.scene.box[0]) * (static_cast<Real>(c % per_row) + Real(0.5)) /
+           static_cast<Real>(per_row);
+    if constexpr (Dim == 3)
+      x[1] = static_cast<Real>(plan.scene.box[1]) * (static_cast<Real>(c / per_row) + Real(0.5)) /
+             static_cast<Real>(rows);
+    for (std::size_t k = 0; k < n; ++k) {
+      x[Dim - 1] = first + 2 * R * static_cast<Real>(k);
+      p.add(x, R, static_cast<Real>(plan.particle_density));
+    }
+  }
+  (void)rows;
   return p;
 }
 

@@ -1,7 +1,8 @@
 // The resolved coupled stepper of a plan, built in one call from the planned components
 // (plan/planned_components.hpp): the planned box, Hertz contacts with the softened modulus (and
 // rigid plates in a shear cell), the planned DEM parameters, the planned lattice (streamed in
-// place), central differences and the planned DEM sub-step.
+// place), central differences and the planned DEM sub-step; in a shear cell the magnetism is
+// periodic across the plates unless the plan says otherwise (plan_choices::magnetism_across_plates).
 //
 //   with_planned_collision(plan, [&]<class Psm>(std::type_identity<Psm>) {
 //     auto s = make_planned_stepper<Psm>(plan, random_planned_particles<2>(plan, seed), magnet);
@@ -34,8 +35,10 @@ template <class Psm, int Dim, class Magnet>
       std::move(particles), planned_box<Dim>(plan), planned_contact_law(plan), planned_wall_law(plan),
       planned_walls<Dim>(plan), {}, planned_dem_params<double>(plan));
   // the planned DEM step is dt / n_s exactly; the margin keeps n_s from rounding up
-  return stepper_t(typename stepper_t::fluid_type(planned_fluid_params<Dim>(plan)), plan.units(),
-                   std::move(dem), std::move(magnet), plan.dem_time_step * (1 + 1e-12));
+  stepper_t s(typename stepper_t::fluid_type(planned_fluid_params<Dim>(plan)), plan.units(), std::move(dem),
+              std::move(magnet), plan.dem_time_step * (1 + 1e-12));
+  if (plan.scene.shear_rate > 0 && plan.magnetism_across_plates) s.set_magnetism_fully_periodic();
+  return s;
 }
 
 }  // namespace mrfluid

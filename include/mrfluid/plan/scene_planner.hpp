@@ -151,6 +151,10 @@ struct plan_choices {
   magnetic_choice magnetic = magnetic_choice::automatic;
   std::optional<psm_variant> collision;  ///< empty: the fastest within the drag bound
   double acceleration = 0;               ///< time step / the seed's step; 0: the largest the bounds allow
+  /// Shear cells: the magnetic interaction is periodic across the plates too (the seed's RVE,
+  /// Sec. 6.2), so chains spanning the gap are held against both plates; false: magnetism sees
+  /// the walls as the contacts do.
+  bool magnetism_across_plates = true;
 };
 
 /// Cost per unit of work on one core, used to predict the wall time (docs/planning.md: measured).
@@ -177,6 +181,7 @@ struct scene_plan {
   hydrodynamics_choice hydrodynamics = hydrodynamics_choice::resolved;
   magnetic_choice magnetic = magnetic_choice::mutual;
   psm_variant collision = psm_variant::trt_superposition;
+  bool magnetism_across_plates = true;  ///< (shear) magnetism periodic across the plates
   double tau = 0.75;
   double time_step = 0;            ///< [s] per step (fluid step; DEM step when free-draining)
   double reference_time_step = 0;  ///< the seed's step: tau = 0.75 at the physical rho_f
@@ -383,6 +388,11 @@ inline scene_plan detail::plan_at_resolution(const physical_scene& s, const plan
     return m == magnetic_choice::fixed ? me.fixed : m == magnetic_choice::mutual ? me.mutual : me.tabulated;
   };
   p.magnetic = c.magnetic;
+  p.magnetism_across_plates = c.magnetism_across_plates;
+  if (s.shear_rate > 0)
+    p.reasons.emplace_back(c.magnetism_across_plates
+                               ? "magnetism periodic across the plates (the seed's RVE, Sec. 6.2)"
+                               : "magnetism bounded by the plates (chosen by the user)");
   if (p.magnetic == magnetic_choice::automatic) {
     // cheapest first: fixed moments, mutual (a Gauss-Seidel solve), tabulated (a table lookup per
     // near pair and a stiffer contact), tabulated with mutual moments
@@ -639,6 +649,14 @@ inline void scene_plan::write_record(std::ostream& os, const std::string& prefix
   os << prefix << "hydrodynamics = " << to_string(hydrodynamics) << '\n';
   os << prefix << "magnetic_model = " << to_string(magnetic) << '\n';
   if (resolved()) os << prefix << "collision = " << to_string(collision) << '\n';
+  put("box_x_m", scene.box[0]);
+  put("box_y_m", scene.box[1]);
+  if (scene.dimension == 3) put("box_z_m", scene.box[2]);
+  put("radius_m", scene.radius);
+  put("field_A_m", scene.field);
+  put("viscosity_Pa_s", scene.viscosity);
+  if (scene.shear_rate > 0) put("shear_rate_1_s", scene.shear_rate);
+  if (scene.shear_rate > 0) put("magnetism_across_plates", magnetism_across_plates ? 1 : 0);
   put("lattice_spacing_m", scene.lattice_spacing);
   put("tau", tau);
   put("time_step_s", time_step);

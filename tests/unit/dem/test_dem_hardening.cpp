@@ -35,7 +35,8 @@ TEST_CASE("bad input, dem: NaN or infinite positions and velocities are refused 
   mrfluid::particle_set<2> p;
   CHECK_THROWS_WITH_AS(p.add(v2(qnan, 1), 0.5, 1.0), doctest::Contains("position[0]"),
                        mrfluid::invalid_parameter);
-  CHECK_THROWS_WITH_AS(p.add(v2(1, 1), pinf, 1.0), doctest::Contains("radius[0]"), mrfluid::invalid_parameter);
+  CHECK_THROWS_WITH_AS(p.add(v2(1, 1), pinf, 1.0), doctest::Contains("radius[0]"),
+                       mrfluid::invalid_parameter);
   CHECK_THROWS_WITH_AS(p.add(v2(1, 1), 0.5, pinf), doctest::Contains("density[0]"),
                        mrfluid::invalid_parameter);
   CHECK_THROWS_WITH_AS(p.add_with_mass(v2(1, 1), 0.5, 1.0, v2(pinf, 0)), doctest::Contains("velocity[0]"),

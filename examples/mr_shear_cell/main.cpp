@@ -1,0 +1,241 @@
+// An MR shear cell: chains of iron spheres between two plates in a field across the gap, the top
+// plate moving, the fluid resolved (LBM + PSM), the stress on the plate in pascals (seed Sec. 6.2,
+// Han, Feng & Owen 2010). The library's main example: scripts/run-example.sh runs it.
+//
+// Everything comes from the scene file (examples/mr_shear_cell/mr_shear_cell.scene, SI units;
+// any key can be overridden on the command line as --key value) and the library's planned
+// components: the scene planner chooses the lattice, tau, the time step and the contact softening
+// (docs/planning.md) and prints every dimensionless group; the start is straight chains of touching
+// spheres spanning the gap (spanning_planned_chains); make_planned_stepper builds the coupled
+// stepper (plates, Hertz contacts, mutual or fixed dipoles, the seed's PSM pair, central
+// differences); plate_shear_stress measures the plate's stress (fluid momentum exchange plus the
+// particles' contacts) in Pa.
+//
+// Keys beyond the planner's (mrfluid/plan/scene_file.hpp): chains (straight chains at the start;
+// the particle count follows), strain (total strain), average_from (the strain after which the
+// stress is averaged), samples_per_strain (rows of stress.csv per unit strain), snapshots (VTK
+// snapshots over the run), out (output folder).
+//
+// Output in out/: plan.txt (the plan record), scene.txt (the scene as run), stress.csv (time,
+// strain, plate stress: fluid, contacts, total [Pa], each the mean over its sample interval),
+// summary.csv, particles_*.vtp + particles.pvd and fluid_*.vti + fluid.pvd (ParaView, SI units),
+// and shear_cell.png (the chains and the stress history) when python3 with matplotlib is found.
+//
+//   build/examples/mr_shear_cell --scene examples/mr_shear_cell/mr_shear_cell.scene
+//   build/examples/mr_shear_cell --scene examples/mr_shear_cell/mr_shear_cell.scene --shear_rate 250
+//   --field 2.66e4
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "mrfluid/io/vtk.hpp"
+#include "mrfluid/magnetic/fixed_dipole.hpp"
+#include "mrfluid/magnetic/mutual_dipole.hpp"
+#include "mrfluid/observe/wall_stress.hpp"
+#include "mrfluid/plan/planned_stepper.hpp"
+#include "mrfluid/plan/scene_file.hpp"
+
+namespace fs = std::filesystem;
+using namespace mrfluid;
+
+namespace {
+
+struct cell_options {
+  std::size_t chains = 4;
+  double strain = 4.0;
+  double average_from = 1.0;
+  double samples_per_strain = 50;
+  int snapshots = 8;
+  std::string out = "output/mr_shear_cell";
+};
+
+// Runs the planned cell and writes the outputs of the header comment; returns the mean stress [Pa].
+template <class Psm, class Magnet>
+double run_cell(const scene_plan& plan, const cell_options& o, Magnet magnet) {
+  auto s = make_planned_stepper<Psm>(plan, spanning_planned_chains<2>(plan, o.chains), std::move(magnet));
+  const auto& sc = plan.scene;
+  const double gd = sc.shear_rate, eta_gd = sc.viscosity * sc.shear_rate;
+  const double sigma_m = magnetic_stress(sc.mu_f, sc.beta(), sc.field);
+  const fs::path out(o.out);
+
+  std::ofstream csv(out / "stress.csv");
+  plan.write_record(csv);
+  csv << "time_s,strain,sigma_fluid_Pa,sigma_contacts_Pa,sigma_total_Pa\n";
+  std::vector<std::pair<double, std::string>> particle_series, fluid_series;
+  int snap = 0;
+  auto snapshot = [&]() {
+    char name[64];
+    std::snprintf(name, sizeof name, "particles_%04d.vtp", snap);
+    write_vtk_particles(out / name, s.particles());
+    particle_series.emplace_back(s.time(), name);
+    write_vtk_series(out / "particles.pvd", particle_series);
+    const auto m = s.fluid().macroscopic();
+    const double c = plan.velocity_scale();
+    std::vector<double> ux(m.u[0].size()), uy(m.u[1].size());
+    for (std::size_t k = 0; k < ux.size(); ++k) ux[k] = c * m.u[0][k], uy[k] = c * m.u[1][k];
+    std::snprintf(name, sizeof name, "fluid_%04d.vti", snap);
+    vtk_image::lattice({s.fluid().extent()[0], s.fluid().extent()[1], 1}, sc.lattice_spacing)
+        .add_vector("velocity_m_per_s", ux, uy)
+        .write((out / name).string());
+    fluid_series.emplace_back(s.time(), name);
+    write_vtk_series(out / "fluid.pvd", fluid_series);
+    ++snap;
+  };
+
+  const double sample = 1.0 / o.samples_per_strain;
+  const double snap_every = o.strain / std::max(1, o.snapshots);
+  double next_sample = sample, next_snap = 0;
+  plate_stress acc;  // the sum over the steps of the current sample interval
+  std::size_t in_sample = 0, averaged = 0, steps = 0;
+  double mean_sum = 0;
+  const auto wall0 = std::chrono::steady_clock::now();
+  auto last_report = wall0;
+  snapshot();
+  while (s.time() * gd < o.strain) {
+    s.step();
+    ++steps;
+    const plate_stress p = plate_shear_stress(s);
+    acc.fluid += p.fluid;
+    acc.contacts += p.contacts;
+    ++in_sample;
+    const double strain = s.time() * gd;
+    if (strain >= o.average_from) {
+      mean_sum += p.total();
+      ++averaged;
+    }
+    if (strain >= next_sample) {
+      const double k = 1.0 / static_cast<double>(in_sample);
+      csv << s.time() << ',' << strain << ',' << k * acc.fluid << ',' << k * acc.contacts << ','
+          << k * acc.total() << '\n';
+      acc = {};
+      in_sample = 0;
+      next_sample += sample;
+    }
+    if (strain >= next_snap) {
+      snapshot();
+      next_snap += snap_every;
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last_report).count() >= 5.0) {
+      last_report = now;
+      const double wall = std::chrono::duration<double>(now - wall0).count();
+      std::printf(
+          "  strain %.3f of %.3g (%.0f %%), %zu steps, %.0f steps/s, ETA %.0f s%s\n", strain, o.strain,
+          100 * strain / o.strain, steps, static_cast<double>(steps) / wall, wall * (o.strain / strain - 1),
+          averaged
+              ? ("; mean stress so far " + std::to_string(mean_sum / static_cast<double>(averaged)) + " Pa")
+                    .c_str()
+              : "");
+      std::fflush(stdout);
+    }
+  }
+  snapshot();
+  csv.close();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double sigma = averaged ? mean_sum / static_cast<double>(averaged) : 0.0;
+  std::printf("\nsheared to strain %.3g in %zu steps, %.1f s wall (%.0f steps/s)\n", o.strain, steps, wall,
+              static_cast<double>(steps) / wall);
+  std::printf("plate shear stress, mean over strain %.3g-%.3g: %.4g Pa\n", o.average_from, o.strain, sigma);
+  std::printf("  carrier fluid alone eta gamma_dot = %.4g Pa: the chains multiply it %.3g times\n", eta_gd,
+              sigma / eta_gd);
+  std::printf("  sigma / (mu_f beta^2 H0^2) = %.4g at Mn = %.4g\n", sigma / sigma_m,
+              mason_number(sc.viscosity, gd, sc.mu_f, sc.beta(), sc.field));
+  std::ofstream sum(out / "summary.csv");
+  plan.write_record(sum);
+  sum << "shear_rate_1_s,field_A_m,mason_number,chains,particles,strain,mean_stress_Pa,eta_gamma_dot_Pa,"
+         "stress_over_magnetic_stress,steps,wall_s\n";
+  sum << gd << ',' << sc.field << ',' << mason_number(sc.viscosity, gd, sc.mu_f, sc.beta(), sc.field) << ','
+      << o.chains << ',' << sc.particles << ',' << o.strain << ',' << sigma << ',' << eta_gd << ','
+      << sigma / sigma_m << ',' << steps << ',' << wall << '\n';
+  return sigma;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    for (int a = 1; a < argc; ++a) {
+      const std::string k = argv[a];
+      if (k == "--help" || k == "-h") {
+        std::printf(
+            "usage: mr_shear_cell [--scene FILE] [--KEY VALUE ...]\n"
+            "  keys: the planner's (include/mrfluid/plan/scene_file.hpp) and chains, strain, average_from,\n"
+            "  samples_per_strain, snapshots, out (the header of examples/mr_shear_cell/main.cpp)\n");
+        return 0;
+      }
+    }
+    scene_settings settings;
+    override_from_command_line(settings, argc, argv);
+    const scene_settings as_given = settings;
+    cell_options o;
+    o.chains = take_number(settings, "chains", o.chains);
+    o.strain = take_number(settings, "strain", o.strain);
+    o.average_from = take_number(settings, "average_from", o.average_from);
+    o.samples_per_strain = take_number(settings, "samples_per_strain", o.samples_per_strain);
+    o.snapshots = take_number(settings, "snapshots", o.snapshots);
+    o.out = take_word(settings, "out", o.out);
+    require(o.strain > 0, "strain", o.strain, "must be positive");
+    require(o.average_from >= 0 && o.average_from < o.strain, "average_from", o.average_from,
+            "must lie in [0, strain)");
+    require(o.samples_per_strain > 0, "samples_per_strain", o.samples_per_strain, "must be positive");
+    scene_request r = take_scene_request(settings);
+    require_all_used(settings);
+    require(r.scene.shear_rate > 0, "shear_rate", r.scene.shear_rate,
+            "must be positive in a shear cell [1/s]");
+    r.scene.particles = o.chains * particles_per_spanning_chain(r.scene);
+    r.scene.duration = o.strain;
+    r.scene.duration_in = duration_unit::strain;
+    r.scene.typical_separation = 2 * r.scene.radius;  // touching spheres in the chains
+    if (r.choices.hydrodynamics == hydrodynamics_choice::automatic)
+      r.choices.hydrodynamics = hydrodynamics_choice::resolved;
+    if (r.choices.magnetic == magnetic_choice::automatic) r.choices.magnetic = magnetic_choice::mutual;
+    const scene_plan plan = plan_scene(r.scene, r.bounds, r.choices);
+    require(plan.resolved(), "hydrodynamics", to_string(plan.hydrodynamics),
+            "must be resolved in the shear cell");
+    require(plan.scene.dimension == 2, "dimension", plan.scene.dimension, "the example builds a 2D cell");
+
+    std::printf("MR shear cell: %zu chains of %zu spheres (R = %.3g um) across a %.3g um gap, %.3g um long\n",
+                o.chains, particles_per_spanning_chain(r.scene), 1e6 * r.scene.radius, 1e6 * r.scene.gap(),
+                1e6 * r.scene.box[0]);
+    std::printf(
+        "  shear rate %.4g 1/s (top plate at %.4g m/s), field %.4g A/m across the gap, eta = %.3g Pa s\n",
+        r.scene.shear_rate, r.scene.shear_rate * r.scene.gap(), r.scene.field, r.scene.viscosity);
+    plan.print(std::cout);
+    fs::create_directories(o.out);
+    {
+      std::ofstream f(fs::path(o.out) / "plan.txt");
+      plan.write_record(f);
+      std::ofstream g(fs::path(o.out) / "scene.txt");  // the scene as run: rerun with --scene out/scene.txt
+      for (const auto& [k, v] : as_given)
+        if (k != "scene") g << k << " = " << v << '\n';
+    }
+    const auto mp = planned_magnetism<2>(plan);
+    with_planned_collision(plan, [&]<class Psm>(std::type_identity<Psm>) {
+      if (plan.magnetic == magnetic_choice::fixed) {
+        run_cell<Psm>(plan, o, fixed_dipole<2>({mp, 4.0, 0.0}));
+      } else if (plan.magnetic == magnetic_choice::mutual) {
+        run_cell<Psm>(plan, o,
+                      mutual_dipole<2>({mp, 4.0, 0.0, on_failure::fall_back}, gauss_seidel{{1e-5, 200}}));
+      } else {
+        throw invalid_parameter("model", "mrfluid: the shear cell runs the mutual or fixed dipole model");
+      }
+    });
+    std::fflush(stdout);  // before the plot script writes to the same stream
+    const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const fs::path script = fs::path("scripts") / "plot_shear_cell.py";
+    if (fs::exists(script) && std::system((python + " -c 'import matplotlib' 2> /dev/null").c_str()) == 0 &&
+        std::system((python + " " + script.string() + " " + o.out).c_str()) != 0)
+      std::fprintf(stderr, "  (plot script failed; the data files are written)\n");
+    std::printf("outputs in %s\n", o.out.c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "mr_shear_cell: %s\n", e.what());
+    return 2;
+  }
+}

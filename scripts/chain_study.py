@@ -1,0 +1,242 @@
+#!/usr/bin/python3
+"""The seed's chain-formation study (Han, Feng & Owen 2010, Sec. 6.1) over area fractions, random
+starts and hydrodynamics (free draining or the resolved PSM fluid), with examples/chain_formation.
+
+  scripts/chain_study.py run    [--fractions 5 10 20 30] [--seeds 1 2 3] [--hydrodynamics free resolved]
+                                [--cases resolved:10:1 ...] [--jobs 2] [--out out/chain_study]
+                                [--max-time 1.0] [--cutoff 4]
+                                [-- extra chain_formation options]
+  scripts/chain_study.py report [--out out/chain_study] [--markdown FILE] [--charts DIR]
+
+`run` runs every case that has no summary.csv yet (so an interrupted study resumes where it
+stopped; finished cases are kept), `--jobs` at a time, and prints one line per finished case with
+an estimate of the time left. `report` reads every case's summary.csv and kinetic_energy.csv and
+writes: a Markdown table (mean and sample standard deviation over the starts, per fraction and
+hydrodynamics, beside the seed's response times), the same as CSV, and the charts
+chain_study_kinetic_energy.png (the seed's Fig. 8: 10 % and 30 %, physical time) and
+chain_study_response.png (response time against area fraction, with the scatter).
+"""
+import argparse
+import concurrent.futures as cf
+import csv
+import math
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+SEED_RESPONSE_MS = {5: 103.0, 10: 73.0, 20: 36.0, 30: 27.0}  # seed Sec. 6.1
+
+
+def case_name(hydro, fraction, seed, cutoff, tag=""):
+    name = f"{hydro}_{fraction}pct_seed{seed}"
+    name = name if cutoff == 4 else f"{name}_rc{cutoff:g}"
+    return f"{name}_{tag}" if tag else name
+
+
+def read_csv_skipping_plan(path):
+    """Rows (dicts) of a CSV whose first lines are the plan's '#' record."""
+    with open(path) as f:
+        lines = [l for l in f if not l.startswith("#")]
+    return list(csv.DictReader(lines))
+
+
+def run(args):
+    binary = os.path.abspath(args.binary)
+    if not os.path.exists(binary):
+        sys.exit(f"chain_study: {binary} not found (build it: cmake --build build --target chain_formation)")
+    cases = [(h, f, s) for h in args.hydrodynamics for f in args.fractions for s in args.seeds]
+    if args.cases:  # an explicit order, e.g. resolved:10:1 resolved:30:1 free:5:2
+        cases = []
+        for c in args.cases:
+            h, f, s = c.split(":")
+            if h not in ("free", "resolved"):
+                sys.exit(f"chain_study: --cases {c}: hydrodynamics must be free or resolved")
+            cases.append((h, int(f), int(s)))
+    todo = []
+    for h, f, s in cases:
+        d = os.path.join(args.out, case_name(h, f, s, args.cutoff, args.tag))
+        if os.path.exists(os.path.join(d, "summary.csv")):
+            print(f"  {os.path.basename(d)}: done before, kept")
+        else:
+            todo.append((h, f, s, d))
+    print(f"chain study: {len(todo)} of {len(cases)} cases to run, {args.jobs} at a time")
+
+    def one(case):
+        h, f, s, d = case
+        os.makedirs(d, exist_ok=True)
+        cmd = [binary, "--fraction", str(f), "--seed", str(s), "--hydrodynamics", h, "--out", d,
+               "--max-time", str(args.max_time), "--cutoff", str(args.cutoff)] + args.extra
+        t0 = time.time()
+        with open(os.path.join(d, "log.txt"), "w") as log:
+            rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
+        return case, rc, time.time() - t0
+
+    start = time.time()
+    done = 0
+    failed = 0
+    with cf.ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        for (h, f, s, d), rc, wall in (fut.result() for fut in
+                                       cf.as_completed([pool.submit(one, c) for c in todo])):
+            done += 1
+            failed += rc != 0
+            left = len(todo) - done
+            per_case = (time.time() - start) / done
+            print(f"  [{done}/{len(todo)}] {os.path.basename(d)}: {'ok' if rc == 0 else f'FAILED rc={rc}'} "
+                  f"in {wall:.0f} s; about {left * per_case / 60:.0f} min left", flush=True)
+    return 1 if failed else 0
+
+
+def mean_sd(values):
+    if not values:
+        return math.nan, math.nan
+    return statistics.fmean(values), (statistics.stdev(values) if len(values) > 1 else math.nan)
+
+
+def fmt(m, sd, scale=1.0, digits=1):
+    if math.isnan(m):
+        return "—"
+    s = f"{m * scale:.{digits}f}"
+    return s if math.isnan(sd) else f"{s} ± {sd * scale:.{digits}f}"
+
+
+def report(args):
+    rows = []
+    for name in sorted(os.listdir(args.out)):
+        p = os.path.join(args.out, name, "summary.csv")
+        if os.path.exists(p):
+            r = read_csv_skipping_plan(p)[0]
+            r["case"] = name
+            rows.append(r)
+    if not rows:
+        sys.exit(f"chain_study: no summary.csv under {args.out}")
+    groups = {}
+    for r in rows:
+        key = ("resolved" if r.get("resolved") == "1" else "free", int(float(r["fraction"])),
+               float(r.get("cutoff_over_R", 4)), float(r.get("field_A_per_m", 1.33e4)),
+               float(r.get("viscosity_Pa_s", 0.1)))
+        groups.setdefault(key, []).append(r)
+
+    header = ["hydrodynamics", "fraction", "cutoff_over_R", "field_A_per_m", "viscosity_Pa_s", "starts", "steady", "response_ms", "response_sd_ms",
+              "response_over_tm", "t90_ms", "t90_sd_ms", "chains", "chains_sd", "isolated", "isolated_sd",
+              "mean_length", "mean_length_sd", "longest", "longest_sd", "max_overlap_over_R", "steps", "wall_s",
+              "seed_ms"]
+    table = []
+    for (h, f, rc, H0, eta), rs in sorted(groups.items(), key=lambda kv: (kv[0][1], kv[0][0], kv[0][2:])):
+        col = lambda k: [float(r[k]) for r in rs if k in r and r[k] != ""]
+        tm = col("magnetic_time_s")
+        resp = col("response_time_s")
+        row = dict(hydrodynamics=h, fraction=f, cutoff_over_R=rc, field_A_per_m=H0, viscosity_Pa_s=eta, starts=len(rs),
+                   steady=sum(int(float(r["steady"])) for r in rs), seed_ms=SEED_RESPONSE_MS.get(f, math.nan))
+        for key, src, scale in [("response", "response_time_s", 1e3), ("t90", "t90_contacts_s", 1e3),
+                                ("chains", "chains", 1), ("isolated", "isolated", 1),
+                                ("mean_length", "mean_length", 1), ("longest", "longest", 1)]:
+            m, sd = mean_sd(col(src))
+            unit = "_ms" if scale != 1 else ""
+            row[key + unit] = m * scale
+            row[key + "_sd" + unit] = sd * scale
+        row["response_over_tm"] = statistics.fmean(a / b for a, b in zip(resp, tm)) if tm else math.nan
+        row["max_overlap_over_R"] = max(col("max_overlap_over_R"))
+        row["steps"] = statistics.fmean(col("steps"))
+        row["wall_s"] = statistics.fmean(col("wall_s"))
+        table.append(row)
+
+    csv_path = os.path.splitext(args.markdown)[0] + ".csv"
+    os.makedirs(os.path.dirname(os.path.abspath(args.markdown)), exist_ok=True)
+    with open(csv_path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=header)
+        w.writeheader()
+        for row in table:
+            w.writerow({k: row.get(k, "") for k in header})
+    with open(args.markdown, "w") as f:
+        f.write("<!-- written by scripts/chain_study.py report; mean ± sample standard deviation over the "
+                "random starts -->\n")
+        f.write("| fraction | hydrodynamics | r_c / R | H₀ [A/m], η [Pa s] | starts (steady) | response time [ms] "
+                "| / t_m | seed [ms] | t₉₀ contacts [ms] | chains | isolated | mean length | longest "
+                "| max overlap / R | steps | wall [s] |\n")
+        f.write("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
+        for r in table:
+            f.write(f"| {r['fraction']} % | {r['hydrodynamics']} | {r['cutoff_over_R']:g} "
+                    f"| {r['field_A_per_m']:.4g}, {r['viscosity_Pa_s']:g} | {r['starts']} "
+                    f"({r['steady']}) | {fmt(r['response_ms'], r['response_sd_ms'])} | {r['response_over_tm']:.0f} "
+                    f"| {r['seed_ms']:.0f} | {fmt(r['t90_ms'], r['t90_sd_ms'])} | {fmt(r['chains'], r['chains_sd'], 1, 0)} "
+                    f"| {fmt(r['isolated'], r['isolated_sd'], 1, 0)} | {fmt(r['mean_length'], r['mean_length_sd'], 1, 2)} "
+                    f"| {fmt(r['longest'], r['longest_sd'], 1, 0)} | {r['max_overlap_over_R']:.4f} "
+                    f"| {r['steps']:.3g} | {r['wall_s']:.0f} |\n")
+    print(f"chain study: {len(rows)} cases; wrote {args.markdown} and {csv_path}")
+
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("chain study: matplotlib not found (Debian python3-matplotlib); charts skipped")
+        return 0
+    os.makedirs(args.charts, exist_ok=True)
+    # Fig. 8 of the seed: kinetic-energy history at 10 % and 30 %, physical time (first start found)
+    fig, ax = plt.subplots(figsize=(7, 4))
+    styles = {"free": "--", "resolved": "-"}
+    for f, colour in [(10, "tab:blue"), (30, "tab:red")]:
+        for h in ("free", "resolved"):
+            rs = sorted(groups.get((h, f, 4.0, 1.33e4, 0.1), []), key=lambda r: int(float(r.get("random_seed", 0))))
+            if not rs:
+                continue
+            ke = read_csv_skipping_plan(os.path.join(args.out, rs[0]["case"], "kinetic_energy.csv"))
+            t = [1e3 * float(r["time_s"]) for r in ke]
+            e = [max(float(r["kinetic_energy_J"]), 1e-40) for r in ke]
+            ax.semilogy(t, e, styles[h], color=colour, lw=1,
+                        label=f"{f} %, {h} (start {rs[0].get('random_seed', '?')})")
+    ax.set_xlabel("time [ms]")
+    ax.set_ylabel("kinetic energy [J per 1 m depth of spheres]")
+    ax.set_title("Kinetic energy during chain formation (seed Fig. 8)")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(args.charts, "chain_study_kinetic_energy.png"), dpi=120)
+    plt.close(fig)
+    # response time against area fraction, with the scatter over starts
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for h, marker in [("free", "s"), ("resolved", "o")]:
+        rs = [r for r in table if r["hydrodynamics"] == h and r["cutoff_over_R"] == 4.0
+              and r["field_A_per_m"] == 1.33e4 and r["viscosity_Pa_s"] == 0.1]
+        if rs:
+            ax.errorbar([r["fraction"] for r in rs], [r["response_ms"] for r in rs],
+                        yerr=[0 if math.isnan(r["response_sd_ms"]) else r["response_sd_ms"] for r in rs],
+                        marker=marker, capsize=3, label=f"{h} (r_c = 4R)")
+    ax.plot(list(SEED_RESPONSE_MS), list(SEED_RESPONSE_MS.values()), "k^:", label="seed (Han et al. 2010)")
+    ax.set_xlabel("area fraction [%]")
+    ax.set_ylabel("response time [ms]")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(args.charts, "chain_study_response.png"), dpi=120)
+    plt.close(fig)
+    print(f"chain study: charts in {args.charts}")
+    return 0
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="command", required=True)
+    r = sub.add_parser("run", help="run the cases that are not done yet")
+    r.add_argument("--binary", default="build/examples/chain_formation")
+    r.add_argument("--out", default="out/chain_study")
+    r.add_argument("--fractions", type=int, nargs="+", default=[5, 10, 20, 30])
+    r.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
+    r.add_argument("--hydrodynamics", nargs="+", default=["free", "resolved"], choices=["free", "resolved"])
+    r.add_argument("--cases", nargs="+", help="hydrodynamics:fraction:seed ... in this order (instead of "
+                   "the product of --hydrodynamics, --fractions and --seeds)")
+    r.add_argument("--jobs", type=int, default=2)
+    r.add_argument("--max-time", type=float, default=1.0, help="[s] hard stop of every case")
+    r.add_argument("--cutoff", type=float, default=4.0, help="magnetic cutoff r_c / R")
+    r.add_argument("--tag", default="", help="appended to the case folders (e.g. for runs with extra options)")
+    r.add_argument("extra", nargs="*", help="after --: passed to chain_formation")
+    p = sub.add_parser("report", help="tables and charts of the finished cases")
+    p.add_argument("--out", default="out/chain_study")
+    p.add_argument("--markdown", default="docs/chain_study.md")
+    p.add_argument("--charts", default="docs/images")
+    args = ap.parse_args()
+    return run(args) if args.command == "run" else report(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
