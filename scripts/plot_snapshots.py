@@ -105,7 +105,7 @@ def main(argv):
     snaps = [particles[i] for i in picks]
     cols = 2
     rows = (len(snaps) + cols - 1) // cols
-    fig, axes = plt.subplots(rows, cols, figsize=(11, 2.6 * rows), squeeze=False)
+    fig, axes = plt.subplots(rows, cols, figsize=(11, 2.3 * rows + 0.6), squeeze=False, layout="constrained")
     rec = plan_record(out)
     box = (rec.get("box_x_m", 237e-6), rec.get("box_y_m", 100e-6))
     speeds = [np.linalg.norm(read_vtk(f)[0]["velocity"], axis=1) for _, f in snaps]

@@ -14,7 +14,9 @@
 // Keys beyond the planner's (mrfluid/plan/scene_file.hpp): chains (straight chains at the start;
 // the particle count follows), strain (total strain), average_from (the strain after which the
 // stress is averaged), samples_per_strain (rows of stress.csv per unit strain), snapshots (VTK
-// snapshots over the run), out (output folder).
+// snapshots over the run), steady_block, steady_blocks, steady_tolerance (the steady-state test of
+// the stress, observe/plateau.hpp: block means over steady_block strain, steady_blocks of them
+// within steady_tolerance), out (output folder).
 //
 // Output in out/: plan.txt (the plan record), scene.txt (the scene as run), stress.csv (time,
 // strain, plate stress: fluid, contacts, total [Pa], each the mean over its sample interval),
@@ -37,6 +39,7 @@
 #include "mrfluid/io/vtk.hpp"
 #include "mrfluid/magnetic/fixed_dipole.hpp"
 #include "mrfluid/magnetic/mutual_dipole.hpp"
+#include "mrfluid/observe/plateau.hpp"
 #include "mrfluid/observe/wall_stress.hpp"
 #include "mrfluid/plan/planned_stepper.hpp"
 #include "mrfluid/plan/scene_file.hpp"
@@ -52,6 +55,7 @@ struct cell_options {
   double average_from = 1.0;
   double samples_per_strain = 50;
   int snapshots = 8;
+  plateau_detector<>::params steady{0.5, 4, 0.05};  // blocks of 0.5 strain, 4 within 5 %
   std::string out = "output/mr_shear_cell";
 };
 
@@ -91,6 +95,7 @@ double run_cell(const scene_plan& plan, const cell_options& o, Magnet magnet) {
   const double sample = 1.0 / o.samples_per_strain;
   const double snap_every = o.strain / std::max(1, o.snapshots);
   double next_sample = sample, next_snap = 0;
+  plateau_detector<> plateau(o.steady);
   plate_stress acc;  // the sum over the steps of the current sample interval
   std::size_t in_sample = 0, averaged = 0, steps = 0;
   double mean_sum = 0;
@@ -105,6 +110,7 @@ double run_cell(const scene_plan& plan, const cell_options& o, Magnet magnet) {
     acc.contacts += p.contacts;
     ++in_sample;
     const double strain = s.time() * gd;
+    plateau.add(strain, p.total());
     if (strain >= o.average_from) {
       mean_sum += p.total();
       ++averaged;
@@ -146,13 +152,26 @@ double run_cell(const scene_plan& plan, const cell_options& o, Magnet magnet) {
               sigma / eta_gd);
   std::printf("  sigma / (mu_f beta^2 H0^2) = %.4g at Mn = %.4g\n", sigma / sigma_m,
               mason_number(sc.viscosity, gd, sc.mu_f, sc.beta(), sc.field));
+  if (plateau.steady()) {
+    std::printf(
+        "  steady (blocks of %.3g strain, %d within %.3g): from strain %.3g, plateau %.4g Pa (block means "
+        "within "
+        "%.2g %%)\n",
+        o.steady.block, o.steady.blocks, o.steady.tolerance, plateau.steady_from(), plateau.mean(),
+        100 * plateau.spread());
+  } else {
+    std::printf("  NOT steady by strain %.3g (blocks of %.3g strain, %d within %.3g): shear further\n",
+                o.strain, o.steady.block, o.steady.blocks, o.steady.tolerance);
+  }
   std::ofstream sum(out / "summary.csv");
   plan.write_record(sum);
   sum << "shear_rate_1_s,field_A_m,mason_number,chains,particles,strain,mean_stress_Pa,eta_gamma_dot_Pa,"
-         "stress_over_magnetic_stress,steps,wall_s\n";
+         "stress_over_magnetic_stress,steps,wall_s,steady,steady_from_strain,plateau_stress_Pa,plateau_"
+         "spread\n";
   sum << gd << ',' << sc.field << ',' << mason_number(sc.viscosity, gd, sc.mu_f, sc.beta(), sc.field) << ','
       << o.chains << ',' << sc.particles << ',' << o.strain << ',' << sigma << ',' << eta_gd << ','
-      << sigma / sigma_m << ',' << steps << ',' << wall << '\n';
+      << sigma / sigma_m << ',' << steps << ',' << wall << ',' << (plateau.steady() ? 1 : 0) << ','
+      << plateau.steady_from() << ',' << plateau.mean() << ',' << plateau.spread() << '\n';
   return sigma;
 }
 
@@ -179,6 +198,9 @@ int main(int argc, char** argv) {
     o.average_from = take_number(settings, "average_from", o.average_from);
     o.samples_per_strain = take_number(settings, "samples_per_strain", o.samples_per_strain);
     o.snapshots = take_number(settings, "snapshots", o.snapshots);
+    o.steady.block = take_number(settings, "steady_block", o.steady.block);
+    o.steady.blocks = take_number(settings, "steady_blocks", o.steady.blocks);
+    o.steady.tolerance = take_number(settings, "steady_tolerance", o.steady.tolerance);
     o.out = take_word(settings, "out", o.out);
     require(o.strain > 0, "strain", o.strain, "must be positive");
     require(o.average_from >= 0 && o.average_from < o.strain, "average_from", o.average_from,

@@ -56,6 +56,7 @@
 #include "mrfluid/observe/chains.hpp"
 #include "mrfluid/observe/energy_drift.hpp"
 #include "mrfluid/observe/observers.hpp"
+#include "mrfluid/observe/plateau.hpp"
 #include "mrfluid/observe/steady_state.hpp"
 #include "mrfluid/observe/wall_stress.hpp"
 #include "mrfluid/plan/dimensionless_groups.hpp"
