@@ -62,16 +62,23 @@ def plan_record(out):
     return rec
 
 
-def draw_snapshot(ax, particle_file, fluid_file, box, vmax=None):
-    """Particles coloured by speed over the fluid speed (grey) on ax; returns the collection."""
+def fluid_speed(fluid_file):
+    """The fluid speed [m/s] of a .vti file as an (ny, nx) array."""
+    g, head = read_vtk(fluid_file)
+    ext = [int(v) for v in re.search(r'WholeExtent="([^"]+)"', head).group(1).split()]
+    nx, ny = ext[1] - ext[0] + 1, ext[3] - ext[2] + 1
+    return np.linalg.norm(g["velocity_m_per_s"][:, :2], axis=1).reshape(ny, nx)
+
+
+def draw_snapshot(ax, particle_file, fluid_file, box, vmax=None, fluid_vmax=None):
+    """Particles coloured by speed over the fluid speed (grey, 0 .. fluid_vmax) on ax; returns the
+    collection."""
     a, _ = read_vtk(particle_file)
     if fluid_file is not None:
-        g, head = read_vtk(fluid_file)
-        ext = [int(v) for v in re.search(r'WholeExtent="([^"]+)"', head).group(1).split()]
-        nx, ny = ext[1] - ext[0] + 1, ext[3] - ext[2] + 1
-        speed = np.linalg.norm(g["velocity_m_per_s"][:, :2], axis=1).reshape(ny, nx)
+        speed = fluid_speed(fluid_file)
+        top = fluid_vmax or max(float(np.percentile(speed, 99.5)), 1e-30)
         ax.imshow(1e6 * speed, origin="lower", extent=(0, 1e6 * box[0], 0, 1e6 * box[1]), cmap="Greys",
-                  vmin=0, vmax=1e6 * max(float(np.percentile(speed, 99.5)), 1e-30))
+                  vmin=0, vmax=1e6 * top)
     sp = np.linalg.norm(a["velocity"], axis=1)
     vmax = vmax or max(float(np.percentile(sp, 99)), 1e-30)
     x = np.mod(a["Points"][:, 0], box[0]) * 1e6
@@ -110,13 +117,16 @@ def main(argv):
     box = (rec.get("box_x_m", 237e-6), rec.get("box_y_m", 100e-6))
     speeds = [np.linalg.norm(read_vtk(f)[0]["velocity"], axis=1) for _, f in snaps]
     vmax = max(float(np.percentile(s, 99)) for s in speeds) or 1.0
+    # one grey scale for every panel, so that a quiet late field looks quiet
+    fluid_vmax = max([float(np.percentile(fluid_speed(fluid[t]), 99.5)) for t, _ in snaps if t in fluid] or [0]) or None
     for ax, (t, f) in zip(axes.flat, snaps):
-        coll = draw_snapshot(ax, f, fluid.get(t), box, vmax)
+        coll = draw_snapshot(ax, f, fluid.get(t), box, vmax, fluid_vmax)
         ax.set_title(f"t = {1e3 * t:.1f} ms", fontsize=9)
     for ax in list(axes.flat)[len(snaps):]:
         ax.axis("off")
     fig.colorbar(coll, ax=axes, shrink=0.6, label="particle speed [µm/s]")
-    fig.suptitle(f"{out.name}: particles by speed" + ("; background: fluid speed (grey)" if fluid else ""),
+    fig.suptitle(f"{out.name}: particles by speed" +
+                 (f"; background: fluid speed (grey, white 0 to black {1e6 * fluid_vmax:.0f} µm/s)" if fluid_vmax else ""),
                  fontsize=10)
     fig.savefig(target, dpi=110)
     print(f"plot_snapshots: wrote {target}")
