@@ -329,9 +329,10 @@ class dem_system {
   }
   /// Restores a state written by save() into a system built from the same set-up. Transactional:
   /// the state is restored into a copy, every section checked (particle count and wall count
-  /// against this system's, neighbour pairs against the particles, finite values), and only a
-  /// complete, valid restore replaces this system; a refused load (io_error from the reader,
-  /// invalid_parameter naming the section) leaves it unchanged.
+  /// against this system's, no radius above the largest at construction, neighbour pairs against
+  /// the particles, finite values), and only a complete, valid restore replaces this system; a
+  /// refused load (io_error from the reader, invalid_parameter naming the section) leaves it
+  /// unchanged.
   template <class Reader>
   void load(const Reader& r, const std::string& prefix) {
     dem_system staged(*this);
@@ -347,6 +348,12 @@ class dem_system {
     loaded.load(r, prefix + "particles.");  // every array the same length, finite values
     require(loaded.size() == n, prefix + "particles (count)", loaded.size(),
             "the checkpoint holds another particle count than this system's " + std::to_string(n));
+    // as reset(): a radius beyond the one that sized the contact list would miss contacts
+    const real r_max =
+        loaded.empty() ? real(0) : *std::max_element(loaded.radius.begin(), loaded.radius.end());
+    require(real(2) * r_max <= neighbours_.cutoff(), prefix + "particles.radius (max)", r_max,
+            "must not exceed the largest radius at construction (" +
+                detail::to_text(neighbours_.cutoff() / 2) + "), which sized the contact list");
     p_ = std::move(loaded);
     std::vector<typename wall_type::vector> point, velocity, force;
     r.read(prefix + "walls.point", point), r.read(prefix + "walls.velocity", velocity),

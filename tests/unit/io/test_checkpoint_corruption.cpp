@@ -184,3 +184,28 @@ TEST_CASE("checkpoint corruption: every byte flipped is refused or restores exac
   fs::remove(good);
   fs::remove(bad);
 }
+
+// Found with the invariant check of tests/fuzz/fuzz_checkpoint.cpp: a checkpoint whose radii
+// exceed the largest radius this system was built with (which sized its contact list) used to be
+// restored, and contacts beyond the list's range were then missed; reset() already refused it.
+TEST_CASE("checkpoint: a radius larger than at construction is refused, the system unchanged") {
+  const fs::path path = fs::temp_directory_path() / "mrfluid_test_corruption_radius.ckpt";
+  mrfluid::particle_set<2> big;
+  big.add(v2(1, 1), 0.6, 1.0);
+  big.add(v2(2.2, 1), 0.6, 1.0);
+  const sys_t larger(big, box, law);
+  {
+    mrfluid::checkpoint_writer w;
+    larger.save(w, "dem.");
+    w.write(path);
+  }
+  sys_t s = make_system();
+  s.step(1e-3);
+  const auto before = snapshot(s);
+  const mrfluid::checkpoint_reader r(path);
+  CHECK_THROWS_WITH_AS(s.load(r, "dem."), doctest::Contains("dem.particles.radius (max) = 0.6"),
+                       mrfluid::invalid_parameter);
+  CHECK(snapshot(s) == before);
+  CHECK(2 * s.max_radius() <= s.neighbours().cutoff());
+  fs::remove(path);
+}
