@@ -6,6 +6,8 @@ set -euo pipefail
 packages=(cmake g++ make libeigen3-dev doctest-dev libbenchmark-dev python3-matplotlib)
 # The static checks (scripts/lint.sh, run by CI) need these too.
 if [ "${MRFLUID_LINT:-0}" = 1 ]; then packages+=(clang-format clang-tidy cppcheck); fi
+# The libFuzzer targets (scripts/run-fuzzers.sh, run by CI) need clang and its fuzzer runtime.
+if [ "${MRFLUID_FUZZ:-0}" = 1 ]; then packages+=(clang libclang-rt-14-dev); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
