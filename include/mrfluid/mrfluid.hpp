@@ -34,6 +34,7 @@
 #include "mrfluid/integrate/central_difference.hpp"
 #include "mrfluid/integrate/overdamped.hpp"
 #include "mrfluid/integrate/velocity_verlet.hpp"
+#include "mrfluid/io/atomic_file.hpp"
 #include "mrfluid/io/checkpoint.hpp"
 #include "mrfluid/io/vtk.hpp"
 #include "mrfluid/lattice/D2Q9.hpp"
