@@ -45,8 +45,8 @@ for t in "${targets[@]}"; do
     "$work/fuzz_$t" -max_total_time="$seconds" -print_final_stats=1 -artifact_prefix="$crashes/" \
     "${parallel[@]}" "$corpus" >"$log" 2>&1 || rc=$?
   # the inputs that seeded the run, the last status line and the final stats
-  grep -E '^#[0-9]+ +INITED' "$log" | tail -n 1 || true
-  grep -E '^#[0-9]+ ' "$log" | tail -n 1 || true
+  grep -E '^#[0-9]+[[:space:]]+INITED' "$log" | tail -n 1 || true
+  grep -E '^#[0-9]+[[:space:]]+(DONE|pulse|NEW|REDUCE)' "$log" | tail -n 1 || true
   grep -E '^stat::' "$log" || true
   after=$(ls "$corpus" | wc -l)
   echo "fuzz: fuzz_$t: exit $rc, corpus $before -> $after files (log $log)"
