@@ -71,6 +71,7 @@
 #include "mrfluid/coupling/coupled_stepper.hpp"
 #include "mrfluid/dem/contact/hertz.hpp"
 #include "mrfluid/integrate/overdamped.hpp"
+#include "mrfluid/io/atomic_file.hpp"
 #include "mrfluid/io/vtk.hpp"
 #include "mrfluid/magnetic/cutoff_tabulated.hpp"
 #include "mrfluid/magnetic/fixed_dipole.hpp"
@@ -175,7 +176,7 @@ int run_scene(Stepper& sys, const options& o, const scene_plan& plan, const peri
               double R) {
   // ---- run -----------------------------------------------------------------------------------
   steady_state_detector<> detect({o.threshold, o.window, 0.25});
-  std::ofstream ke(fs::path(o.out) / "kinetic_energy.csv");
+  atomic_ofstream ke(fs::path(o.out) / "kinetic_energy.csv");  // renamed into place by commit()
   plan.write_record(ke);
   ke << "time_s,kinetic_energy_J,gs_iterations,residual,max_overlap_over_R,max_magnetic_force_N,contacts\n";
   std::vector<std::pair<double, std::size_t>> contact_history;
@@ -258,7 +259,7 @@ int run_scene(Stepper& sys, const options& o, const scene_plan& plan, const peri
     }
   }
   snapshot();
-  ke.close();  // complete on disk before the plot script reads it
+  ke.commit();  // complete on disk, under its name, before the plot script reads it
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
   // ---- chains --------------------------------------------------------------------------------
@@ -267,7 +268,7 @@ int run_scene(Stepper& sys, const options& o, const scene_plan& plan, const peri
   const auto pairs = cl.find_pairs(q.position);
   const auto cs = find_chains(q, box, std::span<const index_pair>(pairs), mp.H0, 0.05);
   {
-    std::ofstream f(fs::path(o.out) / "particles_final.csv");
+    atomic_ofstream f(fs::path(o.out) / "particles_final.csv");
     plan.write_record(f);
     f << "x_m,y_m,radius_m,chain\n";
     f.precision(10);
@@ -275,6 +276,7 @@ int run_scene(Stepper& sys, const options& o, const scene_plan& plan, const peri
       const V2 w = box.wrap(q.position[i]);
       f << w.x() << ',' << w.y() << ',' << q.radius[i] << ',' << cs.label[i] << '\n';
     }
+    f.commit();
   }
   const double tr = steady ? detect.response_time() : dem.time();
   // secondary measure: the time at which the number of contacts first reaches 90 % of its final value
@@ -287,7 +289,7 @@ int run_scene(Stepper& sys, const options& o, const scene_plan& plan, const peri
     }
   }
   {
-    std::ofstream f(fs::path(o.out) / "summary.csv");
+    atomic_ofstream f(fs::path(o.out) / "summary.csv");
     plan.write_record(f);
     f << "fraction,particles,response_time_s,seed_response_time_s,chains,mean_length,mean_angle_deg,"
          "weighted_angle_deg,longest,spanning,max_overlap_over_R,wall_s,steady,steps,dt_s,E_Pa,mean_"
@@ -301,6 +303,7 @@ int run_scene(Stepper& sys, const options& o, const scene_plan& plan, const peri
       << ',' << iters_max << ',' << fall_backs << ',' << max_fmag << ',' << f_max << ',' << t90 << ','
       << cs.isolated << ',' << (o.resolved ? 1 : 0) << ',' << o.seed << ',' << o.cutoff_radii << ','
       << plan.scene.field << ',' << plan.scene.viscosity << ',' << plan.scene.magnetic_time() << '\n';
+    f.commit();
   }
   std::printf("  %s after %zu steps, t = %.4f s (wall %.1f s)\n", steady ? "steady" : "NOT steady (max time)",
               steps, dem.time(), wall);

@@ -36,6 +36,7 @@
 #include <string>
 #include <vector>
 
+#include "mrfluid/io/atomic_file.hpp"
 #include "mrfluid/io/vtk.hpp"
 #include "mrfluid/magnetic/fixed_dipole.hpp"
 #include "mrfluid/magnetic/mutual_dipole.hpp"
@@ -68,7 +69,7 @@ double run_cell(const scene_plan& plan, const cell_options& o, Magnet magnet) {
   const double sigma_m = magnetic_stress(sc.mu_f, sc.beta(), sc.field);
   const fs::path out(o.out);
 
-  std::ofstream csv(out / "stress.csv");
+  atomic_ofstream csv(out / "stress.csv");  // renamed into place by commit()
   plan.write_record(csv);
   csv << "time_s,strain,sigma_fluid_Pa,sigma_contacts_Pa,sigma_total_Pa\n";
   std::vector<std::pair<double, std::string>> particle_series, fluid_series;
@@ -142,7 +143,7 @@ double run_cell(const scene_plan& plan, const cell_options& o, Magnet magnet) {
     }
   }
   snapshot();
-  csv.close();
+  csv.commit();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const double sigma = averaged ? mean_sum / static_cast<double>(averaged) : 0.0;
   std::printf("\nsheared to strain %.3g in %zu steps, %.1f s wall (%.0f steps/s)\n", o.strain, steps, wall,
@@ -163,7 +164,7 @@ double run_cell(const scene_plan& plan, const cell_options& o, Magnet magnet) {
     std::printf("  NOT steady by strain %.3g (blocks of %.3g strain, %d within %.3g): shear further\n",
                 o.strain, o.steady.block, o.steady.blocks, o.steady.tolerance);
   }
-  std::ofstream sum(out / "summary.csv");
+  atomic_ofstream sum(out / "summary.csv");
   plan.write_record(sum);
   sum << "shear_rate_1_s,field_A_m,mason_number,chains,particles,strain,mean_stress_Pa,eta_gamma_dot_Pa,"
          "stress_over_magnetic_stress,steps,wall_s,steady,steady_from_strain,plateau_stress_Pa,plateau_"
@@ -172,6 +173,7 @@ double run_cell(const scene_plan& plan, const cell_options& o, Magnet magnet) {
       << o.chains << ',' << sc.particles << ',' << o.strain << ',' << sigma << ',' << eta_gd << ','
       << sigma / sigma_m << ',' << steps << ',' << wall << ',' << (plateau.steady() ? 1 : 0) << ','
       << plateau.steady_from() << ',' << plateau.mean() << ',' << plateau.spread() << '\n';
+  sum.commit();
   return sigma;
 }
 
