@@ -16,9 +16,11 @@ jobs=${MRFLUID_FUZZ_JOBS:-1}
 flags=(-std=c++20 -O1 -g -Iinclude -isystem /usr/include/eigen3)
 sanitize=(-fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
 targets=(checkpoint two_sphere_table)
-parallel=()  # -jobs writes one log per job (fuzz-N.log) into the work folder
+parallel=()
 if [ "$jobs" -gt 1 ]; then parallel=(-jobs="$jobs" -workers="$jobs"); fi
-mkdir -p "$work"
+mkdir -p "$work/tmp"
+work=$(cd "$work" && pwd)
+export TMPDIR="$work/tmp"  # the targets write each input to a temporary file there
 
 for t in "${targets[@]}"; do
   if [ -z "$(ls -A "tests/fuzz/corpus/$t" 2>/dev/null)" ]; then
@@ -41,9 +43,10 @@ for t in "${targets[@]}"; do
   log="$work/fuzz_$t.log"
   echo "fuzz: running fuzz_$t for $seconds s on a copy of tests/fuzz/corpus/$t ($before files)"
   rc=0
-  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  # run in the work folder: with -jobs, libFuzzer writes fuzz-N.log into the current folder
+  (cd "$work" && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     "$work/fuzz_$t" -max_total_time="$seconds" -print_final_stats=1 -artifact_prefix="$crashes/" \
-    "${parallel[@]}" "$corpus" >"$log" 2>&1 || rc=$?
+    "${parallel[@]}" "$corpus") >"$log" 2>&1 || rc=$?
   # the inputs that seeded the run, the last status line and the final stats
   grep -E '^#[0-9]+[[:space:]]+INITED' "$log" | tail -n 1 || true
   grep -E '^#[0-9]+[[:space:]]+(DONE|pulse|NEW|REDUCE)' "$log" | tail -n 1 || true
