@@ -53,9 +53,7 @@ class mutual_dipole {
 
   mutual_dipole() { prm_.magnetic.validate(); }
   explicit mutual_dipole(const params& prm, Solver solver = {}) : prm_(prm), solver_(solver) {
-    prm_.validate("mutual_dipole");
-    require(prm_.magnetic.chi_e() != Real(0), "mutual_dipole.magnetic.permeability_ratio",
-            prm_.magnetic.permeability_ratio(), "must differ from 1 (no magnetization)");
+    prm_.validate("mutual_dipole");  // mu_r = 1 (beta = 0) is valid: zero moments and forces at once
   }
 
   [[nodiscard]] const params& parameters() const noexcept { return prm_; }

@@ -78,10 +78,19 @@ TEST_CASE("mu_r = 1 (beta = 0): every solver returns zero moments at once, no Na
   check(gauss_seidel{});
   check(jacobi{});
   check(conjugate_gradient{});
-  // the models refuse mu_r = 1 at construction (nothing to model), naming the permeability ratio
-  CHECK_THROWS_WITH_AS(mutual_dipole<2>({mp, 4.0, 0.0, on_failure::fall_back}),
-                       doctest::Contains("permeability_ratio"), invalid_parameter);
-  // fixed_dipole at mu_r = 1: zero moments and forces, at once
+  // the point-dipole models at mu_r = 1: zero moments and forces, at once (issue 16: beta = 0 is a
+  // valid, trivial case), also from a warm start that is not the answer
+  mutual_dipole<2> mutual({mp, 4.0, 0.0, on_failure::throw_error});
+  auto w = p;
+  for (auto& m : w.moment) m = V2(1, 2);
+  const magnetic_report rep = mutual.update_moments(w, box, pairs);
+  CHECK(rep.iterations == 0);
+  CHECK_FALSE(rep.fell_back);
+  mutual.accumulate_forces(w, box, pairs);
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    CHECK(w.moment[i] == V2::Zero());
+    CHECK(w.force[i] == V2::Zero());
+  }
   fixed_dipole<2> fixed({mp, 4.0, 0.0});
   auto q = p;
   fixed.update_moments(q, box, pairs);

@@ -119,7 +119,7 @@ TEST_CASE("cutoff above half the periodic box is rejected; bad parameters named"
   using P = fixed_dipole<2>::params;
   CHECK_THROWS_AS(fixed_dipole<2>(P{magnetic_properties<2>::seed(), -1.0, 0.0}), invalid_parameter);
   auto bad = magnetic_properties<2>::seed();
-  bad.mu_p = bad.mu_f;  // chi = 1: nothing to solve
+  bad.mu_p = 0;  // mu_r = 1 is a valid trivial case (test_magnetic_bad_input.cpp); mu_p = 0 is not
   CHECK_THROWS_AS(mutual_dipole<2>({bad, 4.0, 0.0, on_failure::fall_back}), invalid_parameter);
   CHECK_THROWS_AS(mutual_dipole<2>({magnetic_properties<2>::seed(), 4.0, 0.0, on_failure::fall_back},
                                    gauss_seidel{{-1.0, 10}})

@@ -1,0 +1,203 @@
+#!/usr/bin/python3
+"""A rheology sweep of the MR shear cell (Han, Feng & Owen 2010, Sec. 6.2, Figs. 10-11): shear rates
+x fields with examples/mr_shear_cell, two cases at a time, resumable, then the tables, a Bingham fit
+per field and the charts.
+
+  scripts/shear_sweep.py run    [--rates 10 20 50 100 250 500 750 1000] [--fields 0.5 1 2]
+                                [--scene examples/mr_shear_cell/mr_shear_cell.scene] [--jobs 2]
+                                [--out out/shear_sweep] [-- extra scene keys as --key value]
+  scripts/shear_sweep.py report [--out out/shear_sweep] [--markdown docs/shear_sweep.md]
+                                [--charts docs/images] [--fit-from 50]
+
+Fields are multiples of the seed's H0 = 1.33e4 A/m. `run` skips every case with a summary.csv
+(finished cases are kept; an interrupted sweep resumes) and prints a line per case with the time
+left. `report` writes the results (CSV and Markdown), the Bingham fit sigma = tau_y + eta_p gamma_dot
+per field by least squares over the rates >= --fit-from (yield stress, plastic viscosity, R^2), and
+the charts shear_sweep_stress.png (stress and apparent viscosity against shear rate, seed Fig. 11)
+and shear_sweep_mason.png (sigma / (mu_f beta^2 H0^2) against Mn for every case: the collapse that
+linear magnetization predicts).
+"""
+import argparse
+import concurrent.futures as cf
+import csv
+import math
+import os
+import subprocess
+import sys
+import time
+
+H0_SEED = 1.33e4
+
+
+def read_csv_skipping_plan(path):
+    with open(path) as f:
+        return list(csv.DictReader(l for l in f if not l.startswith("#")))
+
+
+def case_dir(out, rate, field):
+    return os.path.join(out, f"rate{rate:g}_field{field:g}")
+
+
+def run(args):
+    binary = os.path.abspath(args.binary)
+    if not os.path.exists(binary):
+        sys.exit(f"shear_sweep: {binary} not found (cmake --build build --target mr_shear_cell)")
+    todo = []
+    for field in args.fields:
+        for rate in args.rates:
+            d = case_dir(args.out, rate, field)
+            if os.path.exists(os.path.join(d, "summary.csv")):
+                print(f"  {os.path.basename(d)}: done before, kept")
+            else:
+                todo.append((rate, field, d))
+    print(f"shear sweep: {len(todo)} cases to run, {args.jobs} at a time")
+
+    def one(case):
+        rate, field, d = case
+        os.makedirs(d, exist_ok=True)
+        cmd = [binary, "--scene", args.scene, "--shear_rate", f"{rate:g}", "--field", f"{field * H0_SEED:g}",
+               "--out", d] + args.extra
+        t0 = time.time()
+        with open(os.path.join(d, "log.txt"), "w") as log:
+            rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
+        return case, rc, time.time() - t0
+
+    start, done, failed = time.time(), 0, 0
+    with cf.ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        for (rate, field, d), rc, wall in (f.result() for f in cf.as_completed([pool.submit(one, c) for c in todo])):
+            done += 1
+            failed += rc != 0
+            left = (len(todo) - done) * (time.time() - start) / done
+            print(f"  [{done}/{len(todo)}] rate {rate:g} 1/s, field {field:g} H0: "
+                  f"{'ok' if rc == 0 else f'FAILED rc={rc}'} in {wall:.0f} s; about {left / 60:.0f} min left",
+                  flush=True)
+    print(f"shear sweep: {time.time() - start:.0f} s wall")
+    return 1 if failed else 0
+
+
+def bingham_fit(rates, stresses):
+    """Least-squares sigma = tau_y + eta_p gamma_dot: (tau_y, eta_p, R^2)."""
+    n = len(rates)
+    mx, my = sum(rates) / n, sum(stresses) / n
+    sxx = sum((x - mx) ** 2 for x in rates)
+    sxy = sum((x - mx) * (y - my) for x, y in zip(rates, stresses))
+    eta_p = sxy / sxx
+    tau_y = my - eta_p * mx
+    ss_res = sum((y - tau_y - eta_p * x) ** 2 for x, y in zip(rates, stresses))
+    ss_tot = sum((y - my) ** 2 for y in stresses)
+    return tau_y, eta_p, 1 - ss_res / ss_tot if ss_tot > 0 else math.nan
+
+
+def report(args):
+    rows = []
+    for name in sorted(os.listdir(args.out)):
+        p = os.path.join(args.out, name, "summary.csv")
+        if os.path.exists(p):
+            rows.append(read_csv_skipping_plan(p)[0])
+    if not rows:
+        sys.exit(f"shear_sweep: no summary.csv under {args.out}")
+    f = lambda r, k: float(r[k])
+    rows.sort(key=lambda r: (f(r, "field_A_m"), f(r, "shear_rate_1_s")))
+    os.makedirs(os.path.dirname(os.path.abspath(args.markdown)), exist_ok=True)
+    stress = lambda r: f(r, "plateau_stress_Pa") if r.get("steady") == "1" else f(r, "mean_stress_Pa")
+    with open(os.path.splitext(args.markdown)[0] + ".csv", "w", newline="") as out:
+        w = csv.writer(out)
+        w.writerow(["field_A_m", "shear_rate_1_s", "mason_number", "stress_Pa", "steady", "steady_from_strain",
+                    "apparent_viscosity_Pa_s", "stress_over_magnetic_stress", "steps", "wall_s"])
+        for r in rows:
+            s = stress(r)
+            w.writerow([r["field_A_m"], r["shear_rate_1_s"], r["mason_number"], s, r["steady"],
+                        r["steady_from_strain"], s / f(r, "shear_rate_1_s"),
+                        s * f(r, "stress_over_magnetic_stress") / f(r, "mean_stress_Pa"), r["steps"], r["wall_s"]])
+    fields = sorted({f(r, "field_A_m") for r in rows})
+    fits = {}
+    with open(args.markdown, "w") as md:
+        md.write("<!-- written by scripts/shear_sweep.py report -->\n")
+        md.write("| H₀ [A/m] | γ̇ [1/s] | Mn | σ [Pa] | steady from strain | σ / ηγ̇ | σ / (μ_f β² H₀²) | steps | wall [s] |\n")
+        md.write("|---|---|---|---|---|---|---|---|---|\n")
+        for r in rows:
+            s = stress(r)
+            ratio_m = f(r, "stress_over_magnetic_stress") * s / f(r, "mean_stress_Pa")
+            steady = f"{f(r, 'steady_from_strain'):.2g}" if r["steady"] == "1" else "not steady"
+            md.write(f"| {f(r, 'field_A_m'):.4g} | {f(r, 'shear_rate_1_s'):g} | {f(r, 'mason_number'):.3g} | {s:.4g} "
+                     f"| {steady} | {s / f(r, 'eta_gamma_dot_Pa'):.3g} | {ratio_m:.4g} | {f(r, 'steps'):.3g} "
+                     f"| {f(r, 'wall_s'):.0f} |\n")
+        md.write(f"\nBingham fit σ = τ_y + η_p γ̇ per field, least squares over γ̇ ≥ {args.fit_from:g} s⁻¹:\n\n")
+        md.write("| H₀ [A/m] | τ_y [Pa] | η_p [Pa s] | R² | points |\n|---|---|---|---|---|\n")
+        for H in fields:
+            pts = [(f(r, "shear_rate_1_s"), stress(r)) for r in rows
+                   if f(r, "field_A_m") == H and f(r, "shear_rate_1_s") >= args.fit_from]
+            if len(pts) >= 2:
+                fits[H] = bingham_fit([p[0] for p in pts], [p[1] for p in pts])
+                md.write(f"| {H:.4g} | {fits[H][0]:.4g} | {fits[H][1]:.4g} | {fits[H][2]:.4f} | {len(pts)} |\n")
+        md.write(f"\nTotal: {len(rows)} cases, {sum(f(r, 'wall_s') for r in rows):.0f} s of wall time summed over "
+                 "the cases.\n")
+    print(f"shear sweep: {len(rows)} cases; wrote {args.markdown}")
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("shear sweep: matplotlib not found (Debian python3-matplotlib); charts skipped")
+        return 0
+    os.makedirs(args.charts, exist_ok=True)
+    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4))
+    for H in fields:
+        rs = [r for r in rows if f(r, "field_A_m") == H]
+        g = [f(r, "shear_rate_1_s") for r in rs]
+        s = [stress(r) for r in rs]
+        line, = a.plot(g, s, "o-", label=f"H₀ = {H:.3g} A/m")
+        if H in fits:
+            ty, ep, _ = fits[H]
+            a.plot([0, max(g)], [ty, ty + ep * max(g)], ":", color=line.get_color())
+        b.loglog(g, [x / y for x, y in zip(s, g)], "o-", color=line.get_color(), label=f"H₀ = {H:.3g} A/m")
+    eta = float(rows[0]["eta_gamma_dot_Pa"]) / float(rows[0]["shear_rate_1_s"])
+    b.axhline(eta, color="grey", ls=":", label="carrier η")
+    a.set_xlabel("shear rate [1/s]")
+    a.set_ylabel("plate shear stress [Pa]")
+    a.set_title("stress (dotted: Bingham fit)", fontsize=9)
+    a.legend(fontsize=8)
+    b.set_xlabel("shear rate [1/s]")
+    b.set_ylabel("apparent viscosity σ/γ̇ [Pa s]")
+    b.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(args.charts, "shear_sweep_stress.png"), dpi=120)
+    plt.close(fig)
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for H in fields:
+        rs = [r for r in rows if f(r, "field_A_m") == H]
+        ax.loglog([f(r, "mason_number") for r in rs],
+                  [f(r, "stress_over_magnetic_stress") * stress(r) / f(r, "mean_stress_Pa") for r in rs], "o",
+                  label=f"H₀ = {H:.3g} A/m")
+    ax.set_xlabel("Mason number Mn = ηγ̇ / (2 μ_f β² H₀²)")
+    ax.set_ylabel("σ / (μ_f β² H₀²)")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(args.charts, "shear_sweep_mason.png"), dpi=120)
+    plt.close(fig)
+    print(f"shear sweep: charts in {args.charts}")
+    return 0
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="command", required=True)
+    r = sub.add_parser("run")
+    r.add_argument("--binary", default="build/examples/mr_shear_cell")
+    r.add_argument("--scene", default="examples/mr_shear_cell/mr_shear_cell.scene")
+    r.add_argument("--rates", type=float, nargs="+", default=[10, 20, 50, 100, 250, 500, 750, 1000])
+    r.add_argument("--fields", type=float, nargs="+", default=[0.5, 1, 2], help="multiples of 1.33e4 A/m")
+    r.add_argument("--jobs", type=int, default=2)
+    r.add_argument("--out", default="out/shear_sweep")
+    r.add_argument("extra", nargs="*", help="after --: scene keys as --key value")
+    p = sub.add_parser("report")
+    p.add_argument("--out", default="out/shear_sweep")
+    p.add_argument("--markdown", default="docs/shear_sweep.md")
+    p.add_argument("--charts", default="docs/images")
+    p.add_argument("--fit-from", type=float, default=50)
+    args = ap.parse_args()
+    return run(args) if args.command == "run" else report(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
