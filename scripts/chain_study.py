@@ -101,6 +101,15 @@ def fmt(m, sd, scale=1.0, digits=1):
     return s if math.isnan(sd) else f"{s} ± {sd * scale:.{digits}f}"
 
 
+def response_text(r):
+    """mean ± sd of the steady runs, and how long the others ran without becoming steady."""
+    text = fmt(r["response_ms"], r["response_sd_ms"])
+    unsteady = r["starts"] - r["steady"]
+    if unsteady:
+        text = (text + "; " if r["steady"] else "") + f"{unsteady} not steady by {r['unsteady_until_ms']:.0f}"
+    return text
+
+
 def report(args):
     rows = []
     for name in sorted(os.listdir(args.out)):
@@ -118,7 +127,8 @@ def report(args):
                float(r.get("viscosity_Pa_s", 0.1)))
         groups.setdefault(key, []).append(r)
 
-    header = ["hydrodynamics", "fraction", "cutoff_over_R", "field_A_per_m", "viscosity_Pa_s", "starts", "steady", "response_ms", "response_sd_ms",
+    header = ["hydrodynamics", "fraction", "cutoff_over_R", "field_A_per_m", "viscosity_Pa_s", "starts", "steady",
+              "response_ms", "response_sd_ms", "unsteady_until_ms",
               "response_over_tm", "t90_ms", "t90_sd_ms", "chains", "chains_sd", "isolated", "isolated_sd",
               "mean_length", "mean_length_sd", "longest", "longest_sd", "max_overlap_over_R", "steps", "wall_s",
               "seed_ms"]
@@ -126,17 +136,22 @@ def report(args):
     for (h, f, rc, H0, eta), rs in sorted(groups.items(), key=lambda kv: (kv[0][1], kv[0][0], kv[0][2:])):
         col = lambda k: [float(r[k]) for r in rs if k in r and r[k] != ""]
         tm = col("magnetic_time_s")
-        resp = col("response_time_s")
         row = dict(hydrodynamics=h, fraction=f, cutoff_over_R=rc, field_A_per_m=H0, viscosity_Pa_s=eta, starts=len(rs),
                    steady=sum(int(float(r["steady"])) for r in rs), seed_ms=SEED_RESPONSE_MS.get(f, math.nan))
-        for key, src, scale in [("response", "response_time_s", 1e3), ("t90", "t90_contacts_s", 1e3),
+        steady_rows = [r for r in rs if int(float(r["steady"])) == 1]
+        # the response time exists only for the runs that became steady; the others stopped at max_time
+        m, sd = mean_sd([float(r["response_time_s"]) for r in steady_rows])
+        row["response_ms"], row["response_sd_ms"] = m * 1e3, sd * 1e3
+        row["unsteady_until_ms"] = max([1e3 * float(r["response_time_s"]) for r in rs if r not in steady_rows] or [0])
+        for key, src, scale in [("t90", "t90_contacts_s", 1e3),
                                 ("chains", "chains", 1), ("isolated", "isolated", 1),
                                 ("mean_length", "mean_length", 1), ("longest", "longest", 1)]:
             m, sd = mean_sd(col(src))
             unit = "_ms" if scale != 1 else ""
             row[key + unit] = m * scale
             row[key + "_sd" + unit] = sd * scale
-        row["response_over_tm"] = statistics.fmean(a / b for a, b in zip(resp, tm)) if tm else math.nan
+        row["response_over_tm"] = (statistics.fmean(float(r["response_time_s"]) / float(r["magnetic_time_s"])
+                                                    for r in steady_rows) if steady_rows and tm else math.nan)
         row["max_overlap_over_R"] = max(col("max_overlap_over_R"))
         row["steps"] = statistics.fmean(col("steps"))
         row["wall_s"] = statistics.fmean(col("wall_s"))
@@ -159,7 +174,7 @@ def report(args):
         for r in table:
             f.write(f"| {r['fraction']} % | {r['hydrodynamics']} | {r['cutoff_over_R']:g} "
                     f"| {r['field_A_per_m']:.4g}, {r['viscosity_Pa_s']:g} | {r['starts']} "
-                    f"({r['steady']}) | {fmt(r['response_ms'], r['response_sd_ms'])} | {r['response_over_tm']:.0f} "
+                    f"({r['steady']}) | {response_text(r)} | {fmt(r['response_over_tm'], math.nan, 1, 0)} "
                     f"| {r['seed_ms']:.0f} | {fmt(r['t90_ms'], r['t90_sd_ms'])} | {fmt(r['chains'], r['chains_sd'], 1, 0)} "
                     f"| {fmt(r['isolated'], r['isolated_sd'], 1, 0)} | {fmt(r['mean_length'], r['mean_length_sd'], 1, 2)} "
                     f"| {fmt(r['longest'], r['longest_sd'], 1, 0)} | {r['max_overlap_over_R']:.4f} "
@@ -188,7 +203,7 @@ def report(args):
             ax.semilogy(t, e, styles[h], color=colour, lw=1,
                         label=f"{f} %, {h} (start {rs[0].get('random_seed', '?')})")
     ax.set_xlabel("time [ms]")
-    ax.set_ylabel("kinetic energy [J per 1 m depth of spheres]")
+    ax.set_ylabel("kinetic energy of the spheres [J]")
     ax.set_title("Kinetic energy during chain formation (seed Fig. 8)")
     ax.legend(fontsize=8)
     fig.tight_layout()
