@@ -165,8 +165,10 @@ def report(args):
         for row in table:
             w.writerow({k: row.get(k, "") for k in header})
     with open(args.markdown, "w") as f:
-        f.write("<!-- written by scripts/chain_study.py report; mean ± sample standard deviation over the "
-                "random starts -->\n")
+        f.write("# The chain-formation study: every group of runs\n\n"
+                "<!-- written by scripts/chain_study.py report -->\n"
+                "Mean ± sample standard deviation over the random starts; discussion in "
+                "[chain_formation.md](chain_formation.md).\n\n")
         f.write("| fraction | hydrodynamics | r_c / R | H₀ [A/m], η [Pa s] | starts (steady) | response time [ms] "
                 "| / t_m | seed [ms] | t₉₀ contacts [ms] | chains | isolated | mean length | longest "
                 "| max overlap / R | steps | wall [s] |\n")

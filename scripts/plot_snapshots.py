@@ -4,7 +4,7 @@ particles coloured by their speed and, for resolved runs, the fluid speed as the
 Reads particles.pvd (and fluid.pvd when present) with the binary VTK files the example writes
 (mrfluid's raw appended encoding) and writes snapshots.png into the output folder.
 
-    python3 scripts/plot_snapshots.py OUT_DIR [--panels 6] [--output FILE]
+    python3 scripts/plot_snapshots.py OUT_DIR [--panels 6] [--output FILE] [--dpi 110]
 """
 import re
 import struct
@@ -128,7 +128,7 @@ def main(argv):
     fig.suptitle(f"{out.name}: particles by speed" +
                  (f"; background: fluid speed (grey, white 0 to black {1e6 * fluid_vmax:.0f} µm/s)" if fluid_vmax else ""),
                  fontsize=10)
-    fig.savefig(target, dpi=110)
+    fig.savefig(target, dpi=int(argv[argv.index("--dpi") + 1]) if "--dpi" in argv else 110)
     print(f"plot_snapshots: wrote {target}")
     return 0
 

@@ -112,7 +112,8 @@ def report(args):
     fields = sorted({f(r, "field_A_m") for r in rows})
     fits = {}
     with open(args.markdown, "w") as md:
-        md.write("<!-- written by scripts/shear_sweep.py report -->\n")
+        md.write("# The shear sweep: every case\n\n<!-- written by scripts/shear_sweep.py report -->\n"
+                 "Discussion in [rheology.md](rheology.md).\n\n")
         md.write("| H₀ [A/m] | γ̇ [1/s] | Mn | σ [Pa] | steady from strain | σ / ηγ̇ | σ / (μ_f β² H₀²) | steps | wall [s] |\n")
         md.write("|---|---|---|---|---|---|---|---|---|\n")
         for r in rows:
