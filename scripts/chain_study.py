@@ -26,6 +26,8 @@ import subprocess
 import sys
 import time
 
+from mrfluid_records import read_csv
+
 SEED_RESPONSE_MS = {5: 103.0, 10: 73.0, 20: 36.0, 30: 27.0}  # seed Sec. 6.1
 
 
@@ -33,13 +35,6 @@ def case_name(hydro, fraction, seed, cutoff, tag=""):
     name = f"{hydro}_{fraction}pct_seed{seed}"
     name = name if cutoff == 4 else f"{name}_rc{cutoff:g}"
     return f"{name}_{tag}" if tag else name
-
-
-def read_csv_skipping_plan(path):
-    """Rows (dicts) of a CSV whose first lines are the plan's '#' record."""
-    with open(path) as f:
-        lines = [l for l in f if not l.startswith("#")]
-    return list(csv.DictReader(lines))
 
 
 def run(args):
@@ -115,7 +110,7 @@ def report(args):
     for name in sorted(os.listdir(args.out)):
         p = os.path.join(args.out, name, "summary.csv")
         if os.path.exists(p):
-            r = read_csv_skipping_plan(p)[0]
+            r = read_csv(p)[0]
             r["case"] = name
             rows.append(r)
     if not rows:
@@ -199,7 +194,7 @@ def report(args):
             rs = sorted(groups.get((h, f, 4.0, 1.33e4, 0.1), []), key=lambda r: int(float(r.get("random_seed", 0))))
             if not rs:
                 continue
-            ke = read_csv_skipping_plan(os.path.join(args.out, rs[0]["case"], "kinetic_energy.csv"))
+            ke = read_csv(os.path.join(args.out, rs[0]["case"], "kinetic_energy.csv"))
             t = [1e3 * float(r["time_s"]) for r in ke]
             e = [max(float(r["kinetic_energy_J"]), 1e-40) for r in ke]
             ax.semilogy(t, e, styles[h], color=colour, lw=1,

@@ -5,7 +5,6 @@ writes into its output folder.
 
     python3 scripts/plot_chains.py OUT_DIR [--title TEXT]
 """
-import csv
 import sys
 from pathlib import Path
 
@@ -17,10 +16,7 @@ from matplotlib.collections import PatchCollection  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 
 
-def read(path):
-    # '#' lines at the head of a CSV record the scene plan (mrfluid scene_plan::write_record)
-    with open(path, newline="") as f:
-        return list(csv.DictReader(line for line in f if not line.startswith("#")))
+from mrfluid_records import read_csv as read  # noqa: E402  (skips the plan's '#' lines)
 
 
 def main(argv):

@@ -6,7 +6,6 @@ example writes into its output folder.
 
     python3 scripts/plot_shear_cell.py OUT_DIR
 """
-import csv
 import sys
 from pathlib import Path
 
@@ -16,12 +15,8 @@ import matplotlib  # noqa: E402
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from plot_snapshots import draw_snapshot, plan_record, read_series  # noqa: E402
-
-
-def read(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(line for line in f if not line.startswith("#")))
+from mrfluid_records import plan_record, read_csv as read  # noqa: E402
+from plot_snapshots import draw_snapshot, read_series  # noqa: E402
 
 
 def main(argv):

@@ -18,6 +18,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.collections import PatchCollection  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
+from mrfluid_records import plan_record  # noqa: E402
 
 TYPES = {"Float64": "f8", "Float32": "f4", "Int32": "i4", "Int64": "i8", "UInt64": "u8", "UInt8": "u1"}
 
@@ -45,21 +46,6 @@ def read_series(pvd):
     text = Path(pvd).read_text()
     return [(float(t), Path(pvd).parent / f) for t, f in
             re.findall(r'<DataSet timestep="([^"]+)"[^>]*file="([^"]+)"', text)]
-
-
-def plan_record(out):
-    """The plan's '# plan.key = value' record of a run (plan.txt), as floats where possible."""
-    rec = {}
-    p = Path(out) / "plan.txt"
-    if p.exists():
-        for line in p.read_text().splitlines():
-            if line.startswith("# plan.") and " = " in line:
-                k, v = line[len("# plan."):].split(" = ", 1)
-                try:
-                    rec[k] = float(v)
-                except ValueError:
-                    rec[k] = v
-    return rec
 
 
 def fluid_speed(fluid_file):

@@ -26,12 +26,9 @@ import subprocess
 import sys
 import time
 
+from mrfluid_records import read_csv
+
 H0_SEED = 1.33e4
-
-
-def read_csv_skipping_plan(path):
-    with open(path) as f:
-        return list(csv.DictReader(l for l in f if not l.startswith("#")))
 
 
 def case_dir(out, rate, field):
@@ -93,7 +90,7 @@ def report(args):
     for name in sorted(os.listdir(args.out)):
         p = os.path.join(args.out, name, "summary.csv")
         if os.path.exists(p):
-            rows.append(read_csv_skipping_plan(p)[0])
+            rows.append(read_csv(p)[0])
     if not rows:
         sys.exit(f"shear_sweep: no summary.csv under {args.out}")
     f = lambda r, k: float(r[k])
