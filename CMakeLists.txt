@@ -14,6 +14,7 @@ option(MRFLUID_INSTALL "Generate the install target" ${MRFLUID_IS_TOP_LEVEL})
 option(MRFLUID_NATIVE "Compile benchmarks and examples with -march=native" OFF)
 option(MRFLUID_SANITIZE "Build tests with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MRFLUID_WERROR "Treat warnings as errors in the project's own targets" OFF)
+option(MRFLUID_SCENE_FILES "mrfluid::scene: JSON scene files and command lines (nlohmann-json3-dev, libcli11-dev)" ON)
 
 # A good guest: the host's build type and flags are never touched when mrfluid is a subproject
 # (CMake's own Release flags for GCC and Clang are already -O3 -DNDEBUG).
@@ -33,9 +34,23 @@ target_include_directories(mrfluid INTERFACE
 target_compile_features(mrfluid INTERFACE cxx_std_20)
 target_link_libraries(mrfluid INTERFACE Eigen3::Eigen)
 
+# ---- scene files and command lines (plan/scene_file.hpp, plan/scene_command_line.hpp) ------
+# A separate target, so that a project that only includes the models needs neither package.
+if(MRFLUID_SCENE_FILES)
+  find_package(nlohmann_json 3 REQUIRED)
+  find_package(CLI11 2 REQUIRED)
+  add_library(mrfluid_scene INTERFACE)
+  add_library(mrfluid::scene ALIAS mrfluid_scene)
+  set_target_properties(mrfluid_scene PROPERTIES EXPORT_NAME scene)
+  target_link_libraries(mrfluid_scene INTERFACE mrfluid nlohmann_json::nlohmann_json CLI11::CLI11)
+elseif(MRFLUID_BUILD_EXAMPLES)
+  message(FATAL_ERROR "mrfluid: the examples read scene files: MRFLUID_SCENE_FILES must be ON "
+                      "(or MRFLUID_BUILD_EXAMPLES OFF)")
+endif()
+
 # ---- settings for the project's own programs (not exported) ---------------------------------
 add_library(mrfluid_dev INTERFACE)
-target_link_libraries(mrfluid_dev INTERFACE mrfluid::mrfluid)
+target_link_libraries(mrfluid_dev INTERFACE mrfluid::mrfluid $<TARGET_NAME_IF_EXISTS:mrfluid_scene>)
 target_compile_options(mrfluid_dev INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
   $<$<BOOL:${MRFLUID_WERROR}>:-Werror>)
 if(MRFLUID_SANITIZE)
@@ -63,7 +78,11 @@ endif()
 if(MRFLUID_INSTALL)
   include(CMakePackageConfigHelpers)
   install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-  install(TARGETS mrfluid EXPORT mrfluidTargets)
+  set(mrfluid_exported mrfluid)
+  if(MRFLUID_SCENE_FILES)
+    list(APPEND mrfluid_exported mrfluid_scene)
+  endif()
+  install(TARGETS ${mrfluid_exported} EXPORT mrfluidTargets)
   set(MRFLUID_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/cmake/mrfluid)
   install(EXPORT mrfluidTargets NAMESPACE mrfluid:: DESTINATION ${MRFLUID_CMAKE_DIR})
   export(EXPORT mrfluidTargets NAMESPACE mrfluid:: FILE ${CMAKE_CURRENT_BINARY_DIR}/mrfluidTargets.cmake)

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Static checks: the folder-level include graph has no cycle (scripts/check-layout.sh),
 # clang-format (no diff), cppcheck and clang-tidy over the library headers.
-# The headers are checked through one translation unit that includes the umbrella header.
+# The headers are checked through a translation unit that includes the umbrella header, and one
+# that includes the scene-file headers (target mrfluid::scene, not in the umbrella: they need
+# nlohmann/json and CLI11).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 status=0
@@ -17,12 +19,16 @@ tu=$(mktemp --suffix=.cpp)
 trap 'rm -f "$tu"' EXIT
 echo '#include <mrfluid/mrfluid.hpp>' > "$tu"
 echo 'int main() { return 0; }' >> "$tu"
+scene_tu=$(mktemp --suffix=.cpp)
+trap 'rm -f "$tu" "$scene_tu"' EXIT
+echo '#include <mrfluid/plan/scene_command_line.hpp>' > "$scene_tu"
+echo 'int main() { return 0; }' >> "$scene_tu"
 
 echo "lint: cppcheck"
 cppcheck --quiet --error-exitcode=1 --std=c++20 --language=c++ --enable=warning,performance,portability \
-  --inline-suppr --suppress=missingIncludeSystem -I include "$tu" || status=1
+  --inline-suppr --suppress=missingIncludeSystem -I include "$tu" "$scene_tu" || status=1
 
 echo "lint: clang-tidy"
-clang-tidy --quiet "$tu" -- -std=c++20 -Iinclude -isystem /usr/include/eigen3 || status=1
+clang-tidy --quiet "$tu" "$scene_tu" -- -std=c++20 -Iinclude -isystem /usr/include/eigen3 || status=1
 
 exit $status

@@ -10,4 +10,4 @@ scripts/setup-debian.sh
 jobs=$(nproc 2>/dev/null || echo 2)
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j "$jobs" --target mr_shear_cell
-./build/examples/mr_shear_cell --scene examples/mr_shear_cell/mr_shear_cell.scene "$@"
+./build/examples/mr_shear_cell --scene examples/mr_shear_cell/mr_shear_cell.json "$@"

@@ -15,7 +15,7 @@ work=${MRFLUID_FUZZ_DIR:-build-fuzzers}
 jobs=${MRFLUID_FUZZ_JOBS:-1}
 flags=(-std=c++20 -O1 -g -Iinclude -isystem /usr/include/eigen3)
 sanitize=(-fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
-targets=(checkpoint two_sphere_table)
+targets=(checkpoint two_sphere_table scene_file)
 parallel=()
 if [ "$jobs" -gt 1 ]; then parallel=(-jobs="$jobs" -workers="$jobs"); fi
 mkdir -p "$work/tmp"

@@ -4,7 +4,7 @@ x fields with examples/mr_shear_cell, two cases at a time, resumable, then the t
 per field and the charts.
 
   scripts/shear_sweep.py run    [--rates 10 20 50 100 250 500 750 1000] [--fields 0.5 1 2]
-                                [--scene examples/mr_shear_cell/mr_shear_cell.scene] [--jobs 2]
+                                [--scene examples/mr_shear_cell/mr_shear_cell.json] [--jobs 2]
                                 [--out out/shear_sweep] [-- extra scene keys as --key value]
   scripts/shear_sweep.py report [--out out/shear_sweep] [--markdown docs/shear_sweep.md]
                                 [--charts docs/images] [--fit-from 50]
@@ -258,7 +258,7 @@ def main():
     sub = ap.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run")
     r.add_argument("--binary", default="build/examples/mr_shear_cell")
-    r.add_argument("--scene", default="examples/mr_shear_cell/mr_shear_cell.scene")
+    r.add_argument("--scene", default="examples/mr_shear_cell/mr_shear_cell.json")
     r.add_argument("--rates", type=float, nargs="+", default=[10, 20, 50, 100, 250, 500, 750, 1000])
     r.add_argument("--fields", type=float, nargs="+", default=[0.5, 1, 2], help="multiples of 1.33e4 A/m")
     r.add_argument("--jobs", type=int, default=2)

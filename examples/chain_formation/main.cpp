@@ -10,14 +10,18 @@
 // the magnetic model with its neighbour list (magnetic/magnetic_interaction.hpp), then the
 // overdamped integrator, which carries the Stokes drag.
 //
+// Every setting is a key of the scene file examples/chain_formation/chain_formation.json (SI units;
+// its values are the defaults) and can be overridden on the command line (--key value, or
+// --key-with-hyphens; --help lists them all). The scene as run is written to out/scene.json.
+//
 // Magnetic model (--model): mutual (default; mutual_dipole, Gauss-Seidel), fixed (fixed_dipole),
 // tabulated (cutoff_tabulated, fixed moments + exact two-sphere near field) or tabulated-mutual
 // (cutoff_tabulated<..., mutual_moments<>>). The two-sphere table of the tabulated models is read
-// from --table-file (default two_sphere_table_mu2000.txt in the working directory) and built and
+// from --table_file (default two_sphere_table_mu2000.txt in the working directory) and built and
 // saved there when missing or unusable, so that a rerun does not rebuild it.
 //
 // Contact softening and the step come from the scene planner (plan/scene_planner.hpp, free-draining:
-// bounds.overlap = --overlap, load factor = --force-factor); every CSV starts with the plan's
+// bounds.overlap = --overlap, load factor = --force_factor); every CSV starts with the plan's
 // record ('#' lines) and plan.txt holds it. Contact softening: E is chosen so that a contact pressed by F_max
 // = force_factor x (the chosen model's attraction of two touching spheres along the field: fixed, mutual, or
 // the tabulated value at the table's smallest gap, ~85x the mutual one at mu_r = 2000) overlaps by
@@ -34,9 +38,10 @@
 //
 // Output in --out DIR: kinetic_energy.csv (t, KE, iterations, residual, max overlap / R, largest
 // magnetic force on a particle, contacts; every 20th step),
-// particles_*.vtp (ParaView), particles_final.csv (x, y, R, chain), summary.csv, and
+// particles_*.vtp (ParaView), particles_final.csv (x, y, R, chain), summary.csv, scene.json, and
 // chains.png, kinetic_energy.png and snapshots.png (the time sequence, particles by speed over the
-// fluid speed) when python3 and scripts/plot_chains.py, scripts/plot_snapshots.py are found.
+// fluid speed) when python3 with matplotlib is found (scripts/plot_chains.py, plot_snapshots.py,
+// found beside the program: io/plot_script.hpp). Progress lines with the ETA and the KE.
 //
 // --hydrodynamics resolved runs the same start on the planned PSM lattice (474 x 200 nodes at the
 // seed's h, the seed's PSM pair, central differences; docs/planning.md) and adds fluid_*.vti
@@ -52,7 +57,6 @@
 //       records t_m so the response time can be compared in units of t_m)
 // scripts/chain_study.py runs the whole study (fractions x starts x hydrodynamics, two at a time,
 // resumable) and writes its tables and charts (docs/chain_formation.md).
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -73,17 +77,19 @@
 #include "mrfluid/integrate/overdamped.hpp"
 #include "mrfluid/io/atomic_file.hpp"
 #include "mrfluid/io/particle_state.hpp"
+#include "mrfluid/io/plot_script.hpp"
 #include "mrfluid/io/vtk.hpp"
 #include "mrfluid/magnetic/cutoff_tabulated.hpp"
 #include "mrfluid/magnetic/fixed_dipole.hpp"
 #include "mrfluid/magnetic/magnetic_interaction.hpp"
 #include "mrfluid/magnetic/mutual_dipole.hpp"
 #include "mrfluid/observe/chains.hpp"
+#include "mrfluid/observe/progress.hpp"
 #include "mrfluid/observe/steady_state.hpp"
 #include "mrfluid/plan/planned_magnet.hpp"
 #include "mrfluid/plan/planned_snapshots.hpp"
 #include "mrfluid/plan/planned_stepper.hpp"
-#include "mrfluid/plan/scene_file.hpp"
+#include "mrfluid/plan/scene_command_line.hpp"
 
 namespace fs = std::filesystem;
 using namespace mrfluid;
@@ -101,12 +107,19 @@ struct options {
   double window = 5e-3;            // ... for at least this long [s] and 25 % of t_s
   double snapshot_every = 0.01;    // [s]
   double cutoff_radii = 4.0;       // magnetic cutoff r_c / R (seed Eq. 2.21: 4)
-  std::string plot_script = "scripts/plot_chains.py";
-  std::string model = "mutual";                            // mutual | fixed | tabulated | tabulated-mutual
+  std::string model = "mutual";    // mutual | fixed | tabulated | tabulated-mutual
   std::string table_file = "two_sphere_table_mu2000.txt";  // the tabulated models' cache
   bool resolved = false;   // --hydrodynamics resolved: the PSM fluid on the planned lattice
   double field = 1.33e4;   // H0 [A/m] (the seed's)
   double viscosity = 0.1;  // eta [Pa s] (the seed's)
+  // the seed's scene (Sec. 6), SI
+  double box_x = 0.237e-3, box_y = 0.1e-3;  // [m], periodic
+  std::size_t particles = 0;                // 0: the seed's count for the fraction
+  double radius = 1.5e-6;                   // R [m]
+  double particle_density = 7000;           // iron [kg/m^3]
+  double permeability_ratio = 2000;         // mu_p / mu_f
+  double youngs_modulus = 200e9;            // iron [Pa] (softened by the planner)
+  double poisson_ratio = 0.29;              // iron
 };
 
 using tabulated_fixed = cutoff_tabulated<2>;
@@ -166,7 +179,6 @@ int run_scene(Stepper& sys, const options& o, const scene_plan& plan, const peri
     for (const auto& v : scratch.force) f = std::max(f, v.norm());
     return f;
   };
-  const auto wall0 = std::chrono::steady_clock::now();
   const std::size_t sample = 20;
   double next_snapshot = 0;
   bool steady = false;
@@ -178,22 +190,15 @@ int run_scene(Stepper& sys, const options& o, const scene_plan& plan, const peri
     else
       vtk_series.write(sys.dem().time(), sys.particles());
   };
-  auto last_report = std::chrono::steady_clock::now();
+  progress_meter progress("", o.max_time);  // the limit; a steady run stops earlier
   const auto& dem = sys.dem();
   while (dem.time() < o.max_time) {
     sys.step();
     ++steps;
-    if (steps % 500 == 0) {  // progress every ~10 s of wall time
-      const auto now = std::chrono::steady_clock::now();
-      if (std::chrono::duration<double>(now - last_report).count() >= 10.0) {
-        last_report = now;
-        const double wall_s = std::chrono::duration<double>(now - wall0).count();
-        const double rate = static_cast<double>(steps) / wall_s;
-        std::printf("  t = %.4g s (%.1f %% of the %.3g s limit), %.0f steps/s, at most %.0f s to go\n",
-                    dem.time(), 100 * dem.time() / o.max_time, o.max_time, rate,
-                    (o.max_time - dem.time()) / sys.time_step() / rate);
-        std::fflush(stdout);
-      }
+    if (progress.due()) {
+      char ke_text[48];
+      std::snprintf(ke_text, sizeof ke_text, "KE %.3e J", plan.kinetic_energy_to_real(dem.kinetic_energy()));
+      progress.update(steps, dem.time(), dem.time(), ke_text);
     }
     const magnetic_report& rep = sys.last_magnetic_report();
     fall_backs += rep.fell_back ? 1 : 0;
@@ -218,7 +223,7 @@ int run_scene(Stepper& sys, const options& o, const scene_plan& plan, const peri
   }
   snapshot();
   ke.commit();  // complete on disk, under its name, before the plot script reads it
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double wall = progress.elapsed();
 
   // ---- chains --------------------------------------------------------------------------------
   const auto& q = sys.particles();
@@ -277,240 +282,250 @@ int run_scene(Stepper& sys, const options& o, const scene_plan& plan, const peri
   std::printf("  largest overlap %.4f R (target %.3g R); largest net magnetic force %.3e N (F_max %.3e N)\n",
               max_overlap, o.overlap_fraction, max_fmag, f_max);
 
-  // the system python first (Debian's python3-matplotlib), then whatever python3 is on the PATH
-  std::fflush(stdout);  // before the plot scripts write to the same stream
-  const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  if (fs::exists(o.plot_script) && std::system(("command -v " + python + " > /dev/null 2>&1").c_str()) == 0) {
-    const std::string cmd = python + " " + o.plot_script + " " + o.out + " > /dev/null";
-    if (std::system(cmd.c_str()) != 0)
-      std::fprintf(stderr, "  (plot script failed; the data files are written)\n");
-    // the time sequence (seed Figs. 4-7) beside it: snapshots.png
-    const fs::path snapshots = fs::path(o.plot_script).parent_path() / "plot_snapshots.py";
-    if (fs::exists(snapshots) &&
-        std::system((python + " " + snapshots.string() + " " + o.out + " > /dev/null").c_str()) != 0)
-      std::fprintf(stderr, "  (snapshot plot failed; the data files are written)\n");
-  }
+  plot_scripts plots;  // chains.png, kinetic_energy.png; the time sequence (seed Figs. 4-7): snapshots.png
+  plots.run("plot_chains.py", {o.out});
+  plots.run("plot_snapshots.py", {o.out});
   return 0;
 }
 
-int main(int argc, char** argv) {
-  if (help_requested(argc, argv)) {
-    std::printf(
-        "usage: chain_formation [--fraction 5|10|20|30] [--seed N] [--hydrodynamics free|resolved]\n"
-        "  [--model mutual|fixed|tabulated|tabulated-mutual] [--table-file FILE] [--cutoff R_C/R]\n"
-        "  [--field H0] [--viscosity ETA] [--max-time S] [--overlap F] [--force-factor F] [--threshold F]\n"
-        "  [--window S] [--snapshot-every S] [--plot-script FILE] [--out DIR]\n"
-        "  chain_formation --table DIR...   (the response times of finished runs against the seed's)\n"
-        "  (the header of examples/chain_formation/main.cpp explains each option)\n");
-    return 0;
-  }
-  options o;
-  std::vector<std::string> table;
-  for (int a = 1; a < argc; ++a) {
-    const std::string k = argv[a];
-    auto next = [&]() -> std::string {
-      if (a + 1 >= argc) throw std::runtime_error("missing value after " + k);
-      return argv[++a];
-    };
-    if (k == "--fraction")
-      o.fraction = std::stoi(next());
-    else if (k == "--seed")
-      o.seed = static_cast<unsigned>(std::stoul(next()));
-    else if (k == "--out")
-      o.out = next();
-    else if (k == "--max-time")
-      o.max_time = std::stod(next());
-    else if (k == "--overlap")
-      o.overlap_fraction = std::stod(next());
-    else if (k == "--force-factor")
-      o.force_factor = std::stod(next());
-    else if (k == "--threshold")
-      o.threshold = std::stod(next());
-    else if (k == "--window")
-      o.window = std::stod(next());
-    else if (k == "--snapshot-every")
-      o.snapshot_every = std::stod(next());
-    else if (k == "--cutoff")
-      o.cutoff_radii = std::stod(next());
-    else if (k == "--plot-script")
-      o.plot_script = next();
-    else if (k == "--model")
-      o.model = next();
-    else if (k == "--table-file")
-      o.table_file = next();
-    else if (k == "--field")
-      o.field = std::stod(next());
-    else if (k == "--viscosity")
-      o.viscosity = std::stod(next());
-    else if (k == "--hydrodynamics") {
-      const std::string h = next();
-      if (h != "resolved" && h != "free")
-        throw std::runtime_error("--hydrodynamics must be free or resolved");
-      o.resolved = h == "resolved";
-    } else if (k == "--table") {
-      while (a + 1 < argc) table.push_back(argv[++a]);
-    } else {
-      std::fprintf(stderr, "unknown option %s\n", k.c_str());
-      return 2;
-    }
-  }
-  if (!table.empty()) return print_table(table);
-  if (!seed_scene.count(o.fraction)) {
-    std::fprintf(stderr, "--fraction must be 5, 10, 20 or 30\n");
-    return 2;
-  }
-  const bool tabulated = o.model == "tabulated" || o.model == "tabulated-mutual";
-  if (!tabulated && o.model != "mutual" && o.model != "fixed") {
-    std::fprintf(stderr, "--model must be mutual, fixed, tabulated or tabulated-mutual\n");
-    return 2;
-  }
-  if (!(o.field > 0) || !(o.viscosity > 0)) {
-    std::fprintf(stderr, "--field (%g) and --viscosity (%g) must be positive\n", o.field, o.viscosity);
-    return 2;
-  }
-  if (!(o.force_factor > 0)) o.force_factor = tabulated ? 1.5 : 6.0;
-  const auto [n, seed_time] = seed_scene.at(o.fraction);
-  fs::create_directories(o.out);
+// The scene keys (examples/chain_formation/chain_formation.json) and the command line.
+void add_keys(scene_command_line& cli) {
+  cli.key("fraction", "area fraction [%]: 5, 10, 20 or 30 (the seed's particle counts)", "10")
+      .key("particles", "number of particles; 0: the seed's count for the fraction", "0")
+      .key("seed", "random start", "1")
+      .key("hydrodynamics", "free | resolved (PSM on the planned lattice)", "free")
+      .key("model", "magnetic model: mutual | fixed | tabulated | tabulated-mutual", "mutual")
+      .key("table_file", "the tabulated models' two-sphere table cache", "two_sphere_table_mu2000.txt")
+      .key("cutoff", "magnetic interaction range r_c / R (the seed's: 4)", "4")
+      .key("field", "H0 [A/m] (the time keys scale with t_m)", "1.33e4")
+      .key("viscosity", "eta [Pa s] (the time keys scale with t_m)", "0.1")
+      .key("box_x", "box length along x, periodic [m]", "0.237e-3")
+      .key("box_y", "box length along y (the field), periodic [m]", "0.1e-3")
+      .key("radius", "particle radius R [m]", "1.5e-6")
+      .key("particle_density", "rho_p [kg/m^3]", "7000")
+      .key("permeability_ratio", "mu_r = mu_p / mu_f", "2000")
+      .key("youngs_modulus", "particles' E [Pa] (the planner softens it)", "200e9")
+      .key("poisson_ratio", "particles' nu", "0.29")
+      .key("max_time", "hard stop [s] at the seed's H0 and eta", "1")
+      .key("overlap", "target largest overlap / R", "0.02")
+      .key("force_factor", "F_max / touching-pair attraction; 0: 6 (point dipoles) or 1.5 (tabulated)", "0")
+      .key("threshold", "steady: KE <= threshold x KE_max ...", "0.01")
+      .key("window", "... held this long [s] and 25 % of t_s", "5e-3")
+      .key("snapshot_every", "VTK snapshot interval [s]", "0.01")
+      .key("out", "output folder", "chain_formation_out");
+}
 
-  // ---- the scene -------------------------------------------------------------------------
-  const double R = 1.5e-6, rho = 7000, eta = o.viscosity, H0 = o.field;
-  const double mu_f = 4e-7 * pi;
-  // The time options are given for the seed's fluid and field; at another H0 or eta they scale
-  // with the magnetic time t_m = eta / (mu_f beta^2 H0^2), so that the same dimensionless run is
-  // made (the seed's Sec. 6.1 closing remark: the response time in units of t_m is independent of
-  // H0 and eta).
-  const double time_scale = (eta / 0.1) * (1.33e4 / H0) * (1.33e4 / H0);
-  o.max_time *= time_scale;
-  o.window *= time_scale;
-  o.snapshot_every *= time_scale;
-  const periodic_box<2> box(V2(0, 0), V2(0.237e-3, 0.1e-3), {true, true});
-  particle_set<2> p;
-  std::mt19937_64 rng(o.seed);
-  std::uniform_real_distribution<double> ux(0, box.length().x()), uy(0, box.length().y());
-  {
-    cell_list<2> cells(box, 2 * R);
-    while (p.size() < static_cast<std::size_t>(n)) {
-      const V2 x(ux(rng), uy(rng));
-      bool ok = true;
-      for (std::size_t k = 0; k < p.size() && ok; ++k)
-        ok = box.minimum_image(p.position[k], x).norm() >= 2 * R;
-      if (ok) p.add(x, R, rho);
+// The options from the settings; an unknown key or a bad value is refused by name.
+options take_options(scene_settings s) {
+  options o;
+  o.fraction = take_number(s, "fraction", o.fraction);
+  o.particles = take_number(s, "particles", o.particles);
+  o.seed = take_number(s, "seed", o.seed);
+  const std::string h = take_word(s, "hydrodynamics", "free");
+  if (h != "resolved" && h != "free")
+    throw invalid_parameter("hydrodynamics", "mrfluid: hydrodynamics = '" + h + "' (free or resolved)");
+  o.resolved = h == "resolved";
+  o.model = take_word(s, "model", o.model);
+  o.table_file = take_word(s, "table_file", o.table_file);
+  o.cutoff_radii = take_number(s, "cutoff", o.cutoff_radii);
+  o.field = take_number(s, "field", o.field);
+  o.viscosity = take_number(s, "viscosity", o.viscosity);
+  o.box_x = take_number(s, "box_x", o.box_x);
+  o.box_y = take_number(s, "box_y", o.box_y);
+  o.radius = take_number(s, "radius", o.radius);
+  o.particle_density = take_number(s, "particle_density", o.particle_density);
+  o.permeability_ratio = take_number(s, "permeability_ratio", o.permeability_ratio);
+  o.youngs_modulus = take_number(s, "youngs_modulus", o.youngs_modulus);
+  o.poisson_ratio = take_number(s, "poisson_ratio", o.poisson_ratio);
+  o.max_time = take_number(s, "max_time", o.max_time);
+  o.overlap_fraction = take_number(s, "overlap", o.overlap_fraction);
+  o.force_factor = take_number(s, "force_factor", o.force_factor);
+  o.threshold = take_number(s, "threshold", o.threshold);
+  o.window = take_number(s, "window", o.window);
+  o.snapshot_every = take_number(s, "snapshot_every", o.snapshot_every);
+  o.out = take_word(s, "out", o.out);
+  require_all_used(s);
+  require(seed_scene.count(o.fraction) || o.particles > 0, "fraction", o.fraction,
+          "must be 5, 10, 20 or 30 (or give particles)");
+  require(
+      o.model == "mutual" || o.model == "fixed" || o.model == "tabulated" || o.model == "tabulated-mutual",
+      "model", o.model, "must be mutual, fixed, tabulated or tabulated-mutual");
+  require(o.field > 0, "field", o.field, "must be positive [A/m]");
+  require(o.viscosity > 0, "viscosity", o.viscosity, "must be positive [Pa s]");
+  require(o.max_time > 0, "max_time", o.max_time, "must be positive [s]");
+  return o;
+}
+
+int main(int argc, char** argv) {
+  try {
+    scene_command_line cli(
+        "chain_formation",
+        "Chain formation in the seed's periodic MR-fluid monolayer (Sec. 6.1), free-draining or "
+        "with the fluid resolved (PSM), to the steady state.");
+    add_keys(cli);
+    std::vector<std::string> table;
+    cli.app()
+        .add_option("--table", table,
+                    "print the response times of finished runs (folders) against the seed's")
+        ->expected(1, -1);
+    const auto settings = cli.parse(argc, argv);
+    if (!settings) return cli.exit_code();
+    if (!table.empty()) return print_table(table);
+    options o = take_options(*settings);
+    const bool tabulated = o.model == "tabulated" || o.model == "tabulated-mutual";
+    if (!(o.force_factor > 0)) o.force_factor = tabulated ? 1.5 : 6.0;
+    const auto [seed_n, seed_time] =
+        seed_scene.count(o.fraction) ? seed_scene.at(o.fraction) : std::pair{0, 0.0};
+    const int n = o.particles > 0 ? static_cast<int>(o.particles) : seed_n;
+    fs::create_directories(o.out);
+    write_scene_file(fs::path(o.out) / "scene.json", *settings);  // rerun: --scene out/scene.json
+
+    // ---- the scene -------------------------------------------------------------------------
+    const double R = o.radius, rho = o.particle_density, eta = o.viscosity, H0 = o.field;
+    const double mu_f = 4e-7 * pi;
+    // The time options are given for the seed's fluid and field; at another H0 or eta they scale
+    // with the magnetic time t_m = eta / (mu_f beta^2 H0^2), so that the same dimensionless run is
+    // made (the seed's Sec. 6.1 closing remark: the response time in units of t_m is independent of
+    // H0 and eta).
+    const double time_scale = (eta / 0.1) * (1.33e4 / H0) * (1.33e4 / H0);
+    o.max_time *= time_scale;
+    o.window *= time_scale;
+    o.snapshot_every *= time_scale;
+    const periodic_box<2> box(V2(0, 0), V2(o.box_x, o.box_y), {true, true});
+    particle_set<2> p;
+    std::mt19937_64 rng(o.seed);
+    std::uniform_real_distribution<double> ux(0, box.length().x()), uy(0, box.length().y());
+    {
+      cell_list<2> cells(box, 2 * R);
+      while (p.size() < static_cast<std::size_t>(n)) {
+        const V2 x(ux(rng), uy(rng));
+        bool ok = true;
+        for (std::size_t k = 0; k < p.size() && ok; ++k)
+          ok = box.minimum_image(p.position[k], x).norm() >= 2 * R;
+        if (ok) p.add(x, R, rho);
+      }
     }
-  }
-  magnetic_properties<2> mp;
-  mp.mu_f = mu_f;
-  mp.mu_p = 2000 * mu_f;
-  mp.H0 = V2(0, H0);
-  const double m0 = mp.C_p(R) * H0, x = mp.beta() / 8;
-  const double f_fixed = 6 * mu_f * m0 * m0 / (4 * pi * std::pow(2 * R, 4));  // touching, fixed dipoles
-  const double f_mutual = f_fixed / ((1 - 2 * x) * (1 - 2 * x));              // mutual (16/9 at chi -> inf)
-  double f_pair = f_mutual;                                 // the chosen model's touching attraction
-  const double contact_gap = physical_scene{}.closest_gap;  // the gap the planner sizes contacts at
-  any_model magnet = [&]() -> any_model {
-    if (o.model == "fixed") {
-      f_pair = f_fixed;
-      return fixed_dipole<2>({mp, o.cutoff_radii, 0.0});
-    }
-    if (tabulated) {
-      const double r_t = 4.0;  // exact two-body near field below 4R, point dipoles beyond
-      two_sphere_table t = cached_two_sphere_table(o.table_file, static_cast<double>(mp.permeability_ratio()),
-                                                   r_t, &std::cout);
-      // the contact attraction is held at the planner's closest gap (1e-3 R), for which the
-      // contact and step are sized: the exact touching force is 165x larger at mu_r = 2000
-      f_pair = f_fixed * t(2.0 + contact_gap).f_par;
-      if (o.model == "tabulated") {
-        tabulated_fixed::params tp;
+    magnetic_properties<2> mp;
+    mp.mu_f = mu_f;
+    mp.mu_p = o.permeability_ratio * mu_f;
+    mp.H0 = V2(0, H0);
+    const double m0 = mp.C_p(R) * H0, x = mp.beta() / 8;
+    const double f_fixed = 6 * mu_f * m0 * m0 / (4 * pi * std::pow(2 * R, 4));  // touching, fixed dipoles
+    const double f_mutual = f_fixed / ((1 - 2 * x) * (1 - 2 * x));              // mutual (16/9 at chi -> inf)
+    double f_pair = f_mutual;                                 // the chosen model's touching attraction
+    const double contact_gap = physical_scene{}.closest_gap;  // the gap the planner sizes contacts at
+    any_model magnet = [&]() -> any_model {
+      if (o.model == "fixed") {
+        f_pair = f_fixed;
+        return fixed_dipole<2>({mp, o.cutoff_radii, 0.0});
+      }
+      if (tabulated) {
+        const double r_t = 4.0;  // exact two-body near field below 4R, point dipoles beyond
+        two_sphere_table t = cached_two_sphere_table(
+            o.table_file, static_cast<double>(mp.permeability_ratio()), r_t, &std::cout);
+        // the contact attraction is held at the planner's closest gap (1e-3 R), for which the
+        // contact and step are sized: the exact touching force is 165x larger at mu_r = 2000
+        f_pair = f_fixed * t(2.0 + contact_gap).f_par;
+        if (o.model == "tabulated") {
+          tabulated_fixed::params tp;
+          tp.magnetic = mp;
+          tp.cutoff_radii = o.cutoff_radii;
+          tp.table_cutoff_radii = r_t;
+          tp.contact_gap = contact_gap;
+          return tabulated_fixed(tp, std::move(t));
+        }
+        tabulated_mutual::params tp;
         tp.magnetic = mp;
         tp.cutoff_radii = o.cutoff_radii;
         tp.table_cutoff_radii = r_t;
         tp.contact_gap = contact_gap;
-        return tabulated_fixed(tp, std::move(t));
+        tp.failure = on_failure::fall_back;
+        return tabulated_mutual(tp, std::move(t));
       }
-      tabulated_mutual::params tp;
-      tp.magnetic = mp;
-      tp.cutoff_radii = o.cutoff_radii;
-      tp.table_cutoff_radii = r_t;
-      tp.contact_gap = contact_gap;
-      tp.failure = on_failure::fall_back;
-      return tabulated_mutual(tp, std::move(t));
+      return mutual_dipole<2>({mp, o.cutoff_radii, 0.0, on_failure::fall_back}, gauss_seidel{{1e-5, 200}});
+    }();
+    const double rc = std::visit([&](const auto& m) { return m.cutoff(p); }, magnet);
+
+    // ---- contact softening and time step: the scene planner, free-draining -------------------
+    physical_scene scene;
+    scene.box = {box.length().x(), box.length().y(), 0.0};
+    scene.particles = static_cast<std::size_t>(n);
+    scene.radius = R;
+    scene.particle_density = rho;
+    scene.youngs_modulus = o.youngs_modulus;
+    scene.poisson_ratio = o.poisson_ratio;
+    scene.viscosity = eta;
+    scene.mu_f = mu_f;
+    scene.permeability_ratio = static_cast<double>(mp.permeability_ratio());
+    scene.field = H0;
+    scene.duration = o.max_time;
+    plan_bounds bounds;
+    bounds.overlap = o.overlap_fraction;
+    bounds.load_factor = bounds.load_factor_tabulated = o.force_factor;
+    plan_choices choices;
+    choices.hydrodynamics = o.resolved ? hydrodynamics_choice::resolved : hydrodynamics_choice::free_draining;
+    choices.magnetic = o.model == "fixed"              ? magnetic_choice::fixed
+                       : o.model == "tabulated"        ? magnetic_choice::tabulated
+                       : o.model == "tabulated-mutual" ? magnetic_choice::tabulated_mutual
+                                                       : magnetic_choice::mutual;
+    const scene_plan plan = plan_scene(scene, bounds, choices);
+    const double f_max = plan.max_load;
+    const double nu = o.poisson_ratio, E_iron = o.youngs_modulus;
+    const double E = plan.youngs_modulus;
+    stokes_drag<> drag({eta});
+    const double gamma = drag.translational_coefficient(R);
+    const double dt = plan.time_step;  // 0.15 gamma / k, see the header
+    const double t_relax = drag.response_time(p, 0);
+    {
+      std::ofstream f(fs::path(o.out) / "plan.txt");
+      plan.write_record(f);
     }
-    return mutual_dipole<2>({mp, o.cutoff_radii, 0.0, on_failure::fall_back}, gauss_seidel{{1e-5, 200}});
-  }();
-  const double rc = std::visit([&](const auto& m) { return m.cutoff(p); }, magnet);
+    if (o.resolved) plan.print(std::cout);
 
-  // ---- contact softening and time step: the scene planner, free-draining -------------------
-  physical_scene scene;
-  scene.box = {box.length().x(), box.length().y(), 0.0};
-  scene.particles = static_cast<std::size_t>(n);
-  scene.radius = R;
-  scene.particle_density = rho;
-  scene.viscosity = eta;
-  scene.mu_f = mu_f;
-  scene.permeability_ratio = static_cast<double>(mp.permeability_ratio());
-  scene.field = H0;
-  scene.duration = o.max_time;
-  plan_bounds bounds;
-  bounds.overlap = o.overlap_fraction;
-  bounds.load_factor = bounds.load_factor_tabulated = o.force_factor;
-  plan_choices choices;
-  choices.hydrodynamics = o.resolved ? hydrodynamics_choice::resolved : hydrodynamics_choice::free_draining;
-  choices.magnetic = o.model == "fixed"              ? magnetic_choice::fixed
-                     : o.model == "tabulated"        ? magnetic_choice::tabulated
-                     : o.model == "tabulated-mutual" ? magnetic_choice::tabulated_mutual
-                                                     : magnetic_choice::mutual;
-  const scene_plan plan = plan_scene(scene, bounds, choices);
-  const double f_max = plan.max_load;
-  const double nu = 0.29, E_iron = 200e9;  // iron
-  const double E = plan.youngs_modulus;
-  stokes_drag<> drag({eta});
-  const double gamma = drag.translational_coefficient(R);
-  const double dt = plan.time_step;  // 0.15 gamma / k, see the header
-  const double t_relax = drag.response_time(p, 0);
-  {
-    std::ofstream f(fs::path(o.out) / "plan.txt");
-    plan.write_record(f);
+    dem_params<double> dp;
+    dp.allow_above_critical_time_step =
+        true;  // Eq. 2.10 is an inertial limit; the overdamped one is 2 gamma / k
+    dp.max_overlap = 0.2;
+    dp.skin_fraction = 0.5;
+
+    std::printf(
+        "chain formation: %d %% area fraction, %d particles, seed %u, magnetic model %s, H0 = %.4g A/m, "
+        "eta = %.3g Pa s (t_m = %.4g s)\n",
+        o.fraction, n, o.seed, o.model.c_str(), H0, eta, plan.scene.magnetic_time());
+    std::printf(
+        "  m0 = %.4e A m^2, touching attraction: fixed %.4e N, mutual %.4e N, this model %.4e N\n"
+        "  F_max = %.3g x %.4e N = %.4e N\n",
+        m0, f_fixed, f_mutual, f_pair, o.force_factor, f_pair, f_max);
+    std::printf("  contact: E = %.4e Pa (iron %.3g Pa, softened %.3g x), nu = %.2f, target overlap %.3g R\n",
+                E, E_iron, E_iron / E, nu, o.overlap_fraction);
+    std::printf("  drag gamma = %.4e kg/s, m/gamma = %.3g s; dt = %.4e s; r_c = %.3g R\n", gamma, t_relax, dt,
+                rc / R);
+
+    // ---- run: the coupled stepper for the chosen magnetic model: without a fluid lattice, or on
+    // the planned PSM lattice (plan/planned_stepper.hpp) from the same start ----------------------
+    return std::visit(
+        [&](const auto& model) {
+          using model_t = std::decay_t<decltype(model)>;
+          if (o.resolved) {
+            particle_set<2> q;  // the same start, at the plan's (mass-scaled) density
+            for (std::size_t i = 0; i < p.size(); ++i)
+              q.add(p.position[i], p.radius[i], plan.particle_density);
+            return with_planned_collision(plan, [&]<class Psm>(std::type_identity<Psm>) {
+              auto sys = make_planned_stepper<Psm>(plan, std::move(q), model);
+              return run_scene(sys, o, plan, box, mp, n, seed_time, dt, E, f_max, R);
+            });
+          }
+          using stepper_t = coupled_stepper<no_lattice<2>, no_collision, hertz<double>, model_t, overdamped<>,
+                                            stokes_drag<>>;
+          dem_system<2, hertz<double>, overdamped<>> dem0(p, box, hertz<double>({E, nu}), overdamped<>(drag),
+                                                          dp);
+          magnetic_interaction<model_t> magnetism(model, box, dem0.particles(), 0.5 * R);  // skin R / 2
+          stepper_t sys(std::move(dem0), std::move(magnetism), drag, dt);
+          return run_scene(sys, o, plan, box, mp, n, seed_time, dt, E, f_max, R);
+        },
+        magnet);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "chain_formation: %s\n", e.what());
+    return 2;
   }
-  if (o.resolved) plan.print(std::cout);
-
-  dem_params<double> dp;
-  dp.allow_above_critical_time_step =
-      true;  // Eq. 2.10 is an inertial limit; the overdamped one is 2 gamma / k
-  dp.max_overlap = 0.2;
-  dp.skin_fraction = 0.5;
-
-  std::printf(
-      "chain formation: %d %% area fraction, %d particles, seed %u, magnetic model %s, H0 = %.4g A/m, "
-      "eta = %.3g Pa s (t_m = %.4g s)\n",
-      o.fraction, n, o.seed, o.model.c_str(), H0, eta, plan.scene.magnetic_time());
-  std::printf(
-      "  m0 = %.4e A m^2, touching attraction: fixed %.4e N, mutual %.4e N, this model %.4e N\n"
-      "  F_max = %.3g x %.4e N = %.4e N\n",
-      m0, f_fixed, f_mutual, f_pair, o.force_factor, f_pair, f_max);
-  std::printf("  contact: E = %.4e Pa (iron %.3g Pa, softened %.3g x), nu = %.2f, target overlap %.3g R\n", E,
-              E_iron, E_iron / E, nu, o.overlap_fraction);
-  std::printf("  drag gamma = %.4e kg/s, m/gamma = %.3g s; dt = %.4e s; r_c = %.3g R\n", gamma, t_relax, dt,
-              rc / R);
-
-  // ---- run: the coupled stepper for the chosen magnetic model: without a fluid lattice, or on
-  // the planned PSM lattice (plan/planned_stepper.hpp) from the same start ----------------------
-  return std::visit(
-      [&](const auto& model) {
-        using model_t = std::decay_t<decltype(model)>;
-        if (o.resolved) {
-          particle_set<2> q;  // the same start, at the plan's (mass-scaled) density
-          for (std::size_t i = 0; i < p.size(); ++i) q.add(p.position[i], p.radius[i], plan.particle_density);
-          return with_planned_collision(plan, [&]<class Psm>(std::type_identity<Psm>) {
-            auto sys = make_planned_stepper<Psm>(plan, std::move(q), model);
-            return run_scene(sys, o, plan, box, mp, n, seed_time, dt, E, f_max, R);
-          });
-        }
-        using stepper_t =
-            coupled_stepper<no_lattice<2>, no_collision, hertz<double>, model_t, overdamped<>, stokes_drag<>>;
-        dem_system<2, hertz<double>, overdamped<>> dem0(p, box, hertz<double>({E, nu}), overdamped<>(drag),
-                                                        dp);
-        magnetic_interaction<model_t> magnetism(model, box, dem0.particles(), 0.5 * R);  // skin R / 2
-        stepper_t sys(std::move(dem0), std::move(magnetism), drag, dt);
-        return run_scene(sys, o, plan, box, mp, n, seed_time, dt, E, f_max, R);
-      },
-      magnet);
 }

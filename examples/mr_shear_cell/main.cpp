@@ -2,7 +2,7 @@
 // plate moving, the fluid resolved (LBM + PSM), the stress on the plate in pascals (seed Sec. 6.2,
 // Han, Feng & Owen 2010). The library's main example: scripts/run-example.sh runs it.
 //
-// Everything comes from the scene file (examples/mr_shear_cell/mr_shear_cell.scene, SI units;
+// Everything comes from the scene file (examples/mr_shear_cell/mr_shear_cell.json, SI units;
 // any key can be overridden on the command line as --key value) and the library's planned
 // components: the scene planner chooses the lattice, tau, the time step and the contact softening
 // (docs/planning.md) and prints every dimensionless group; the start is straight chains of touching
@@ -23,19 +23,17 @@
 // steady-state test of the stress, observe/plateau.hpp: block means over steady_block strain, steady_blocks
 // of them within steady_tolerance), out (output folder).
 //
-// Output in out/: plan.txt (the plan record), scene.txt (the scene as run), stress.csv (time,
+// Output in out/: plan.txt (the plan record), scene.json (the scene as run), stress.csv (time,
 // strain, plate stress: fluid, contacts, total [Pa], each the mean over its sample interval),
 // summary.csv, particles_*.vtp + particles.pvd and fluid_*.vti + fluid.pvd (ParaView, SI units),
 // particles_final.csv (the end state, a start for another run), and shear_cell.png (the chains and
 // the stress history) and snapshots.png (the time sequence, seed Fig. 9) when python3 with
 // matplotlib is found.
 //
-//   build/examples/mr_shear_cell --scene examples/mr_shear_cell/mr_shear_cell.scene
-//   build/examples/mr_shear_cell --scene examples/mr_shear_cell/mr_shear_cell.scene --shear_rate 250
+//   build/examples/mr_shear_cell --scene examples/mr_shear_cell/mr_shear_cell.json
+//   build/examples/mr_shear_cell --scene examples/mr_shear_cell/mr_shear_cell.json --shear_rate 250
 //   --field 2.66e4
-#include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <fstream>
@@ -46,13 +44,15 @@
 
 #include "mrfluid/io/atomic_file.hpp"
 #include "mrfluid/io/particle_state.hpp"
+#include "mrfluid/io/plot_script.hpp"
 #include "mrfluid/observe/plateau.hpp"
+#include "mrfluid/observe/progress.hpp"
 #include "mrfluid/observe/wall_stress.hpp"
 #include "mrfluid/plan/loaded_start.hpp"
 #include "mrfluid/plan/planned_magnet.hpp"
 #include "mrfluid/plan/planned_snapshots.hpp"
 #include "mrfluid/plan/planned_stepper.hpp"
-#include "mrfluid/plan/scene_file.hpp"
+#include "mrfluid/plan/scene_command_line.hpp"
 
 namespace fs = std::filesystem;
 using namespace mrfluid;
@@ -96,8 +96,7 @@ double run_cell(const scene_plan& plan, const cell_options& o, const std::option
   plate_stress acc;  // the sum over the steps of the current sample interval
   std::size_t in_sample = 0, averaged = 0, steps = 0;
   double mean_sum = 0;
-  const auto wall0 = std::chrono::steady_clock::now();
-  auto last_report = wall0;
+  progress_meter progress("strain", o.strain);
   snapshot();
   while (s.time() * gd < o.strain) {
     s.step();
@@ -124,19 +123,11 @@ double run_cell(const scene_plan& plan, const cell_options& o, const std::option
       snapshot();
       next_snap += snap_every;
     }
-    const auto now = std::chrono::steady_clock::now();
-    if (std::chrono::duration<double>(now - last_report).count() >= 5.0) {
-      last_report = now;
-      const double wall = std::chrono::duration<double>(now - wall0).count();
-      std::printf(
-          "  strain %.3f of %.3g (%.0f %%), %zu steps, %.0f steps/s, ETA %.0f s%s\n", strain, o.strain,
-          100 * strain / o.strain, steps, static_cast<double>(steps) / wall, wall * (o.strain / strain - 1),
-          averaged
-              ? ("; mean stress so far " + std::to_string(mean_sum / static_cast<double>(averaged)) + " Pa")
-                    .c_str()
-              : "");
-      std::fflush(stdout);
-    }
+    if (progress.due())
+      progress.update(
+          steps, s.time(), strain,
+          averaged ? "mean stress so far " + std::to_string(mean_sum / static_cast<double>(averaged)) + " Pa"
+                   : std::string());
   }
   snapshot();
   csv.commit();
@@ -146,7 +137,7 @@ double run_cell(const scene_plan& plan, const cell_options& o, const std::option
     write_particle_state(f, s.particles(), s.dem().box());
     f.commit();
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double wall = progress.elapsed();
   const double sigma = averaged ? mean_sum / static_cast<double>(averaged) : 0.0;
   std::printf("\nsheared to strain %.3g in %zu steps, %.1f s wall (%.0f steps/s)\n", o.strain, steps, wall,
               static_cast<double>(steps) / wall);
@@ -183,17 +174,25 @@ double run_cell(const scene_plan& plan, const cell_options& o, const std::option
 
 int main(int argc, char** argv) {
   try {
-    if (help_requested(argc, argv)) {
-      std::printf(
-          "usage: mr_shear_cell [--scene FILE] [--KEY VALUE ...]\n"
-          "  keys: the planner's (include/mrfluid/plan/scene_file.hpp) and chains, start, strain, "
-          "average_from,\n"
-          "  samples_per_strain, snapshots, cutoff, table_file, out (the header of "
-          "examples/mr_shear_cell/main.cpp)\n");
-      return 0;
-    }
-    scene_settings settings;
-    override_from_command_line(settings, argc, argv);
+    scene_command_line cli("mr_shear_cell",
+                           "An MR shear cell: chains between plates in a field across the gap, the top plate "
+                           "moving, the fluid resolved; the plate's shear stress in Pa (seed Sec. 6.2).");
+    cli.keys(planner_scene_keys())
+        .key("chains", "straight chains of touching spheres at the start", "4")
+        .key("start", "a particle state file to start from instead of chains", "particles_final.csv")
+        .key("cutoff", "magnetic interaction range r_c / R", "4")
+        .key("table_file", "the tabulated models' two-sphere table cache", "two_sphere_table_mu2000.txt")
+        .key("strain", "total strain", "4")
+        .key("average_from", "the stress is averaged from this strain on", "1")
+        .key("samples_per_strain", "rows of stress.csv per unit strain", "50")
+        .key("snapshots", "VTK snapshots over the run", "8")
+        .key("steady_block", "steady-state test: block length [strain]", "0.5")
+        .key("steady_blocks", "steady-state test: number of blocks", "4")
+        .key("steady_tolerance", "steady-state test: relative spread of the block means", "0.05")
+        .key("out", "output folder", "output/mr_shear_cell");
+    const auto parsed = cli.parse(argc, argv);
+    if (!parsed) return cli.exit_code();
+    scene_settings settings = *parsed;
     const scene_settings as_given = settings;
     cell_options o;
     const bool chains_given = settings.contains("chains");
@@ -258,24 +257,15 @@ int main(int argc, char** argv) {
     {
       std::ofstream f(fs::path(o.out) / "plan.txt");
       plan.write_record(f);
-      std::ofstream g(fs::path(o.out) / "scene.txt");  // the scene as run: rerun with --scene out/scene.txt
-      for (const auto& [k, v] : as_given)
-        if (k != "scene") g << k << " = " << v << '\n';
+      write_scene_file(fs::path(o.out) / "scene.json", as_given);  // rerun: --scene out/scene.json
     }
     with_planned_collision(plan, [&]<class Psm>(std::type_identity<Psm>) {
       with_planned_magnet<2>(
           plan, o.magnet, [&](auto magnet) { run_cell<Psm>(plan, o, loaded, std::move(magnet)); },
           &std::cout);
     });
-    std::fflush(stdout);  // before the plot script writes to the same stream
-    const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    if (std::system((python + " -c 'import matplotlib' 2> /dev/null").c_str()) == 0) {
-      for (const char* script : {"plot_shear_cell.py", "plot_snapshots.py"}) {
-        const fs::path path = fs::path("scripts") / script;
-        if (fs::exists(path) && std::system((python + " " + path.string() + " " + o.out).c_str()) != 0)
-          std::fprintf(stderr, "  (%s failed; the data files are written)\n", script);
-      }
-    }
+    plot_scripts plots(argv[0]);
+    for (const char* script : {"plot_shear_cell.py", "plot_snapshots.py"}) plots.run(script, {o.out});
     std::printf("outputs in %s\n", o.out.c_str());
     return 0;
   } catch (const std::exception& e) {

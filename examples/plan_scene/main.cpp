@@ -1,16 +1,16 @@
 // Plan a physical MR-fluid scene and, optionally, measure what the plan costs (docs/planning.md).
 //
-// Reads a scene file (key = value lines, SI units; examples/plan_scene/*.scene), lets command-line
-// options override any key (--key value), prints the plan (each dimensionless group: physical,
-// simulated, bound; the choices and why; steps; predicted wall time), and with --measure N builds
+// Reads a scene file (JSON, SI units; examples/plan_scene/*.json), lets command-line
+// options override any key (--key value; --help lists them), prints the plan (each dimensionless group:
+// physical, simulated, bound; the choices and why; steps; predicted wall time), and with --measure N builds
 // the planned resolved scene from the library's planned components (random start, plates for a
 // shear cell, the planned PSM variant, Hertz with the softened modulus, mutual or fixed dipoles,
 // central differences), runs N steps after a short warm-up, and reports the measured cost per
 // step and the wall time of the whole plan extrapolated from it. Writes the plan record to
-// --out DIR/plan.txt.
+// --out DIR/plan.txt and the scene as run to DIR/scene.json.
 //
-//   plan_scene --scene examples/plan_scene/seed_shear.scene --shear_rate 100 --measure 200
-//   plan_scene --scene examples/plan_scene/seed_chains.scene --model mutual
+//   plan_scene --scene examples/plan_scene/seed_shear.json --shear_rate 100 --measure 200
+//   plan_scene --scene examples/plan_scene/seed_chains.json --model mutual
 //
 // Keys: the planner's (mrfluid/plan/scene_file.hpp), and seed (random start), measure (steps), out.
 #include <chrono>
@@ -27,7 +27,7 @@
 #include "mrfluid/magnetic/fixed_dipole.hpp"
 #include "mrfluid/magnetic/mutual_dipole.hpp"
 #include "mrfluid/plan/planned_stepper.hpp"
-#include "mrfluid/plan/scene_file.hpp"
+#include "mrfluid/plan/scene_command_line.hpp"
 
 namespace fs = std::filesystem;
 using namespace mrfluid;
@@ -71,15 +71,16 @@ double measure_steps(const scene_plan& plan, Magnet magnet, std::uint64_t seed, 
 
 int main(int argc, char** argv) {
   try {
-    if (help_requested(argc, argv)) {
-      std::printf(
-          "usage: plan_scene [--scene FILE] [--KEY VALUE ...]  (keys: mrfluid/plan/scene_file.hpp, and "
-          "seed, measure, out)\n");
-      return 0;
-    }
-    scene_settings s;
-    override_from_command_line(s, argc, argv);
-    const request r = parse(s);
+    scene_command_line cli("plan_scene",
+                           "Plans a physical MR-fluid scene (every dimensionless group, the choices and why, "
+                           "steps, predicted wall time) and with --measure N times N steps of it.");
+    cli.keys(planner_scene_keys())
+        .key("seed", "random start of --measure", "1")
+        .key("measure", "steps to time (0: plan only)", "200")
+        .key("out", "output folder (plan.txt, scene.json)", "plan_scene_out");
+    const auto s = cli.parse(argc, argv);
+    if (!s) return cli.exit_code();
+    const request r = parse(*s);
     const scene_plan plan = plan_scene(r.planned.scene, r.planned.bounds, r.planned.choices);
     plan.print(std::cout);
     fs::create_directories(r.out);
@@ -87,6 +88,7 @@ int main(int argc, char** argv) {
       std::ofstream f(fs::path(r.out) / "plan.txt");
       plan.write_record(f);
     }
+    write_scene_file(fs::path(r.out) / "scene.json", *s);  // rerun: --scene out/scene.json
     if (r.measure > 0) {
       if (!plan.resolved() || plan.scene.dimension != 2)
         throw std::runtime_error("--measure builds the resolved 2D scene; this plan is not one");

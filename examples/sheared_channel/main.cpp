@@ -1,12 +1,15 @@
 // Sheared channel: Couette flow between a fixed bottom wall and a top plate moving at U, the shear
 // cell of the seed's rheology study (Section 6.2) without particles. Prints the wall shear stress
 // measured by momentum exchange against the analytic sigma = rho nu U / H = eta gamma_dot, and
-// writes the density and velocity fields as VTK image data (ParaView) into the folder argv[1].
+// writes the density and velocity fields in SI units as VTK image data (ParaView) into `out`.
 //
-//   ./sheared_channel output        ->  output/sheared_channel.vti
+//   sheared_channel --scene examples/sheared_channel/sheared_channel.json --out output
+//       ->  output/sheared_channel.vti, output/scene.json
 //
 // Fluid as in the seed (Section 6): rho = 1000 kg/m^3, eta = 0.1 Pa s (nu = 1e-4 m^2/s), lattice
 // spacing h = 0.5 um, tau = 0.75 (dt = 2.08e-10 s), shear rate 750 1/s; the channel is 32 x 16 um.
+// These are the defaults and the scene file's values; --help lists the keys.
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -15,26 +18,39 @@
 #include <mrfluid/io/vtk.hpp>
 #include <mrfluid/lattice/D2Q9.hpp>
 #include <mrfluid/lbm/fluid.hpp>
+#include <mrfluid/plan/scene_command_line.hpp>
 #include <string>
 
 int main(int argc, char** argv) {
   try {
-    const std::string arg = argc > 1 ? argv[1] : "output";
-    if (arg == "--help" || arg == "-h") {
-      std::printf("usage: sheared_channel [OUTPUT_FOLDER]   (default: output)\n");
-      return 0;
-    }
-    if (argc > 2 || arg.starts_with("-")) {
-      std::fprintf(stderr, "sheared_channel: expected one output folder, got '%s' (--help for usage)\n",
-                   argv[argc > 2 ? 2 : 1]);
-      return 2;
-    }
-    const std::filesystem::path out = arg;
+    mrfluid::scene_command_line cli(
+        "sheared_channel",
+        "Couette flow of the seed's fluid between a fixed and a moving plate: the "
+        "momentum-exchange wall stress against eta gamma_dot.");
+    cli.key("shear_rate", "gamma_dot = U / H [1/s]", "750")
+        .key("viscosity", "eta [Pa s]", "0.1")
+        .key("fluid_density", "rho [kg/m^3]", "1000")
+        .key("lattice_spacing", "h [m]", "0.5e-6")
+        .key("tau", "BGK relaxation time", "0.75")
+        .key("nodes_x", "nodes along the flow (periodic)", "64")
+        .key("nodes_y", "nodes across the channel: H = nodes_y h", "32")
+        .key("out", "output folder", "output");
+    const auto parsed = cli.parse(argc, argv);
+    if (!parsed) return cli.exit_code();
+    auto s = *parsed;
+    const double shear_rate = mrfluid::take_number(s, "shear_rate", 750.0);
+    const double eta = mrfluid::take_number(s, "viscosity", 0.1);
+    const double rho = mrfluid::take_number(s, "fluid_density", 1000.0);
+    const double h = mrfluid::take_number(s, "lattice_spacing", 0.5e-6);
+    const double tau = mrfluid::take_number(s, "tau", 0.75);
+    const std::size_t nx = mrfluid::take_number<std::size_t>(s, "nodes_x", 64);
+    const std::size_t ny = mrfluid::take_number<std::size_t>(s, "nodes_y", 32);
+    const std::filesystem::path out = mrfluid::take_word(s, "out", "output");
+    mrfluid::require_all_used(s);
     std::filesystem::create_directories(out);
-
-    const double h = 0.5e-6, tau = 0.75, nu = 1e-4, rho = 1000.0, shear_rate = 750.0;
+    mrfluid::write_scene_file(out / "scene.json", *parsed);  // rerun: --scene out/scene.json
+    const double nu = eta / rho;
     const mrfluid::unit_converter units(h, tau, nu, rho);
-    const std::size_t nx = 64, ny = 32;  // ny fluid nodes across: channel height H = ny h
     const double height = double(ny) * h;
     const double u_top = units.velocity_to_lattice(shear_rate * height);
 
@@ -78,7 +94,14 @@ int main(int argc, char** argv) {
 
     const std::filesystem::path file = out / "sheared_channel.vti";
     auto img = mrfluid::vtk_image::lattice({nx, ny, 1}, h);  // node (i, j) at ((i + 1/2) h, (j + 1/2) h)
-    img.add_scalar("density", m.rho).add_vector("velocity", m.u[0], m.u[1]);
+    // SI units, as ParaView users expect
+    img.add_scalar(
+           "density_kg_per_m3",
+           [&](std::size_t i, std::size_t j) { return units.density_to_physical(m.rho[m.index(i, j)]); })
+        .add_vector("velocity_m_per_s", [&](std::size_t i, std::size_t j) {
+          return std::array{units.velocity_to_physical(m.u[0][m.index(i, j)]),
+                            units.velocity_to_physical(m.u[1][m.index(i, j)])};
+        });
     img.write(file.string());
     std::printf("  wrote %s\n", file.string().c_str());
     return std::abs(sigma - sigma_exact) / sigma_exact < 0.01 ? 0 : 1;

@@ -22,3 +22,6 @@ run(${CMAKE_COMMAND} -S ${CONSUMER_DIR} -B ${WORK_DIR}/build -DCMAKE_BUILD_TYPE=
     "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -DNDEBUG -DMRFLUID_CONSUMER_HOST_FLAGS" ${args})
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
 run(${WORK_DIR}/build/consumer)
+if(EXPECT_SCENE)  # mrfluid was built with MRFLUID_SCENE_FILES: the consumer must have found it
+  run(${WORK_DIR}/build/consumer_scene)
+endif()

@@ -1,23 +1,20 @@
-// Scene files: a physical scene, the planner's bounds and choices as `key = value` lines in SI
-// units ('#' starts a comment), with command-line overrides (--key value). The examples run from
-// them (examples/*/*.scene) and write the resolved plan beside their outputs.
+// Scene files: a physical scene, the planner's bounds and choices as one JSON object of SI values
+// (`//` and `/* */` comments allowed), with command-line overrides (plan/scene_command_line.hpp).
+// The examples run from them (examples/*/*.json) and write the scene as run and the resolved plan
+// beside their outputs, so that a run can be repeated from its output folder.
 //
-//   scene_settings s = read_scene_file("examples/mr_shear_cell/mr_shear_cell.scene");
-//   override_from_command_line(s, argc, argv);          // --shear_rate 250 ...
+//   scene_settings s = read_scene_file("examples/mr_shear_cell/mr_shear_cell.json");
+//   s["shear_rate"] = "250";                             // an override (the command line's job)
 //   scene_request r = take_scene_request(s);            // consumes the planner's keys
 //   const double strain = take_number(s, "strain", 5.0); // the example's own keys
 //   require_all_used(s);                                 // an unknown key is an error, not ignored
 //
-// Planner keys: dimension, box_x, box_y, box_z, particles, radius, particle_density,
-// youngs_modulus, poisson_ratio, viscosity, fluid_density, mu_f, permeability_ratio, field,
-// shear_rate, duration, duration_in (seconds | magnetic_times | strain), lattice_spacing,
-// closest_gap, typical_separation; model (automatic | fixed | mutual | tabulated |
-// tabulated-mutual), hydrodynamics (automatic | resolved | free_draining), collision (automatic |
-// bgk_seed | trt_seed | bgk_superposition | trt_superposition), acceleration,
-// magnetism_across_plates (periodic | walls: a shear cell's magnetism); the bounds
-// particle_reynolds, channel_reynolds, mach, stokes, overlap, tau_max, drag_error,
-// magnetic_error, free_draining_error, min_density_ratio.
+// The planner's keys, with their meaning and unit, are planner_scene_keys() (--help prints them).
+// Values are kept as text (numbers with every digit JSON gave them) until a take_* converts them,
+// so a file value and a command-line value go through the same checks.
 #pragma once
+
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
@@ -26,8 +23,10 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <vector>
 
 #include "mrfluid/core/errors.hpp"
+#include "mrfluid/io/atomic_file.hpp"
 #include "mrfluid/plan/scene_planner.hpp"
 
 namespace mrfluid {
@@ -35,54 +34,60 @@ namespace mrfluid {
 /// The keys and values of a scene file, in order of the keys.
 using scene_settings = std::map<std::string, std::string>;
 
-/// Reads `key = value` lines; throws io_error when the file cannot be read and invalid_parameter
-/// (naming the file and line) for a line that is not a key = value pair.
+/// One key of a scene: its name, what it is (with its unit) and a valid value (for tests, help).
+struct scene_key {
+  std::string name, help, example;
+};
+
+/// Reads a scene file: one JSON object whose members are numbers, words or booleans. Throws
+/// io_error when the file cannot be read and invalid_parameter naming the file (and the line and
+/// column, or the key) for text that is not JSON or a value that is not a number, word or boolean.
 [[nodiscard]] inline scene_settings read_scene_file(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw io_error("mrfluid: cannot read scene file '" + path.string() + "'");
-  auto trim = [](const std::string& t) {
-    const auto a = t.find_first_not_of(" \t\r"), b = t.find_last_not_of(" \t\r");
-    return a == std::string::npos ? std::string() : t.substr(a, b - a + 1);
-  };
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in, nullptr, true, /*ignore_comments=*/true);
+  } catch (const nlohmann::json::exception& e) {  // a syntax error, a number out of range, ...
+    throw invalid_parameter("scene file",
+                            "mrfluid: " + path.string() + ": not a JSON scene (" + e.what() + ")");
+  }
+  if (!j.is_object())
+    throw invalid_parameter("scene file", "mrfluid: " + path.string() + ": a scene is one JSON object {...}");
   scene_settings s;
-  std::string line;
-  for (int n = 1; std::getline(in, line); ++n) {
-    line = trim(line.substr(0, line.find('#')));
-    if (line.empty()) continue;
-    const auto eq = line.find('=');
-    if (eq == std::string::npos || trim(line.substr(0, eq)).empty())
-      throw invalid_parameter("scene file", "mrfluid: " + path.string() + ":" + std::to_string(n) +
-                                                ": expected key = value, got '" + line + "'");
-    s[trim(line.substr(0, eq))] = trim(line.substr(eq + 1));
+  for (const auto& [key, value] : j.items()) {
+    if (value.is_string())
+      s[key] = value.get<std::string>();
+    else if (value.is_number() || value.is_boolean())
+      s[key] = value.dump();  // integers as written, doubles with every digit (round trip)
+    else
+      throw invalid_parameter(key, "mrfluid: " + path.string() + ": key '" + key + "' = " + value.dump() +
+                                       " is not a number, word or boolean");
   }
   return s;
 }
 
-/// True when the command line asks for help (--help or -h anywhere): the driver prints its usage
-/// and exits 0 before reading anything.
-[[nodiscard]] inline bool help_requested(int argc, const char* const* argv) {
-  for (int a = 1; a < argc; ++a) {
-    const std::string_view k = argv[a];
-    if (k == "--help" || k == "-h") return true;
+/// The settings as a JSON object (a value that reads fully as a number is written as one), so
+/// that read_scene_file gives `s` back.
+[[nodiscard]] inline nlohmann::json scene_to_json(const scene_settings& s) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [key, text] : s) {
+    std::istringstream is(text);
+    double v{};
+    if (is >> v && (is >> std::ws).eof() && text.find_first_not_of("0123456789+-.eE") == std::string::npos) {
+      j[key] = nlohmann::json::parse(text, nullptr, false);  // the number exactly as given
+      if (!j[key].is_discarded()) continue;
+    }
+    j[key] = text;
   }
-  return false;
+  return j;
 }
 
-/// Applies `--key value` pairs from the command line (argv[first..]) over `s`; `--scene FILE`
-/// reads a file at that point (later keys override earlier ones). Throws on a lone or malformed
-/// argument.
-inline void override_from_command_line(scene_settings& s, int argc, const char* const* argv, int first = 1) {
-  for (int a = first; a < argc; ++a) {
-    const std::string k = argv[a];
-    if (k.rfind("--", 0) != 0 || k.size() < 3 || a + 1 >= argc)
-      throw invalid_parameter("command line", "mrfluid: expected --key value, got '" + k + "'");
-    const std::string v = argv[++a];
-    if (k == "--scene") {
-      for (const auto& [key, value] : read_scene_file(v)) s[key] = value;
-    } else {
-      s[k.substr(2)] = v;
-    }
-  }
+/// Writes the settings as a scene file (atomically: a failed write keeps the old file).
+inline void write_scene_file(const std::filesystem::path& path, const scene_settings& s) {
+  atomic_ofstream f(path);
+  f << scene_to_json(s).dump(2) << '\n';
+  f.commit();
 }
 
 /// Removes `key` and parses its value as a number (default when absent); invalid_parameter names
@@ -116,6 +121,48 @@ inline void require_all_used(const scene_settings& s) {
   if (!s.empty())
     throw invalid_parameter(s.begin()->first, "mrfluid: unknown scene key '" + s.begin()->first + "' = '" +
                                                   s.begin()->second + "'");
+}
+
+/// The planner's keys (take_scene_request), each with its meaning, unit and a valid value.
+[[nodiscard]] inline const std::vector<scene_key>& planner_scene_keys() {
+  static const std::vector<scene_key> keys{
+      {"dimension", "2 or 3", "2"},
+      {"box_x", "box length along x (the flow of a shear cell) [m]", "48e-6"},
+      {"box_y", "box length along y (the gap W of a 2D shear cell) [m]", "24e-6"},
+      {"box_z", "box length along z (3D) [m]", "0"},
+      {"particles", "number of particles", "16"},
+      {"radius", "particle radius R [m]", "1.5e-6"},
+      {"particle_density", "rho_p [kg/m^3]", "7000"},
+      {"youngs_modulus", "particles' E [Pa] (the plan softens it to the planned overlap)", "200e9"},
+      {"poisson_ratio", "particles' nu", "0.29"},
+      {"viscosity", "carrier's eta [Pa s]", "0.1"},
+      {"fluid_density", "carrier's rho_f [kg/m^3]", "1000"},
+      {"mu_f", "carrier's permeability [H/m]", "1.2566370614359173e-06"},
+      {"permeability_ratio", "mu_r = mu_p / mu_f", "2000"},
+      {"field", "H0 [A/m] (across the gap of a shear cell)", "1.33e4"},
+      {"shear_rate", "gamma_dot = v0 / W [1/s]; > 0 makes a shear cell", "100"},
+      {"duration", "how long to simulate, in duration_in", "1"},
+      {"duration_in", "seconds | magnetic_times | strain", "strain"},
+      {"lattice_spacing", "h [m]", "0.5e-6"},
+      {"closest_gap", "smallest (d - 2R) / R the scene reaches", "1e-3"},
+      {"typical_separation", "nearest-neighbour centre distance [m]; 0: from the density", "0"},
+      {"model", "magnetic model: automatic | fixed | mutual | tabulated | tabulated-mutual", "mutual"},
+      {"hydrodynamics", "automatic | resolved | free_draining", "resolved"},
+      {"collision", "automatic | bgk_seed | trt_seed | bgk_superposition | trt_superposition", "bgk_seed"},
+      {"acceleration", "time step / the seed's step; 0: the largest the bounds allow", "0"},
+      {"magnetism_across_plates", "periodic | walls (a shear cell's magnetism)", "periodic"},
+      {"particle_reynolds", "bound on Re_p", "0.05"},
+      {"channel_reynolds", "bound on Re_W of a shear cell", "0.5"},
+      {"mach", "bound on the lattice Mach number", "0.05"},
+      {"stokes", "bound on the Stokes number t_p / t_ref", "0.05"},
+      {"overlap", "largest contact overlap / R", "0.01"},
+      {"tau_max", "largest relaxation time tau", "5"},
+      {"drag_error", "bound on the tabulated PSM drag error", "0.15"},
+      {"magnetic_error", "bound on the two-body force error at the closest gap", "0.1"},
+      {"free_draining_error", "bound on free draining's hydrodynamic-interaction error", "0.05"},
+      {"min_density_ratio", "smallest rho_p / rho_f the plan may simulate", "3"},
+  };
+  return keys;
 }
 
 /// What the planner needs from a scene file.

@@ -4,6 +4,9 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <mrfluid/coupling/coupled_stepper.hpp>
 #include <mrfluid/dem/contact/hertz.hpp>
 #include <mrfluid/dem/respa.hpp>
@@ -13,7 +16,9 @@
 #include <mrfluid/magnetic/cutoff_tabulated.hpp>
 #include <mrfluid/magnetic/fixed_dipole.hpp>
 #include <mrfluid/magnetic/mutual_dipole.hpp>
+#include <mrfluid/observe/progress.hpp>
 #include <random>
+#include <string>
 
 #include "dem_phases.hpp"
 
@@ -154,6 +159,34 @@ TEST_CASE("observers are called every interval steps and record what they observ
   CHECK(contacts.contacts.size() == 5);
   // Free particles without contacts keep their kinetic energy.
   CHECK(ke.energy.back() == doctest::Approx(ke.energy.front()).epsilon(1e-12));
+
+  // CSV: a header with units, one row per call, every digit (the value read back is the same double)
+  const auto path = std::filesystem::temp_directory_path() / "mrfluid_ke_observer.csv";
+  ke.write_csv(path);
+  std::ifstream in(path);
+  std::string header, row;
+  std::getline(in, header);
+  CHECK(header == "time_s,kinetic_energy_J");
+  std::size_t rows = 0;
+  double t = 0, e = 0;
+  while (std::getline(in, row)) {
+    std::sscanf(row.c_str(), "%lf,%lf", &t, &e);  // NOLINT: the test's own file
+    CHECK(t == ke.time[rows]);
+    CHECK(e == ke.energy[rows]);
+    ++rows;
+  }
+  CHECK(rows == ke.time.size());
+
+  // the progress hook: a line per call when every_seconds is 0+, with the step and the time
+  std::FILE* log = std::tmpfile();
+  REQUIRE(log);
+  progress_observer<> progress{50, progress_meter("", 2e-7, {1e-9, log})};
+  stepper.run(100, progress);  // steps 150 and 200 (the interval counts the stepper's steps)
+  std::rewind(log);
+  char line[256] = {};
+  REQUIRE(std::fgets(line, sizeof line, log));
+  CHECK(std::string(line).find("step 150, t = 1.5e-07 of 2e-07 s (75.0 %)") != std::string::npos);
+  std::fclose(log);
 }
 
 TEST_CASE("the cutoff-tabulated model plugs into the stepper like the point-dipole models") {
