@@ -184,12 +184,8 @@ int run_scene(Stepper& sys, const options& o, const scene_plan& plan, const peri
   bool steady = false;
   std::size_t steps = 0;
   planned_snapshots vtk_series(plan, o.out);
-  auto snapshot = [&]() {
-    if constexpr (Stepper::resolved)  // the fluid velocity [m/s] behind the particles
-      vtk_series.write(sys.dem().time(), sys.particles(), sys.fluid());
-    else
-      vtk_series.write(sys.dem().time(), sys.particles());
-  };
+  // particles with their chain labels, and the fluid velocity [m/s] behind them when resolved
+  auto snapshot = [&]() { vtk_series.write(sys); };
   progress_meter progress("", o.max_time);  // the limit; a steady run stops earlier
   const auto& dem = sys.dem();
   while (dem.time() < o.max_time) {

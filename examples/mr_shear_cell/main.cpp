@@ -71,6 +71,12 @@ struct cell_options {
   std::string out = "output/mr_shear_cell";
 };
 
+std::string stress_text(double sigma) {
+  char b[64];
+  std::snprintf(b, sizeof b, "mean stress so far %.4g Pa", sigma);
+  return b;
+}
+
 // Runs the planned cell and writes the outputs of the header comment; returns the mean stress [Pa].
 template <class Psm, class Magnet>
 double run_cell(const scene_plan& plan, const cell_options& o, const std::optional<fitted_start>& loaded,
@@ -87,7 +93,7 @@ double run_cell(const scene_plan& plan, const cell_options& o, const std::option
   plan.write_record(csv);
   csv << "time_s,strain,sigma_fluid_Pa,sigma_contacts_Pa,sigma_total_Pa\n";
   planned_snapshots snapshots(plan, out);
-  auto snapshot = [&]() { snapshots.write(s.time(), s.particles(), s.fluid()); };
+  auto snapshot = [&]() { snapshots.write(s); };  // with chain labels and the fluid
 
   const double sample = 1.0 / o.samples_per_strain;
   const double snap_every = o.strain / std::max(1, o.snapshots);
@@ -124,10 +130,8 @@ double run_cell(const scene_plan& plan, const cell_options& o, const std::option
       next_snap += snap_every;
     }
     if (progress.due())
-      progress.update(
-          steps, s.time(), strain,
-          averaged ? "mean stress so far " + std::to_string(mean_sum / static_cast<double>(averaged)) + " Pa"
-                   : std::string());
+      progress.update(steps, s.time(), strain,
+                      averaged ? stress_text(mean_sum / static_cast<double>(averaged)) : std::string());
   }
   snapshot();
   csv.commit();

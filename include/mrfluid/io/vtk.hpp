@@ -38,6 +38,7 @@
 #include <limits>
 #include <ostream>
 #include <ranges>
+#include <span>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -646,7 +647,8 @@ class vtk_points {
 /// Writes a particle set (anything with position, radius, velocity, force and moment vectors of
 /// equal length, such as mrfluid::particle_set) as a .vtp snapshot. Fields written: radius,
 /// velocity, force, moment, and omega and torque when present (a 2D scalar omega/torque is
-/// written as the z-component of a vector), mass when present.
+/// written as the z-component of a vector), mass when present, and `chain` (Int32, the chain
+/// label per particle, -1 isolated: observe/chains.hpp) when labels are given.
 template <class Particles>
 requires requires(const Particles& p) {
   p.position;
@@ -656,7 +658,7 @@ requires requires(const Particles& p) {
   p.moment;
 }
 void write_vtk_particles(const std::filesystem::path& path, const Particles& particles,
-                         vtk_encoding encoding = vtk_encoding::binary) {
+                         vtk_encoding encoding = vtk_encoding::binary, std::span<const int> chain = {}) {
   vtk_points out(particles.position);
   out.add_scalar("radius", particles.radius);
   out.add_vector("velocity", particles.velocity);
@@ -675,6 +677,7 @@ void write_vtk_particles(const std::filesystem::path& path, const Particles& par
   if constexpr (requires { particles.omega; }) add_angular("omega", particles.omega);
   if constexpr (requires { particles.torque; }) add_angular("torque", particles.torque);
   if constexpr (requires { particles.mass; }) out.add_scalar("mass", particles.mass);
+  if (!chain.empty()) out.add_scalar("chain", chain);
   out.write(path, encoding);
 }
 

@@ -294,6 +294,13 @@ TEST_CASE("write_vtk_particles takes mrfluid::particle_set (2D double, 3D float)
   CHECK(f2.get("Points").values[3] == 4.0);
   CHECK(f2.get("radius").values[0] == 1.5e-6);
   CHECK(f2.get("omega").values[3 * 1 + 2] == 3.0);
+  // chain labels (observe/chains.hpp), as an Int32 array "chain"
+  const std::vector<int> chain{0, -1};
+  const fs::path labelled = scratch("particle_set_2d_chain.vtp");
+  mrfluid::write_vtk_particles(labelled, p2, mrfluid::vtk_encoding::binary, chain);
+  const auto fl = vtk_test::parse(labelled.string());
+  CHECK(fl.get("chain").type == "Int32");
+  CHECK(fl.get("chain").values[1] == -1.0);
 
   mrfluid::particle_set<3, float> p3;
   p3.add(Eigen::Vector3f(1.0f, 2.0f, 3.0f), 0.5f, 1000.0f);

@@ -80,6 +80,10 @@ for enc in ("ascii", "binary"):  # the 2D particles: 5 points padded with z = 0
         check(d.GetPoint(k) == (1.0 * k, 2.0 * k, 0.0), f"particles_{enc}: point {k} at {d.GetPoint(k)}")
         check(math.isclose(r[k], 1.5e-6 + 1e-7 * k, rel_tol=1e-15), f"particles_{enc}: radius[{k}] = {r[k]}")
 
+labelled = read(os.path.join(folder, "particle_set_2d_chain.vtp"), vtk.vtkXMLPolyDataReader)
+chain = arrays(labelled).get("chain")
+check(chain is not None and list(vtk_to_numpy(chain)) == [0, -1], "particle_set_2d_chain.vtp: chain labels")
+
 a3 = {e: read(os.path.join(folder, f"grid3d_{e}.vti"), vtk.vtkXMLImageDataReader) for e in ("ascii", "binary")}
 for name, arr in arrays(a3["ascii"]).items():  # ascii keeps every digit: the two encodings agree
     other = arrays(a3["binary"])[name]
