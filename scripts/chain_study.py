@@ -105,6 +105,53 @@ def response_text(r):
     return text
 
 
+CONTACT_MILESTONES = (0.5, 0.6, 0.7, 0.8, 0.9)  # contacts per particle
+
+
+def contact_history(out, case):
+    """(time [s], contacts) of a case's kinetic_energy.csv."""
+    return [(float(r["time_s"]), int(float(r["contacts"])))
+            for r in read_csv(os.path.join(out, case, "kinetic_energy.csv"))]
+
+
+def milestone_times(history, particles):
+    """The first time the contacts reach each CONTACT_MILESTONES x particles (nan: never)."""
+    return [next((t for t, c in history if c >= m * particles), math.nan) for m in CONTACT_MILESTONES]
+
+
+def write_cutoff_convergence(f, rows, out):
+    """The r_c convergence table: for every start run at several cutoffs, the time at which the
+    contacts reach fixed numbers. The aggregation converges in r_c where these times stop changing;
+    the response time need not (chains keep merging sideways as far as the reach lets them)."""
+    starts = {}
+    for r in rows:
+        key = ("resolved" if r.get("resolved") == "1" else "free", int(float(r["fraction"])),
+               int(float(r.get("random_seed", 0))), float(r.get("field_A_per_m", 1.33e4)),
+               float(r.get("viscosity_Pa_s", 0.1)))
+        starts.setdefault(key, []).append(r)
+    multi = {k: v for k, v in starts.items() if len({float(r.get("cutoff_over_R", 4)) for r in v}) > 1}
+    if not multi:
+        return
+    f.write("\n## Cutoff convergence\n\nThe same start at several cutoffs r_c: the time [ms] at which the "
+            "number of contacts first reaches " + ", ".join(f"{m:g}" for m in CONTACT_MILESTONES) +
+            " per particle (— : not within the run), beside the response time and the final structure.\n\n")
+    f.write("| fraction | hydrodynamics | start | r_c / R | " +
+            " | ".join(f"{m:g} N" for m in CONTACT_MILESTONES) +
+            " | response time [ms] | t₉₀ [ms] | contacts at the end | chains | longest |\n")
+    f.write("|---|---|---|---|" + "---|" * len(CONTACT_MILESTONES) + "---|---|---|---|---|\n")
+    for (h, fr, seed, _, _), rs in sorted(multi.items(), key=lambda kv: (kv[0][1], kv[0][0], kv[0][2])):
+        for r in sorted(rs, key=lambda r: float(r.get("cutoff_over_R", 4))):
+            hist = contact_history(out, r["case"])
+            times = milestone_times(hist, float(r["particles"]))
+            steady = int(float(r["steady"])) == 1
+            resp = f"{1e3 * float(r['response_time_s']):.1f}" if steady else \
+                f"not steady by {1e3 * float(r['response_time_s']):.0f}"
+            f.write(f"| {fr} % | {h} | {seed} | {float(r.get('cutoff_over_R', 4)):g} | " +
+                    " | ".join("—" if math.isnan(t) else f"{1e3 * t:.0f}" for t in times) +
+                    f" | {resp} | {1e3 * float(r['t90_contacts_s']):.1f} | {hist[-1][1] if hist else 0} "
+                    f"| {int(float(r['chains']))} | {int(float(r['longest']))} |\n")
+
+
 def report(args):
     rows = []
     for name in sorted(os.listdir(args.out)):
@@ -176,6 +223,7 @@ def report(args):
                     f"| {fmt(r['isolated'], r['isolated_sd'], 1, 0)} | {fmt(r['mean_length'], r['mean_length_sd'], 1, 2)} "
                     f"| {fmt(r['longest'], r['longest_sd'], 1, 0)} | {r['max_overlap_over_R']:.4f} "
                     f"| {r['steps']:.3g} | {r['wall_s']:.0f} |\n")
+        write_cutoff_convergence(f, rows, args.out)
     print(f"chain study: {len(rows)} cases; wrote {args.markdown} and {csv_path}")
 
     try:
@@ -221,6 +269,26 @@ def report(args):
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(os.path.join(args.charts, "chain_study_response.png"), dpi=120)
+    plt.close(fig)
+    # the cutoff convergence: contacts against time at every r_c run from start 1 at 10 %
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
+    for ax, h in zip(axes, ("free", "resolved")):
+        runs = sorted((r for r in rows if ("resolved" if r.get("resolved") == "1" else "free") == h
+                       and int(float(r["fraction"])) == 10 and int(float(r.get("random_seed", 0))) == 1
+                       and float(r.get("field_A_per_m", 1.33e4)) == 1.33e4
+                       and float(r.get("viscosity_Pa_s", 0.1)) == 0.1),
+                      key=lambda r: float(r.get("cutoff_over_R", 4)))
+        for r in runs:
+            hist = contact_history(args.out, r["case"])
+            ax.plot([1e3 * t for t, _ in hist], [c / float(r["particles"]) for _, c in hist], lw=1,
+                    label=f"r_c = {float(r.get('cutoff_over_R', 4)):g} R")
+        ax.set_xscale("log")
+        ax.set_xlabel("time [ms]")
+        ax.set_title(f"10 %, start 1, {h}")
+        ax.legend(fontsize=8)
+    axes[0].set_ylabel("contacts per particle")
+    fig.tight_layout()
+    fig.savefig(os.path.join(args.charts, "chain_study_cutoff.png"), dpi=120)
     plt.close(fig)
     print(f"chain study: charts in {args.charts}")
     return 0

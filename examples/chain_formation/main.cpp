@@ -357,7 +357,8 @@ int main(int argc, char** argv) {
     scene_command_line cli(
         "chain_formation",
         "Chain formation in the seed's periodic MR-fluid monolayer (Sec. 6.1), free-draining or "
-        "with the fluid resolved (PSM), to the steady state.");
+        "with the fluid resolved (PSM), to the steady state.",
+        MRFLUID_DEFAULT_SCENE);
     add_keys(cli);
     std::vector<std::string> table;
     cli.app()

@@ -180,7 +180,8 @@ int main(int argc, char** argv) {
   try {
     scene_command_line cli("mr_shear_cell",
                            "An MR shear cell: chains between plates in a field across the gap, the top plate "
-                           "moving, the fluid resolved; the plate's shear stress in Pa (seed Sec. 6.2).");
+                           "moving, the fluid resolved; the plate's shear stress in Pa (seed Sec. 6.2).",
+                           MRFLUID_DEFAULT_SCENE);
     cli.keys(planner_scene_keys())
         .key("chains", "straight chains of touching spheres at the start", "4")
         .key("start", "a particle state file to start from instead of chains", "particles_final.csv")

@@ -73,7 +73,8 @@ int main(int argc, char** argv) {
   try {
     scene_command_line cli("plan_scene",
                            "Plans a physical MR-fluid scene (every dimensionless group, the choices and why, "
-                           "steps, predicted wall time) and with --measure N times N steps of it.");
+                           "steps, predicted wall time) and with --measure N times N steps of it.",
+                           MRFLUID_DEFAULT_SCENE);
     cli.keys(planner_scene_keys())
         .key("seed", "random start of --measure", "1")
         .key("measure", "steps to time (0: plan only)", "200")

@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
     mrfluid::scene_command_line cli(
         "sheared_channel",
         "Couette flow of the seed's fluid between a fixed and a moving plate: the "
-        "momentum-exchange wall stress against eta gamma_dot.");
+        "momentum-exchange wall stress against eta gamma_dot.",
+        MRFLUID_DEFAULT_SCENE);
     cli.key("shear_rate", "gamma_dot = U / H [1/s]", "750")
         .key("viscosity", "eta [Pa s]", "0.1")
         .key("fluid_density", "rho [kg/m^3]", "1000")
