@@ -6,8 +6,8 @@ mrfluid_add_test(NAME unit_io_corruption SOURCES test_checkpoint_corruption.cpp 
 mrfluid_add_test(NAME unit_io_atomic_file SOURCES test_atomic_file.cpp)
 # issue 13: a particle state that one run writes and the next loads
 mrfluid_add_test(NAME unit_io_particle_state SOURCES test_particle_state.cpp)
-# issue 17: the files unit_io_vtk wrote, read back with the real VTK readers (python3-vtk9)
-set_tests_properties(unit_io_vtk PROPERTIES FIXTURES_SETUP vtk_files)
+# issue 17: the files unit_io_vtk and unit_io_corruption wrote, read back with the real VTK readers (python3-vtk9)
+set_tests_properties(unit_io_vtk unit_io_corruption PROPERTIES FIXTURES_SETUP vtk_files)
 # Debian's python3 first: python3-vtk9 is installed for it, not for another python3 on the PATH
 find_program(MRFLUID_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 find_program(MRFLUID_SYSTEM_PYTHON python3 REQUIRED)

@@ -107,5 +107,6 @@ TEST_CASE("output files: VTK and checkpoints are written to a temporary name and
   CHECK_THROWS_AS(img.write(blocked), mrfluid::io_error);
   CHECK_THROWS_AS(w.write(blocked), mrfluid::io_error);
   CHECK_FALSE(fs::exists(blocked.string() + ".tmp"));
-  fs::remove_all(dir);
+  fs::remove_all(blocked);
+  fs::remove(ckpt);  // a.vti stays: unit_io_vtk_readback reads it with VTK
 }

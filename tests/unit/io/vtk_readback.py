@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""Reads back every VTK file unit_io_vtk wrote with the real VTK readers (Debian python3-vtk9)
+"""Reads back every VTK file unit_io_vtk and unit_io_corruption wrote with the real VTK readers (Debian python3-vtk9)
 and checks what ParaView would see: extents, origin, spacing, array names, types and values,
-points, and the .pvd series. Run by ctest after unit_io_vtk (fixture vtk_files)."""
+points, and the .pvd series. Run by ctest after both (fixture vtk_files)."""
 import glob
 import math
 import os
@@ -91,6 +91,12 @@ for name, arr in arrays(a3["ascii"]).items():  # ascii keeps every digit: the tw
 lattice = read(os.path.join(folder, "lattice.vti"), vtk.vtkXMLImageDataReader)
 check(lattice.GetOrigin()[:2] == (0.25, 0.25), f"lattice.vti: origin {lattice.GetOrigin()} (node i at (i + 1/2) h)")
 check(read(os.path.join(folder, "empty.vtp"), vtk.vtkXMLPolyDataReader).GetNumberOfPoints() == 0, "empty.vtp")
+
+# the image unit_io_corruption writes (test_io_bad_input.cpp: written atomically, values 1..4)
+atomic = read(os.path.join(os.path.dirname(folder), "mrfluid_test_atomic", "a.vti"), vtk.vtkXMLImageDataReader)
+check(atomic.GetDimensions() == (2, 2, 1), f"mrfluid_test_atomic/a.vti: dimensions {atomic.GetDimensions()}")
+s_values = arrays(atomic).get("s")
+check(s_values is not None and list(vtk_to_numpy(s_values)) == [1, 2, 3, 4], "mrfluid_test_atomic/a.vti: values")
 
 series = ET.parse(os.path.join(folder, "series.pvd")).getroot()  # ParaView's collection format
 check(series.get("type") == "Collection", "series.pvd: not a Collection")
