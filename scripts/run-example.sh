@@ -3,7 +3,7 @@
 # spheres between plates, resolved fluid, the planner's plan) that prints the plan, progress and
 # the plate's shear stress in Pa against the carrier fluid's, and writes its outputs (CSV, VTK,
 # shear_cell.png) into output/mr_shear_cell. The Newtonian channel (sheared_channel) is the
-# smaller example: cmake --build build --target sheared_channel && build/examples/sheared_channel output
+# smaller example: cmake --build build --target sheared_channel && build/examples/sheared_channel --out output
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup-debian.sh
