@@ -9,4 +9,6 @@ scripts/setup-debian.sh
 jobs=$(nproc 2>/dev/null || echo 2)
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMRFLUID_WERROR=ON
 cmake --build build -j "$jobs" --target mrfluid_tests
+# the tests' scratch files in a folder of this run's own: two checkouts testing at once do not collide
+TMPDIR=$(mktemp -d) && export TMPDIR && trap 'rm -rf "$TMPDIR"' EXIT
 ctest --test-dir build --output-on-failure -j "$jobs" -LE long
