@@ -147,7 +147,7 @@ def write_cutoff_convergence(f, rows, out):
             resp = f"{1e3 * float(r['response_time_s']):.1f}" if steady else \
                 f"not steady by {1e3 * float(r['response_time_s']):.0f}"
             f.write(f"| {fr} % | {h} | {seed} | {float(r.get('cutoff_over_R', 4)):g} | " +
-                    " | ".join("—" if math.isnan(t) else f"{1e3 * t:.0f}" for t in times) +
+                    " | ".join("—" if math.isnan(t) else f"{1e3 * t:.3g}" for t in times) +
                     f" | {resp} | {1e3 * float(r['t90_contacts_s']):.1f} | {hist[-1][1] if hist else 0} "
                     f"| {int(float(r['chains']))} | {int(float(r['longest']))} |\n")
 
