@@ -72,13 +72,11 @@ struct scene_key {
 [[nodiscard]] inline nlohmann::json scene_to_json(const scene_settings& s) {
   nlohmann::json j = nlohmann::json::object();
   for (const auto& [key, text] : s) {
-    std::istringstream is(text);
-    double v{};
-    if (is >> v && (is >> std::ws).eof() && text.find_first_not_of("0123456789+-.eE") == std::string::npos) {
-      j[key] = nlohmann::json::parse(text, nullptr, false);  // the number exactly as given
-      if (!j[key].is_discarded()) continue;
-    }
-    j[key] = text;
+    auto number = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+    if (number.is_number())
+      j[key] = std::move(number);  // the number exactly as given
+    else
+      j[key] = text;
   }
   return j;
 }
