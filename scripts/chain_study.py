@@ -10,11 +10,14 @@ starts and hydrodynamics (free draining or the resolved PSM fluid), with example
 
 `run` runs every case that has no summary.csv yet (so an interrupted study resumes where it
 stopped; finished cases are kept), `--jobs` at a time, and prints one line per finished case with
-an estimate of the time left. `report` reads every case's summary.csv and kinetic_energy.csv and
-writes: a Markdown table (mean and sample standard deviation over the starts, per fraction and
+an estimate of the time left. `report` reads every case's summary.csv and kinetic_energy.csv, keeps the groups and
+cutoff runs of the earlier report (its CSV files) that have no run folder here (so a study run
+over several sessions or machines adds up), and writes: a Markdown table (mean and sample standard deviation over the starts, per fraction and
 hydrodynamics, beside the seed's response times), the same as CSV, and the charts
 chain_study_kinetic_energy.png (the seed's Fig. 8: 10 % and 30 %, physical time) and
-chain_study_response.png (response time against area fraction, with the scatter).
+chain_study_response.png (response time against area fraction, with the scatter), the cutoff
+convergence (contact milestones per r_c, also as <markdown>_cutoff.csv) and per fraction with runs
+at several r_c the chart chain_study_cutoff_<f>pct.png.
 """
 import argparse
 import concurrent.futures as cf
@@ -119,17 +122,57 @@ def milestone_times(history, particles):
     return [next((t for t, c in history if c >= m * particles), math.nan) for m in CONTACT_MILESTONES]
 
 
-def write_cutoff_convergence(f, rows, out):
+CUTOFF_FIELDS = ["hydrodynamics", "fraction", "random_seed", "cutoff_over_R"] + \
+    [f"t_{m:g}N_s".replace(".", "_") for m in CONTACT_MILESTONES] + \
+    ["steady", "response_time_s", "t90_contacts_s", "contacts_end", "chains", "longest"]
+
+
+def cutoff_records(rows, out):
+    """One record per case at the seed's H0 and eta: the contact milestones and the final structure."""
+    records = []
+    for r in rows:
+        if float(r.get("field_A_per_m", 1.33e4)) != 1.33e4 or float(r.get("viscosity_Pa_s", 0.1)) != 0.1:
+            continue
+        hist = contact_history(out, r["case"])
+        rec = dict(hydrodynamics="resolved" if r.get("resolved") == "1" else "free",
+                   fraction=int(float(r["fraction"])), random_seed=int(float(r.get("random_seed", 0))),
+                   cutoff_over_R=float(r.get("cutoff_over_R", 4)), steady=int(float(r["steady"])),
+                   response_time_s=float(r["response_time_s"]), t90_contacts_s=float(r["t90_contacts_s"]),
+                   contacts_end=hist[-1][1] if hist else 0, chains=int(float(r["chains"])),
+                   longest=int(float(r["longest"])))
+        for key, t in zip(CUTOFF_FIELDS[4:], milestone_times(hist, float(r["particles"]))):
+            rec[key] = t
+        records.append(rec)
+    return records
+
+
+def cutoff_key(rec):
+    return (rec["hydrodynamics"], int(float(rec["fraction"])), int(float(rec["random_seed"])),
+            float(rec["cutoff_over_R"]))
+
+
+def merge_kept(records, kept, key, what):
+    """records, plus every kept record (from an earlier report's CSV) whose key none of them has: a
+    study run over several sessions or machines keeps what an earlier one measured."""
+    have = {key(r) for r in records}
+    extra = [r for r in kept if key(r) not in have]
+    if extra:
+        print(f"chain study: {len(extra)} {what} kept from the earlier report (no run folder here)")
+    return records + extra
+
+
+def read_kept(path):
+    return read_csv(path) if os.path.exists(path) else []
+
+
+def write_cutoff_convergence(f, records):
     """The r_c convergence table: for every start run at several cutoffs, the time at which the
     contacts reach fixed numbers. The aggregation converges in r_c where these times stop changing;
     the response time need not (chains keep merging sideways as far as the reach lets them)."""
     starts = {}
-    for r in rows:
-        key = ("resolved" if r.get("resolved") == "1" else "free", int(float(r["fraction"])),
-               int(float(r.get("random_seed", 0))), float(r.get("field_A_per_m", 1.33e4)),
-               float(r.get("viscosity_Pa_s", 0.1)))
-        starts.setdefault(key, []).append(r)
-    multi = {k: v for k, v in starts.items() if len({float(r.get("cutoff_over_R", 4)) for r in v}) > 1}
+    for r in records:
+        starts.setdefault(cutoff_key(r)[:3], []).append(r)
+    multi = {k: v for k, v in starts.items() if len({float(r["cutoff_over_R"]) for r in v}) > 1}
     if not multi:
         return
     f.write("\n## Cutoff convergence\n\nThe same start at several cutoffs r_c: the time [ms] at which the "
@@ -139,16 +182,14 @@ def write_cutoff_convergence(f, rows, out):
             " | ".join(f"{m:g} N" for m in CONTACT_MILESTONES) +
             " | response time [ms] | t₉₀ [ms] | contacts at the end | chains | longest |\n")
     f.write("|---|---|---|---|" + "---|" * len(CONTACT_MILESTONES) + "---|---|---|---|---|\n")
-    for (h, fr, seed, _, _), rs in sorted(multi.items(), key=lambda kv: (kv[0][1], kv[0][0], kv[0][2])):
-        for r in sorted(rs, key=lambda r: float(r.get("cutoff_over_R", 4))):
-            hist = contact_history(out, r["case"])
-            times = milestone_times(hist, float(r["particles"]))
-            steady = int(float(r["steady"])) == 1
-            resp = f"{1e3 * float(r['response_time_s']):.1f}" if steady else \
-                f"not steady by {1e3 * float(r['response_time_s']):.0f}"
-            f.write(f"| {fr} % | {h} | {seed} | {float(r.get('cutoff_over_R', 4)):g} | " +
+    for (h, fr, seed), rs in sorted(multi.items(), key=lambda kv: (kv[0][1], kv[0][0], kv[0][2])):
+        for r in sorted(rs, key=lambda r: float(r["cutoff_over_R"])):
+            times = [math.nan if r[k] in ("", None) else float(r[k]) for k in CUTOFF_FIELDS[4:9]]
+            resp = 1e3 * float(r["response_time_s"])
+            resp = f"{resp:.1f}" if int(float(r["steady"])) == 1 else f"not steady by {resp:.0f}"
+            f.write(f"| {fr} % | {h} | {seed} | {float(r['cutoff_over_R']):g} | " +
                     " | ".join("—" if math.isnan(t) else f"{1e3 * t:.3g}" for t in times) +
-                    f" | {resp} | {1e3 * float(r['t90_contacts_s']):.1f} | {hist[-1][1] if hist else 0} "
+                    f" | {resp} | {1e3 * float(r['t90_contacts_s']):.1f} | {int(float(r['contacts_end']))} "
                     f"| {int(float(r['chains']))} | {int(float(r['longest']))} |\n")
 
 
@@ -160,8 +201,10 @@ def report(args):
             r = read_csv(p)[0]
             r["case"] = name
             rows.append(r)
-    if not rows:
-        sys.exit(f"chain_study: no summary.csv under {args.out}")
+    csv_path = os.path.splitext(args.markdown)[0] + ".csv"
+    cutoff_path = os.path.splitext(args.markdown)[0] + "_cutoff.csv"
+    if not rows and not os.path.exists(csv_path):
+        sys.exit(f"chain_study: no summary.csv under {args.out} and no earlier report {csv_path}")
     groups = {}
     for r in rows:
         key = ("resolved" if r.get("resolved") == "1" else "free", int(float(r["fraction"])),
@@ -198,14 +241,33 @@ def report(args):
         row["steps"] = statistics.fmean(col("steps"))
         row["wall_s"] = statistics.fmean(col("wall_s"))
         table.append(row)
+    group_key = lambda r: (r["hydrodynamics"], int(float(r["fraction"])), float(r["cutoff_over_R"]),
+                           float(r["field_A_per_m"]), float(r["viscosity_Pa_s"]))
+    kept = [{k: (v if k == "hydrodynamics" else (int(float(v)) if k in ("fraction", "starts", "steady")
+                                                   else float(v) if v != "" else math.nan))
+             for k, v in r.items()} for r in read_kept(csv_path)]
+    for r in table:
+        for k in kept:
+            if group_key(k) == group_key(r) and k["starts"] > r["starts"]:
+                print(f"chain study: warning: {group_key(r)} had {k['starts']} starts in the earlier report, "
+                      f"{r['starts']} here: the earlier row is replaced")
+    table = sorted(merge_kept(table, kept, group_key, "groups"),
+                   key=lambda r: (r["fraction"], r["hydrodynamics"], group_key(r)[2:]))
+    records = merge_kept(cutoff_records(rows, args.out), read_kept(cutoff_path), cutoff_key, "cutoff runs")
+    records.sort(key=lambda r: (cutoff_key(r)[1], cutoff_key(r)[0], cutoff_key(r)[2], cutoff_key(r)[3]))
 
-    csv_path = os.path.splitext(args.markdown)[0] + ".csv"
     os.makedirs(os.path.dirname(os.path.abspath(args.markdown)), exist_ok=True)
     with open(csv_path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=header)
         w.writeheader()
         for row in table:
             w.writerow({k: row.get(k, "") for k in header})
+    with open(cutoff_path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=CUTOFF_FIELDS)
+        w.writeheader()
+        for r in records:
+            w.writerow({k: "" if isinstance(r.get(k), float) and math.isnan(r[k]) else r.get(k, "")
+                        for k in CUTOFF_FIELDS})
     with open(args.markdown, "w") as f:
         f.write("# The chain-formation study: every group of runs\n\n"
                 "<!-- written by scripts/chain_study.py report -->\n"
@@ -223,8 +285,8 @@ def report(args):
                     f"| {fmt(r['isolated'], r['isolated_sd'], 1, 0)} | {fmt(r['mean_length'], r['mean_length_sd'], 1, 2)} "
                     f"| {fmt(r['longest'], r['longest_sd'], 1, 0)} | {r['max_overlap_over_R']:.4f} "
                     f"| {r['steps']:.3g} | {r['wall_s']:.0f} |\n")
-        write_cutoff_convergence(f, rows, args.out)
-    print(f"chain study: {len(rows)} cases; wrote {args.markdown} and {csv_path}")
+        write_cutoff_convergence(f, records)
+    print(f"chain study: {len(rows)} cases here; wrote {args.markdown}, {csv_path} and {cutoff_path}")
 
     try:
         import matplotlib
@@ -234,26 +296,31 @@ def report(args):
         print("chain study: matplotlib not found (Debian python3-matplotlib); charts skipped")
         return 0
     os.makedirs(args.charts, exist_ok=True)
-    # Fig. 8 of the seed: kinetic-energy history at 10 % and 30 %, physical time (first start found)
-    fig, ax = plt.subplots(figsize=(7, 4))
-    styles = {"free": "--", "resolved": "-"}
-    for f, colour in [(10, "tab:blue"), (30, "tab:red")]:
-        for h in ("free", "resolved"):
-            rs = sorted(groups.get((h, f, 4.0, 1.33e4, 0.1), []), key=lambda r: int(float(r.get("random_seed", 0))))
-            if not rs:
-                continue
-            ke = read_csv(os.path.join(args.out, rs[0]["case"], "kinetic_energy.csv"))
-            t = [1e3 * float(r["time_s"]) for r in ke]
-            e = [max(float(r["kinetic_energy_J"]), 1e-40) for r in ke]
-            ax.semilogy(t, e, styles[h], color=colour, lw=1,
-                        label=f"{f} %, {h} (start {rs[0].get('random_seed', '?')})")
-    ax.set_xlabel("time [ms]")
-    ax.set_ylabel("kinetic energy of the spheres [J]")
-    ax.set_title("Kinetic energy during chain formation (seed Fig. 8)")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(os.path.join(args.charts, "chain_study_kinetic_energy.png"), dpi=120)
-    plt.close(fig)
+    # Fig. 8 of the seed: kinetic-energy history at 10 % and 30 %, physical time (first start found);
+    # drawn only when all four histories are here (else the chart of an earlier report is kept)
+    fig8_cases = [groups.get((h, f, 4.0, 1.33e4, 0.1)) for f in (10, 30) for h in ("free", "resolved")]
+    if not all(fig8_cases):
+        print("chain study: chain_study_kinetic_energy.png kept (its 4R histories are not all here)")
+    else:
+        fig, ax = plt.subplots(figsize=(7, 4))
+        styles = {"free": "--", "resolved": "-"}
+        for f, colour in [(10, "tab:blue"), (30, "tab:red")]:
+            for h in ("free", "resolved"):
+                rs = sorted(groups.get((h, f, 4.0, 1.33e4, 0.1), []), key=lambda r: int(float(r.get("random_seed", 0))))
+                if not rs:
+                    continue
+                ke = read_csv(os.path.join(args.out, rs[0]["case"], "kinetic_energy.csv"))
+                t = [1e3 * float(r["time_s"]) for r in ke]
+                e = [max(float(r["kinetic_energy_J"]), 1e-40) for r in ke]
+                ax.semilogy(t, e, styles[h], color=colour, lw=1,
+                            label=f"{f} %, {h} (start {rs[0].get('random_seed', '?')})")
+        ax.set_xlabel("time [ms]")
+        ax.set_ylabel("kinetic energy of the spheres [J]")
+        ax.set_title("Kinetic energy during chain formation (seed Fig. 8)")
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(os.path.join(args.charts, "chain_study_kinetic_energy.png"), dpi=120)
+        plt.close(fig)
     # response time against area fraction, with the scatter over starts
     fig, ax = plt.subplots(figsize=(6, 4))
     for h, marker in [("free", "s"), ("resolved", "o")]:
@@ -270,26 +337,30 @@ def report(args):
     fig.tight_layout()
     fig.savefig(os.path.join(args.charts, "chain_study_response.png"), dpi=120)
     plt.close(fig)
-    # the cutoff convergence: contacts against time at every r_c run from start 1 at 10 %
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
-    for ax, h in zip(axes, ("free", "resolved")):
-        runs = sorted((r for r in rows if ("resolved" if r.get("resolved") == "1" else "free") == h
-                       and int(float(r["fraction"])) == 10 and int(float(r.get("random_seed", 0))) == 1
-                       and float(r.get("field_A_per_m", 1.33e4)) == 1.33e4
-                       and float(r.get("viscosity_Pa_s", 0.1)) == 0.1),
-                      key=lambda r: float(r.get("cutoff_over_R", 4)))
-        for r in runs:
-            hist = contact_history(args.out, r["case"])
-            ax.plot([1e3 * t for t, _ in hist], [c / float(r["particles"]) for _, c in hist], lw=1,
-                    label=f"r_c = {float(r.get('cutoff_over_R', 4)):g} R")
-        ax.set_xscale("log")
-        ax.set_xlabel("time [ms]")
-        ax.set_title(f"10 %, start 1, {h}")
-        ax.legend(fontsize=8)
-    axes[0].set_ylabel("contacts per particle")
-    fig.tight_layout()
-    fig.savefig(os.path.join(args.charts, "chain_study_cutoff.png"), dpi=120)
-    plt.close(fig)
+    # the cutoff convergence: contacts against time at every r_c run from start 1, one chart per
+    # fraction whose runs are here (chain_study_cutoff_<f>pct.png; charts of earlier reports are kept)
+    start1 = lambda r, h, fr: (("resolved" if r.get("resolved") == "1" else "free") == h
+                               and int(float(r["fraction"])) == fr and int(float(r.get("random_seed", 0))) == 1
+                               and float(r.get("field_A_per_m", 1.33e4)) == 1.33e4
+                               and float(r.get("viscosity_Pa_s", 0.1)) == 0.1)
+    for fr in sorted({int(float(r["fraction"])) for r in rows}):
+        if len({float(r.get("cutoff_over_R", 4)) for r in rows if any(start1(r, h, fr) for h in ("free", "resolved"))}) < 2:
+            continue
+        fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
+        for ax, h in zip(axes, ("free", "resolved")):
+            for r in sorted((r for r in rows if start1(r, h, fr)), key=lambda r: float(r.get("cutoff_over_R", 4))):
+                hist = contact_history(args.out, r["case"])
+                ax.plot([1e3 * t for t, _ in hist], [c / float(r["particles"]) for _, c in hist], lw=1,
+                        label=f"r_c = {float(r.get('cutoff_over_R', 4)):g} R")
+            ax.set_xscale("log")
+            ax.set_xlabel("time [ms]")
+            ax.set_title(f"{fr} %, start 1, {h}")
+            if ax.lines:
+                ax.legend(fontsize=8)
+        axes[0].set_ylabel("contacts per particle")
+        fig.tight_layout()
+        fig.savefig(os.path.join(args.charts, f"chain_study_cutoff_{fr}pct.png"), dpi=120)
+        plt.close(fig)
     print(f"chain study: charts in {args.charts}")
     return 0
 

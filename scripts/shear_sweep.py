@@ -5,7 +5,7 @@ per field and the charts.
 
   scripts/shear_sweep.py run    [--rates 10 20 50 100 250 500 750 1000] [--fields 0.5 1 2]
                                 [--scene examples/mr_shear_cell/mr_shear_cell.json] [--jobs 2]
-                                [--out out/shear_sweep] [-- extra scene keys as --key value]
+                                [--out out/shear_sweep] [--keep DIR] [-- extra scene keys as --key value]
   scripts/shear_sweep.py report [--out out/shear_sweep] [--markdown docs/shear_sweep.md]
                                 [--charts docs/images] [--fit-from 50]
   scripts/shear_sweep.py compare --out out/shear_sweep_tabulated [--against out/shear_sweep]
@@ -13,7 +13,9 @@ per field and the charts.
                                 [--markdown docs/shear_sweep_models.md] [--charts docs/images]
 
 Fields are multiples of the seed's H0 = 1.33e4 A/m. `run` skips every case with a summary.csv
-(finished cases are kept; an interrupted sweep resumes) and prints a line per case with the time
+(finished cases are kept; an interrupted sweep resumes; with --keep DIR the small records of every
+finished case are copied to DIR too and a case found there is done, so a long sweep can go on in
+another session or on another machine from the repository) and prints a line per case with the time
 left. `report` writes the results (CSV and Markdown), the Bingham fit sigma = tau_y + eta_p gamma_dot
 per field by least squares over the rates >= --fit-from (yield stress, plastic viscosity, R^2), and
 the charts shear_sweep_stress.png (stress and apparent viscosity against shear rate, seed Fig. 11)
@@ -26,6 +28,7 @@ import concurrent.futures as cf
 import csv
 import math
 import os
+import shutil
 import subprocess
 import sys
 import time
@@ -33,6 +36,7 @@ import time
 from mrfluid_records import read_csv
 
 H0_SEED = 1.33e4
+KEPT_FILES = ("summary.csv", "stress.csv", "plan.txt", "scene.json")  # what --keep copies per case
 
 
 def case_dir(out, rate, field):
@@ -49,6 +53,8 @@ def run(args):
             d = case_dir(args.out, rate, field)
             if os.path.exists(os.path.join(d, "summary.csv")):
                 print(f"  {os.path.basename(d)}: done before, kept")
+            elif args.keep and os.path.exists(os.path.join(case_dir(args.keep, rate, field), "summary.csv")):
+                print(f"  {os.path.basename(d)}: done before, kept in {args.keep}")
             else:
                 todo.append((rate, field, d))
     print(f"shear sweep: {len(todo)} cases to run, {args.jobs} at a time")
@@ -61,6 +67,12 @@ def run(args):
         t0 = time.time()
         with open(os.path.join(d, "log.txt"), "w") as log:
             rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
+        if rc == 0 and args.keep:  # the small records, for a sweep that goes on elsewhere or later
+            k = case_dir(args.keep, rate, field)
+            os.makedirs(k, exist_ok=True)
+            for name in KEPT_FILES:
+                if os.path.exists(os.path.join(d, name)):
+                    shutil.copy2(os.path.join(d, name), os.path.join(k, name))
         return case, rc, time.time() - t0
 
     start, done, failed = time.time(), 0, 0
@@ -263,6 +275,9 @@ def main():
     r.add_argument("--fields", type=float, nargs="+", default=[0.5, 1, 2], help="multiples of 1.33e4 A/m")
     r.add_argument("--jobs", type=int, default=2)
     r.add_argument("--out", default="out/shear_sweep")
+    r.add_argument("--keep", help="also copy every finished case's records (" + ", ".join(KEPT_FILES) +
+                   ") here, and count a case kept here as done: a sweep that spans sessions or machines "
+                   "keeps its results in the repository (report --out KEEP)")
     r.add_argument("extra", nargs="*", help="after --: scene keys as --key value")
     p = sub.add_parser("report")
     p.add_argument("--out", default="out/shear_sweep")

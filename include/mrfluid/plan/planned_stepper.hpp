@@ -16,6 +16,7 @@
 #include "mrfluid/integrate/central_difference.hpp"
 #include "mrfluid/lattice/D2Q9.hpp"
 #include "mrfluid/lattice/D3Q19.hpp"
+#include "mrfluid/lbm/streaming.hpp"
 #include "mrfluid/plan/planned_components.hpp"
 
 namespace mrfluid {
@@ -23,7 +24,7 @@ namespace mrfluid {
 /// The coupled stepper type of a planned resolved scene in Dim dimensions.
 template <int Dim, class Psm, class Magnet>
 using planned_stepper_t = coupled_stepper<std::conditional_t<Dim == 2, D2Q9, D3Q19>, Psm, hertz<double>,
-                                          Magnet, central_difference, resolved_lattice>;
+                                          Magnet, central_difference, resolved_lattice, double, aa_pattern>;
 
 /// Builds the planned resolved scene with these particles and this magnetic model.
 template <class Psm, int Dim, class Magnet>
