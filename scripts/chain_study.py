@@ -346,8 +346,10 @@ def report(args):
     for fr in sorted({int(float(r["fraction"])) for r in rows}):
         if len({float(r.get("cutoff_over_R", 4)) for r in rows if any(start1(r, h, fr) for h in ("free", "resolved"))}) < 2:
             continue
-        fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
-        for ax, h in zip(axes, ("free", "resolved")):
+        panels = [h for h in ("free", "resolved") if any(start1(r, h, fr) for r in rows)]
+        fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels), 4), sharey=True, squeeze=False)
+        axes = axes[0]
+        for ax, h in zip(axes, panels):
             for r in sorted((r for r in rows if start1(r, h, fr)), key=lambda r: float(r.get("cutoff_over_R", 4))):
                 hist = contact_history(args.out, r["case"])
                 ax.plot([1e3 * t for t, _ in hist], [c / float(r["particles"]) for _, c in hist], lw=1,
