@@ -122,6 +122,23 @@ def milestone_times(history, particles):
     return [next((t for t, c in history if c >= m * particles), math.nan) for m in CONTACT_MILESTONES]
 
 
+def hydrodynamics_of(r):
+    """A case's hydrodynamics from its summary row: "resolved" or "free"."""
+    return "resolved" if r.get("resolved") == "1" else "free"
+
+
+def at_seed_field(r):
+    """Whether a case ran at the seed's H0 and eta (the runs of the cutoff table and charts)."""
+    return float(r.get("field_A_per_m", 1.33e4)) == 1.33e4 and float(r.get("viscosity_Pa_s", 0.1)) == 0.1
+
+
+def save_chart(fig, path):
+    import matplotlib.pyplot as plt  # report has imported it (matplotlib is optional)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
 CUTOFF_FIELDS = ["hydrodynamics", "fraction", "random_seed", "cutoff_over_R"] + \
     [f"t_{m:g}N_s".replace(".", "_") for m in CONTACT_MILESTONES] + \
     ["steady", "response_time_s", "t90_contacts_s", "contacts_end", "chains", "longest"]
@@ -131,10 +148,10 @@ def cutoff_records(rows, out):
     """One record per case at the seed's H0 and eta: the contact milestones and the final structure."""
     records = []
     for r in rows:
-        if float(r.get("field_A_per_m", 1.33e4)) != 1.33e4 or float(r.get("viscosity_Pa_s", 0.1)) != 0.1:
+        if not at_seed_field(r):
             continue
         hist = contact_history(out, r["case"])
-        rec = dict(hydrodynamics="resolved" if r.get("resolved") == "1" else "free",
+        rec = dict(hydrodynamics=hydrodynamics_of(r),
                    fraction=int(float(r["fraction"])), random_seed=int(float(r.get("random_seed", 0))),
                    cutoff_over_R=float(r.get("cutoff_over_R", 4)), steady=int(float(r["steady"])),
                    response_time_s=float(r["response_time_s"]), t90_contacts_s=float(r["t90_contacts_s"]),
@@ -207,7 +224,7 @@ def report(args):
         sys.exit(f"chain_study: no summary.csv under {args.out} and no earlier report {csv_path}")
     groups = {}
     for r in rows:
-        key = ("resolved" if r.get("resolved") == "1" else "free", int(float(r["fraction"])),
+        key = (hydrodynamics_of(r), int(float(r["fraction"])),
                float(r.get("cutoff_over_R", 4)), float(r.get("field_A_per_m", 1.33e4)),
                float(r.get("viscosity_Pa_s", 0.1)))
         groups.setdefault(key, []).append(r)
@@ -243,9 +260,14 @@ def report(args):
         table.append(row)
     group_key = lambda r: (r["hydrodynamics"], int(float(r["fraction"])), float(r["cutoff_over_R"]),
                            float(r["field_A_per_m"]), float(r["viscosity_Pa_s"]))
-    kept = [{k: (v if k == "hydrodynamics" else (int(float(v)) if k in ("fraction", "starts", "steady")
-                                                   else float(v) if v != "" else math.nan))
-             for k, v in r.items()} for r in read_kept(csv_path)]
+    def typed(k, v):  # a kept CSV cell as the table holds it
+        if k == "hydrodynamics":
+            return v
+        if k in ("fraction", "starts", "steady"):
+            return int(float(v))
+        return float(v) if v != "" else math.nan
+
+    kept = [{k: typed(k, v) for k, v in r.items()} for r in read_kept(csv_path)]
     for r in table:
         for k in kept:
             if group_key(k) == group_key(r) and k["starts"] > r["starts"]:
@@ -298,29 +320,25 @@ def report(args):
     os.makedirs(args.charts, exist_ok=True)
     # Fig. 8 of the seed: kinetic-energy history at 10 % and 30 %, physical time (first start found);
     # drawn only when all four histories are here (else the chart of an earlier report is kept)
-    fig8_cases = [groups.get((h, f, 4.0, 1.33e4, 0.1)) for f in (10, 30) for h in ("free", "resolved")]
-    if not all(fig8_cases):
+    fig8 = [(f, colour, h, groups.get((h, f, 4.0, 1.33e4, 0.1)))
+            for f, colour in [(10, "tab:blue"), (30, "tab:red")] for h in ("free", "resolved")]
+    if not all(rs for *_, rs in fig8):
         print("chain study: chain_study_kinetic_energy.png kept (its 4R histories are not all here)")
     else:
         fig, ax = plt.subplots(figsize=(7, 4))
         styles = {"free": "--", "resolved": "-"}
-        for f, colour in [(10, "tab:blue"), (30, "tab:red")]:
-            for h in ("free", "resolved"):
-                rs = sorted(groups.get((h, f, 4.0, 1.33e4, 0.1), []), key=lambda r: int(float(r.get("random_seed", 0))))
-                if not rs:
-                    continue
-                ke = read_csv(os.path.join(args.out, rs[0]["case"], "kinetic_energy.csv"))
-                t = [1e3 * float(r["time_s"]) for r in ke]
-                e = [max(float(r["kinetic_energy_J"]), 1e-40) for r in ke]
-                ax.semilogy(t, e, styles[h], color=colour, lw=1,
-                            label=f"{f} %, {h} (start {rs[0].get('random_seed', '?')})")
+        for f, colour, h, rs in fig8:
+            first = min(rs, key=lambda r: int(float(r.get("random_seed", 0))))
+            ke = read_csv(os.path.join(args.out, first["case"], "kinetic_energy.csv"))
+            t = [1e3 * float(r["time_s"]) for r in ke]
+            e = [max(float(r["kinetic_energy_J"]), 1e-40) for r in ke]
+            ax.semilogy(t, e, styles[h], color=colour, lw=1,
+                        label=f"{f} %, {h} (start {first.get('random_seed', '?')})")
         ax.set_xlabel("time [ms]")
         ax.set_ylabel("kinetic energy of the spheres [J]")
         ax.set_title("Kinetic energy during chain formation (seed Fig. 8)")
         ax.legend(fontsize=8)
-        fig.tight_layout()
-        fig.savefig(os.path.join(args.charts, "chain_study_kinetic_energy.png"), dpi=120)
-        plt.close(fig)
+        save_chart(fig, os.path.join(args.charts, "chain_study_kinetic_energy.png"))
     # response time against area fraction, with the scatter over starts
     fig, ax = plt.subplots(figsize=(6, 4))
     for h, marker in [("free", "s"), ("resolved", "o")]:
@@ -334,15 +352,11 @@ def report(args):
     ax.set_xlabel("area fraction [%]")
     ax.set_ylabel("response time [ms]")
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(os.path.join(args.charts, "chain_study_response.png"), dpi=120)
-    plt.close(fig)
+    save_chart(fig, os.path.join(args.charts, "chain_study_response.png"))
     # the cutoff convergence: contacts against time at every r_c run from start 1, one chart per
     # fraction whose runs are here (chain_study_cutoff_<f>pct.png; charts of earlier reports are kept)
-    start1 = lambda r, h, fr: (("resolved" if r.get("resolved") == "1" else "free") == h
-                               and int(float(r["fraction"])) == fr and int(float(r.get("random_seed", 0))) == 1
-                               and float(r.get("field_A_per_m", 1.33e4)) == 1.33e4
-                               and float(r.get("viscosity_Pa_s", 0.1)) == 0.1)
+    start1 = lambda r, h, fr: (hydrodynamics_of(r) == h and int(float(r["fraction"])) == fr
+                               and int(float(r.get("random_seed", 0))) == 1 and at_seed_field(r))
     for fr in sorted({int(float(r["fraction"])) for r in rows}):
         if len({float(r.get("cutoff_over_R", 4)) for r in rows if any(start1(r, h, fr) for h in ("free", "resolved"))}) < 2:
             continue
@@ -360,9 +374,7 @@ def report(args):
             if ax.lines:
                 ax.legend(fontsize=8)
         axes[0].set_ylabel("contacts per particle")
-        fig.tight_layout()
-        fig.savefig(os.path.join(args.charts, f"chain_study_cutoff_{fr}pct.png"), dpi=120)
-        plt.close(fig)
+        save_chart(fig, os.path.join(args.charts, f"chain_study_cutoff_{fr}pct.png"))
     print(f"chain study: charts in {args.charts}")
     return 0
 
