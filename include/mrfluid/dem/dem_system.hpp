@@ -26,6 +26,11 @@
 //    params.energy_growth_limit times the reference energy (the larger of the initial
 //    mechanical energy and params.energy_scale), throws instability_error with the step; so does
 //    any overlap beyond params.max_overlap of the smaller radius (checked every step, free).
+//
+// Friction: with a frictional law (dem/contact/frictional.hpp) the contacts also exert tangential
+// forces and torques, and their springs live in a contact_history (dem/contact_history.hpp) that
+// the system keeps across neighbour-list rebuilds and periodic wraps and saves in checkpoints. The
+// choice is made at compile time: with a normal-only law none of it exists.
 #pragma once
 
 #include <algorithm>
@@ -45,6 +50,8 @@
 #include "mrfluid/dem/cell_list.hpp"
 #include "mrfluid/dem/contact/critical_time_step.hpp"
 #include "mrfluid/dem/contact_forces.hpp"
+#include "mrfluid/dem/contact_history.hpp"
+#include "mrfluid/dem/frictional_contact_forces.hpp"
 #include "mrfluid/dem/verlet_list.hpp"
 #include "mrfluid/dem/walls.hpp"
 #include "mrfluid/integrate/central_difference.hpp"
@@ -136,6 +143,14 @@ class dem_system {
   using integrator_type = bound_integrator_t<Integ, Dim, real>;
   /// Whether the integrator sub-steps the contacts itself (r-RESPA, dem/respa.hpp).
   static constexpr bool substeps_contacts = MultipleTimeStepIntegrator<integrator_type, particles_type>;
+  /// Whether the contacts carry friction (tangential and rolling springs): a FrictionalContactLaw.
+  static constexpr bool frictional_contacts = FrictionalContactLawIn<Law, Dim>;
+  static_assert(!(frictional_contacts && substeps_contacts),
+                "mrfluid::dem_system: collision sub-stepping (respa) takes normal-only contact laws; a "
+                "frictional law needs a single-step integrator (central_difference, velocity_verlet)");
+  /// The springs of the frictional contacts (an empty type for a normal-only law).
+  using history_type =
+      std::conditional_t<frictional_contacts, contact_history<Dim, real>, no_contact_history>;
 
   using params = dem_params<real>;
 
@@ -214,6 +229,7 @@ class dem_system {
       // no update at x_{n+1}: the lookahead kept the list complete through the step
     } else {
       integrator_.pre_force(p_, dt);
+      step_ = dt;
       advance_walls(std::span<wall_type>(walls_), dt);
       const detail::image_folder<Dim, real> fold(box());
       for (auto& x : p_.position) x = fold.wrap(x);
@@ -258,6 +274,7 @@ class dem_system {
     m_min_ = *std::min_element(p_.mass.begin(), p_.mass.end());
     integrator_.reset();
     neighbours_.invalidate();
+    if constexpr (frictional_contacts) history_.clear();
     forces_ready_ = false;
   }
 
@@ -287,9 +304,15 @@ class dem_system {
   /// Kinetic energy (with CD, of the mid-step velocities).
   [[nodiscard]] real kinetic_energy() const noexcept { return p_.kinetic_energy(); }
   /// Elastic energy in pair and wall contacts (uses the current neighbour list).
+  /// With friction also the energy in the tangential and rolling springs.
   [[nodiscard]] real potential_energy() const {
-    return contact_energy(std::span<const index_pair>(neighbours_.pairs()), p_, box(), pair_law_) +
-           wall_contact_energy(std::span<const wall_type>(walls_), p_, wall_law_);
+    real e = contact_energy(std::span<const index_pair>(neighbours_.pairs()), p_, box(), pair_law_) +
+             wall_contact_energy(std::span<const wall_type>(walls_), p_, wall_law_);
+    if constexpr (frictional_contacts) {
+      e += frictional_spring_energy(history_, p_, box(), std::span<const wall_type>(walls_), pair_law_,
+                                    wall_law_);
+    }
+    return e;
   }
 
   [[nodiscard]] particles_type& particles() noexcept { return p_; }
@@ -300,6 +323,8 @@ class dem_system {
   [[nodiscard]] std::vector<wall_type>& walls() noexcept { return walls_; }
   [[nodiscard]] const std::vector<wall_type>& walls() const noexcept { return walls_; }
   [[nodiscard]] const verlet_list<Dim, real>& neighbours() const noexcept { return neighbours_; }
+  /// The frictional contacts' springs and the slip work so far (frictional laws only).
+  [[nodiscard]] const history_type& contact_springs() const noexcept { return history_; }
   [[nodiscard]] const contact_statistics<real>& contact_stats() const noexcept { return stats_; }
   [[nodiscard]] std::size_t contacts() const noexcept { return stats_.contacts; }
   [[nodiscard]] const Law& pair_law() const noexcept { return pair_law_; }
@@ -322,6 +347,10 @@ class dem_system {
         w.add(prefix + "walls.force", force);
     neighbours_.save(w, prefix + "neighbours.");
     if constexpr (requires { integrator_.save(w, prefix); }) integrator_.save(w, prefix + "integrator.");
+    if constexpr (frictional_contacts) {
+      history_.save(w, prefix + "contact_history.");
+      w.add_scalar(prefix + "last_dt", static_cast<double>(step_));
+    }
     w.add_scalar(prefix + "steps", static_cast<std::uint64_t>(steps_));
     w.add_scalar(prefix + "time", static_cast<double>(time_));
     w.add_scalar(prefix + "reference_energy", static_cast<double>(reference_energy_));
@@ -372,6 +401,12 @@ class dem_system {
     if constexpr (requires { integrator_.state_size(); }) {
       require(integrator_.state_size() == 0 || integrator_.state_size() == n, prefix + "integrator (count)",
               integrator_.state_size(), "must be 0 or the particle count " + std::to_string(n));
+    }
+    if constexpr (frictional_contacts) {
+      history_.load(r, prefix + "contact_history.", n);
+      step_ = static_cast<real>(r.template scalar<double>(prefix + "last_dt"));
+      require(step_ >= real(0) && std::isfinite(step_), prefix + "last_dt", step_,
+              "must be non-negative and finite");
     }
     steps_ = static_cast<std::size_t>(r.template scalar<std::uint64_t>(prefix + "steps"));
     time_ = static_cast<real>(r.template scalar<double>(prefix + "time"));
@@ -430,9 +465,19 @@ class dem_system {
     neighbours_.update(p_.position);
     p_.clear_forces();
     stats_ = {};
-    accumulate_contact_forces(std::span<const index_pair>(neighbours_.pairs()), p_, box(), pair_law_, r_max_,
-                              stats_);
-    if (!walls_.empty()) accumulate_wall_forces(std::span<wall_type>(walls_), p_, wall_law_, stats_);
+    if constexpr (frictional_contacts) {
+      // the springs advance over the step just taken (0 at the initial evaluation)
+      accumulate_frictional_contact_forces(std::span<const index_pair>(neighbours_.pairs()),
+                                           neighbours_.rebuilds(), p_, box(), pair_law_, step_, history_,
+                                           stats_);
+      if (!walls_.empty())
+        accumulate_frictional_wall_forces(std::span<wall_type>(walls_), p_, wall_law_, step_, history_,
+                                          stats_);
+    } else {
+      accumulate_contact_forces(std::span<const index_pair>(neighbours_.pairs()), p_, box(), pair_law_,
+                                r_max_, stats_);
+      if (!walls_.empty()) accumulate_wall_forces(std::span<wall_type>(walls_), p_, wall_law_, stats_);
+    }
   }
 
   void check_energy(real dt) const {
@@ -463,6 +508,8 @@ class dem_system {
   real r_max_;
   real m_min_{};
   verlet_list<Dim, real> neighbours_;
+  [[no_unique_address]] history_type history_{};
+  real step_ = 0;  // the step the contact springs advance by at the next evaluation
   contact_statistics<real> stats_{};
   real reference_energy_ = 0;
   std::size_t steps_ = 0;

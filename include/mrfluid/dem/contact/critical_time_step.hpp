@@ -7,7 +7,9 @@
 //   - linear spring-dashpot: k / m* with the smallest effective mass;
 //   - Hertz: the tangent stiffness S_n = 2 E* sqrt(R* δ) at a characteristic overlap δ (the
 //     law is nonlinear: the bound holds while overlaps stay below δ; dem_system re-evaluates it
-//     with the largest overlap seen).
+//     with the largest overlap seen);
+//   - a frictional law (dem/contact/frictional.hpp): the smallest of its normal, tangential and
+//     rolling steps (the law's critical_time_step).
 // Over a polydisperse set the bound uses R* <= R_max / 2 and m* >= m_min / 2 for pairs, and
 // R* = R_i <= R_max, m* = m_i >= m_min for walls, which is exact for a monodisperse set.
 // The seed asks for no more than 0.1 of Eq. 2.10 (`default_safety_factor`), because an impact
@@ -47,7 +49,11 @@ template <ContactLaw Law>
   require(characteristic_overlap > Real(0), "characteristic_overlap", characteristic_overlap,
           "must be positive");
   const contact_geometry<Real> g{characteristic_overlap, Real(0), effective_radius, effective_mass};
-  return critical_time_step(law.stiffness(g), effective_mass, law.damping(g));
+  if constexpr (requires { law.critical_time_step(g); }) {
+    return law.critical_time_step(g);  // a frictional law: its tangential and rolling springs too
+  } else {
+    return critical_time_step(law.stiffness(g), effective_mass, law.damping(g));
+  }
 }
 
 /// The smallest critical step over the contacts a particle set can form: pairs under
