@@ -17,6 +17,13 @@
 //          scene of the LAMMPS gran/hertz/history comparison (about 2 contacts per particle).
 // Time step: dem_system::recommended_time_step() (0.1 of Eq. 2.10).
 //
+// Friction: the same scenes with the Hertz-Mindlin law (frictional<hertz, mindlin_tangential>,
+// mu = 0.5, dem/contact/frictional.hpp) under ".../friction": what the tangential springs, torques
+// and the contact history cost; the time step is the frictional law's (the tangential spring is
+// stiffer), so particles_per_s compare per step. dem_step/2D/packing_lammps/friction is the scene
+// of bench/lammps_friction.py (the square packing, not restored, velocity Verlet like LAMMPS'
+// nve/sphere), timed against LAMMPS `pair granular` hertz/material + mindlin in the same run.
+//
 // Reproduce (docs/performance.md):
 //   cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DMRFLUID_NATIVE=ON
 //   cmake --build build-bench --target mrfluid_bench_dem
@@ -28,8 +35,10 @@
 #include <cstddef>
 #include <numbers>
 #include <random>
+#include <type_traits>
 #include <vector>
 
+#include <mrfluid/dem/contact/frictional.hpp>
 #include <mrfluid/dem/contact/hertz.hpp>
 #include <mrfluid/dem/dem_system.hpp>
 #include <mrfluid/dem/respa.hpp>
@@ -40,6 +49,17 @@ namespace {
 
 constexpr double R = 1e-3, rho = 7.8e3;
 const mrfluid::hertz<> law({.youngs_modulus = 2e8, .poisson_ratio = 0.3});
+using friction_law = mrfluid::frictional<mrfluid::hertz<>, mrfluid::mindlin_tangential<>>;
+const friction_law rough({{2e8, 0.3}, {2e8, 0.3, 0.5}});
+
+template <class Law>
+const Law& law_of() {
+  if constexpr (std::is_same_v<Law, friction_law>) {
+    return rough;
+  } else {
+    return law;
+  }
+}
 
 template <int Dim>
 using vec = Eigen::Matrix<double, Dim, 1>;
@@ -50,10 +70,9 @@ double sphere_measure() {
 }
 
 // gas: a jittered simple lattice of n^Dim sites at fraction phi, random velocities ~0.1 m/s
-template <int Dim, class Integ = mrfluid::central_difference>
-mrfluid::dem_system<Dim, mrfluid::hertz<>, Integ> gas(std::size_t target, double phi,
-                                                      mrfluid::dem_params<double> prm = {},
-                                                      Integ integ = {}) {
+template <int Dim, class Integ = mrfluid::central_difference, class Law = mrfluid::hertz<>>
+mrfluid::dem_system<Dim, Law, Integ> gas(std::size_t target, double phi, mrfluid::dem_params<double> prm = {},
+                                         Integ integ = {}) {
   const auto side = static_cast<std::size_t>(std::llround(std::pow(double(target), 1.0 / Dim)));
   const double a = std::pow(sphere_measure<Dim>() / phi, 1.0 / Dim);  // lattice spacing
   std::mt19937 rng(1);
@@ -77,12 +96,12 @@ mrfluid::dem_system<Dim, mrfluid::hertz<>, Integ> gas(std::size_t target, double
   const mrfluid::periodic_box<Dim> box(vec<Dim>::Zero(), vec<Dim>::Constant(double(side) * a), {});
   std::array<bool, Dim> periodic;
   periodic.fill(true);
-  return {p, mrfluid::periodic_box<Dim>(box.lower(), box.upper(), periodic), law, integ, prm};
+  return {p, mrfluid::periodic_box<Dim>(box.lower(), box.upper(), periodic), law_of<Law>(), integ, prm};
 }
 
 // chains along x: side_x particles per chain, chains on a (Dim-1)-dimensional grid
-template <int Dim>
-mrfluid::dem_system<Dim, mrfluid::hertz<>> chains(std::size_t target, double phi) {
+template <int Dim, class Law = mrfluid::hertz<>>
+mrfluid::dem_system<Dim, Law> chains(std::size_t target, double phi) {
   const double spacing = 2.0 * R * (1.0 - 0.0025);  // overlap 0.5 % of R
   const std::size_t per_chain = 50;
   const std::size_t n_chains = target / per_chain;
@@ -108,12 +127,12 @@ mrfluid::dem_system<Dim, mrfluid::hertz<>> chains(std::size_t target, double phi
   upper[0] = double(per_chain) * spacing;
   std::array<bool, Dim> periodic;
   periodic.fill(true);
-  return {p, mrfluid::periodic_box<Dim>(vec<Dim>::Zero(), upper, periodic), law};
+  return {p, mrfluid::periodic_box<Dim>(vec<Dim>::Zero(), upper, periodic), law_of<Law>()};
 }
 
 // packing: side^Dim sites at spacing 2R (1 - 0.0025), periodic
-template <int Dim>
-mrfluid::dem_system<Dim, mrfluid::hertz<>> packing(std::size_t target) {
+template <int Dim, class Law = mrfluid::hertz<>, class Integ = mrfluid::central_difference>
+mrfluid::dem_system<Dim, Law, Integ> packing(std::size_t target) {
   const auto side = static_cast<std::size_t>(std::llround(std::pow(double(target), 1.0 / Dim)));
   const double a = 2.0 * R * (1.0 - 0.0025);
   std::mt19937 rng(3);
@@ -136,16 +155,18 @@ mrfluid::dem_system<Dim, mrfluid::hertz<>> packing(std::size_t target) {
   std::array<bool, Dim> periodic;
   periodic.fill(true);
   return {p, mrfluid::periodic_box<Dim>(vec<Dim>::Zero(), vec<Dim>::Constant(double(side) * a), periodic),
-          law};
+          law_of<Law>(), Integ{}};
 }
 
 enum class scene { gas, chains, packing };
 
-template <int Dim, scene S>
+template <int Dim, scene S, class Law = mrfluid::hertz<>>
 void BM_dem_step(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const double phi = double(state.range(1)) / 100.0;
-  auto sys = S == scene::chains ? chains<Dim>(n, phi) : S == scene::gas ? gas<Dim>(n, phi) : packing<Dim>(n);
+  auto sys = S == scene::chains ? chains<Dim, Law>(n, phi)
+             : S == scene::gas  ? gas<Dim, mrfluid::central_difference, Law>(n, phi)
+                                : packing<Dim, Law>(n);
   const double dt = sys.recommended_time_step();
   for (int s = 0; s < 20; ++s) sys.step(dt);  // warm-up: forces, first list, caches
   const std::size_t rebuilds0 = sys.neighbours().rebuilds();
@@ -171,6 +192,25 @@ void BM_dem_step(benchmark::State& state) {
   state.counters["particles_per_s"] = benchmark::Counter(np * steps, benchmark::Counter::kIsRate);
   state.counters["contacts_per_particle"] = contacts / (steps * np);
   state.counters["rebuilds_per_step"] = double(sys.neighbours().rebuilds() - rebuilds0) / steps;
+}
+
+// The LAMMPS comparison scene (bench/lammps_friction.sh): the square packing with Hertz-Mindlin
+// friction, velocity Verlet, never restored (the friction keeps it), the same steps as LAMMPS.
+void BM_lammps_packing(benchmark::State& state) {
+  auto sys = packing<2, friction_law, mrfluid::velocity_verlet>(static_cast<std::size_t>(state.range(0)));
+  const double dt = sys.recommended_time_step();
+  for (int s = 0; s < 20; ++s) sys.step(dt);
+  double contacts = 0, steps = 0;
+  for (auto _ : state) {
+    sys.step(dt);
+    contacts += double(sys.contacts());
+    steps += 1;
+  }
+  const double np = double(sys.particles().size());
+  state.counters["N"] = np;
+  state.counters["dt_s"] = dt;
+  state.counters["particles_per_s"] = benchmark::Counter(np * steps, benchmark::Counter::kIsRate);
+  state.counters["contacts_per_particle"] = contacts / (steps * np);
 }
 
 // Collision sub-stepping (dem/respa.hpp) on the 2D gas around velocity Verlet:
@@ -216,6 +256,25 @@ BENCHMARK_TEMPLATE(BM_dem_step, 2, scene::packing)->Name("dem_step/2D/packing")-
 BENCHMARK_TEMPLATE(BM_dem_step, 3, scene::gas)->Name("dem_step/3D/gas")->Apply(args);
 BENCHMARK_TEMPLATE(BM_dem_step, 3, scene::chains)->Name("dem_step/3D/chains")->Apply(args);
 BENCHMARK_TEMPLATE(BM_dem_step, 3, scene::packing)->Name("dem_step/3D/packing")->Apply(packing_args);
+BENCHMARK_TEMPLATE(BM_dem_step, 2, scene::chains, friction_law)
+    ->Name("dem_step/2D/chains/friction")
+    ->Apply(args);
+BENCHMARK_TEMPLATE(BM_dem_step, 2, scene::packing, friction_law)
+    ->Name("dem_step/2D/packing/friction")
+    ->Apply(packing_args);
+BENCHMARK_TEMPLATE(BM_dem_step, 3, scene::chains, friction_law)
+    ->Name("dem_step/3D/chains/friction")
+    ->Apply(args);
+BENCHMARK_TEMPLATE(BM_dem_step, 3, scene::packing, friction_law)
+    ->Name("dem_step/3D/packing/friction")
+    ->Apply(packing_args);
+BENCHMARK(BM_lammps_packing)
+    ->Name("dem_step/2D/packing_lammps/friction")
+    ->Arg(1024)
+    ->Arg(10000)
+    ->ArgNames({"N"})
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(2000);
 
 }  // namespace
 

@@ -78,10 +78,10 @@ std::string stress_text(double sigma) {
 }
 
 // Runs the planned cell and writes the outputs of the header comment; returns the mean stress [Pa].
-template <class Psm, class Magnet>
+template <class Psm, class Law, class Magnet>
 double run_cell(const scene_plan& plan, const cell_options& o, const std::optional<fitted_start>& loaded,
                 Magnet magnet) {
-  auto s = make_planned_stepper<Psm>(
+  auto s = make_planned_stepper<Psm, Law>(
       plan, loaded ? planned_particles_at<2>(plan, *loaded) : spanning_planned_chains<2>(plan, o.chains),
       std::move(magnet));
   const auto& sc = plan.scene;
@@ -264,10 +264,17 @@ int main(int argc, char** argv) {
       plan.write_record(f);
       write_scene_file(fs::path(o.out) / "scene.json", as_given);  // rerun: --scene out/scene.json
     }
+    if (plan.scene.frictional())
+      std::printf(
+          "  contacts with friction mu = %.3g, rolling resistance mu_r = %.3g (the seed's are "
+          "frictionless)\n",
+          plan.scene.friction, plan.scene.rolling_friction);
     with_planned_collision(plan, [&]<class Psm>(std::type_identity<Psm>) {
-      with_planned_magnet<2>(
-          plan, o.magnet, [&](auto magnet) { run_cell<Psm>(plan, o, loaded, std::move(magnet)); },
-          &std::cout);
+      with_planned_contact_law(plan, [&]<class Law>(std::type_identity<Law>) {
+        with_planned_magnet<2>(
+            plan, o.magnet, [&](auto magnet) { run_cell<Psm, Law>(plan, o, loaded, std::move(magnet)); },
+            &std::cout);
+      });
     });
     plot_scripts plots(argv[0]);
     for (const char* script : {"plot_shear_cell.py", "plot_snapshots.py"}) plots.run(script, {o.out});

@@ -3,6 +3,10 @@
 //
 //   planned_magnetism<Dim>(plan)     mu_f, mu_p = mu_r mu_f, H0 along the last axis
 //   planned_contact_law<Real>(plan)  Hertz with the softened modulus and the particles' nu
+//   with_planned_contact_law(plan, f)  calls f(std::type_identity<Law>{}) with hertz<double>, or
+//                                    planned_frictional_law_t<double> for a scene with friction
+//   planned_pair_law<Law>(plan), planned_plate_law<Law>(plan)  that law between particles, and
+//                                    against a rigid plate
 //   planned_dem_params<Real>(plan)   the overlap the DEM step was planned for, blow-up limits
 //   planned_fluid_params<Dim>(plan)  the lattice extent, tau, walls and moving plate (shear)
 //   with_planned_collision(plan, f)  calls f(std::type_identity<Psm>{}) with the planned PSM type
@@ -19,11 +23,14 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
+#include <string>
 #include <type_traits>
 #include <vector>
 
 #include "mrfluid/core/box.hpp"
+#include "mrfluid/dem/contact/frictional.hpp"
 #include "mrfluid/dem/contact/hertz.hpp"
 #include "mrfluid/dem/dem_system.hpp"
 #include "mrfluid/dem/walls.hpp"
@@ -58,6 +65,62 @@ template <class Real = double>
   const auto nu = static_cast<Real>(plan.scene.poisson_ratio);
   return hertz<Real>({static_cast<Real>(plan.youngs_modulus), nu},
                      {std::numeric_limits<Real>::infinity(), nu});
+}
+
+/// The contact law of a plan with friction: Hertz-Mindlin with the softened modulus (the tangential
+/// stiffness keeps its ratio to the normal one), the scene's μ, and elastic-plastic rolling
+/// resistance with its μ_r (none when 0); no dashpots (the fluid damps, as in the seed).
+template <class Real = double>
+using planned_frictional_law_t =
+    frictional<hertz<Real>, mindlin_tangential<Real>, elastic_plastic_rolling<Real>>;
+
+/// The plan's law of type Law (hertz<Real> or planned_frictional_law_t<Real>) between two particles.
+template <class Law>
+[[nodiscard]] Law planned_pair_law(const scene_plan& plan) {
+  using Real = typename Law::real;
+  if constexpr (std::is_same_v<Law, hertz<Real>>) {
+    return planned_contact_law<Real>(plan);
+  } else {
+    static_assert(std::is_same_v<Law, planned_frictional_law_t<Real>>,
+                  "planned_pair_law: hertz or the frictional law");
+    const auto E = static_cast<Real>(plan.youngs_modulus), nu = static_cast<Real>(plan.scene.poisson_ratio);
+    return Law(planned_contact_law<Real>(plan),
+               mindlin_tangential<Real>({E, nu, static_cast<Real>(plan.scene.friction)}),
+               elastic_plastic_rolling<Real>({static_cast<Real>(plan.scene.rolling_friction)}));
+  }
+}
+
+/// The same against a rigid plate.
+template <class Law>
+[[nodiscard]] Law planned_plate_law(const scene_plan& plan) {
+  using Real = typename Law::real;
+  if constexpr (std::is_same_v<Law, hertz<Real>>) {
+    return planned_wall_law<Real>(plan);
+  } else {
+    static_assert(std::is_same_v<Law, planned_frictional_law_t<Real>>,
+                  "planned_plate_law: hertz or the frictional law");
+    const auto E = static_cast<Real>(plan.youngs_modulus), nu = static_cast<Real>(plan.scene.poisson_ratio);
+    const auto mu = static_cast<Real>(plan.scene.friction), rigid = std::numeric_limits<Real>::infinity();
+    return Law(planned_wall_law<Real>(plan), mindlin_tangential<Real>({E, nu, mu}, {rigid, nu, mu}),
+               elastic_plastic_rolling<Real>({static_cast<Real>(plan.scene.rolling_friction)}));
+  }
+}
+
+/// Calls f(std::type_identity<Law>{}) with the plan's contact law type: hertz<double>, or
+/// planned_frictional_law_t<double> when the scene has friction or rolling friction.
+template <class F>
+decltype(auto) with_planned_contact_law(const scene_plan& plan, F&& f) {
+  if (plan.scene.frictional()) return f(std::type_identity<planned_frictional_law_t<double>>{});
+  return f(std::type_identity<hertz<double>>{});
+}
+
+/// Refuses a frictional plan where a frictionless law was built (an example or driver that has not
+/// gone through with_planned_contact_law would otherwise drop the friction silently).
+inline void require_frictionless(const scene_plan& plan, const char* who) {
+  require(!plan.scene.frictional(), "scene.friction", plan.scene.friction,
+          std::string(who) +
+              " builds frictionless (Hertz) contacts: a scene with friction or rolling_friction "
+              "needs the frictional law (with_planned_contact_law)");
 }
 
 template <class Real = double>

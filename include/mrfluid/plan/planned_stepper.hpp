@@ -21,19 +21,22 @@
 
 namespace mrfluid {
 
-/// The coupled stepper type of a planned resolved scene in Dim dimensions.
-template <int Dim, class Psm, class Magnet>
-using planned_stepper_t = coupled_stepper<std::conditional_t<Dim == 2, D2Q9, D3Q19>, Psm, hertz<double>,
-                                          Magnet, central_difference, resolved_lattice, double, aa_pattern>;
+/// The coupled stepper type of a planned resolved scene in Dim dimensions (Law: hertz<double>, or
+/// planned_frictional_law_t<double> for a scene with friction: with_planned_contact_law).
+template <int Dim, class Psm, class Magnet, class Law = hertz<double>>
+using planned_stepper_t = coupled_stepper<std::conditional_t<Dim == 2, D2Q9, D3Q19>, Psm, Law, Magnet,
+                                          central_difference, resolved_lattice, double, aa_pattern>;
 
-/// Builds the planned resolved scene with these particles and this magnetic model.
-template <class Psm, int Dim, class Magnet>
-[[nodiscard]] planned_stepper_t<Dim, Psm, Magnet> make_planned_stepper(const scene_plan& plan,
-                                                                       particle_set<Dim, double> particles,
-                                                                       Magnet magnet) {
-  using stepper_t = planned_stepper_t<Dim, Psm, Magnet>;
-  dem_system<Dim, hertz<double>, central_difference> dem(
-      std::move(particles), planned_box<Dim>(plan), planned_contact_law(plan), planned_wall_law(plan),
+/// Builds the planned resolved scene with these particles and this magnetic model. A frictional
+/// plan needs Law = planned_frictional_law_t<double> (refused with Hertz, not dropped).
+template <class Psm, class Law = hertz<double>, int Dim, class Magnet>
+[[nodiscard]] planned_stepper_t<Dim, Psm, Magnet, Law> make_planned_stepper(
+    const scene_plan& plan, particle_set<Dim, double> particles, Magnet magnet) {
+  using stepper_t = planned_stepper_t<Dim, Psm, Magnet, Law>;
+  if constexpr (std::is_same_v<Law, hertz<double>>)
+    require_frictionless(plan, "make_planned_stepper<Psm, hertz>");
+  dem_system<Dim, Law, central_difference> dem(
+      std::move(particles), planned_box<Dim>(plan), planned_pair_law<Law>(plan), planned_plate_law<Law>(plan),
       planned_walls<Dim>(plan), {}, planned_dem_params<double>(plan));
   // the planned DEM step is dt / n_s exactly; the margin keeps n_s from rounding up
   stepper_t s(typename stepper_t::fluid_type(planned_fluid_params<Dim>(plan)), plan.units(), std::move(dem),

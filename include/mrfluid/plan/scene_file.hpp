@@ -133,6 +133,8 @@ inline void require_all_used(const scene_settings& s) {
       {"particle_density", "rho_p [kg/m^3]", "7000"},
       {"youngs_modulus", "particles' E [Pa] (the plan softens it to the planned overlap)", "200e9"},
       {"poisson_ratio", "particles' nu", "0.29"},
+      {"friction", "Coulomb mu of particle and plate contacts (0: frictionless, the seed)", "0"},
+      {"rolling_friction", "rolling resistance mu_r of the contacts (0: none)", "0"},
       {"viscosity", "carrier's eta [Pa s]", "0.1"},
       {"fluid_density", "carrier's rho_f [kg/m^3]", "1000"},
       {"mu_f", "carrier's permeability [H/m]", "1.2566370614359173e-06"},
@@ -185,6 +187,8 @@ struct scene_request {
   num("particle_density", sc.particle_density);
   num("youngs_modulus", sc.youngs_modulus);
   num("poisson_ratio", sc.poisson_ratio);
+  num("friction", sc.friction);
+  num("rolling_friction", sc.rolling_friction);
   num("viscosity", sc.viscosity);
   num("fluid_density", sc.fluid_density);
   num("mu_f", sc.mu_f);

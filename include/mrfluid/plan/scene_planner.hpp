@@ -93,8 +93,10 @@ struct physical_scene {
   double particle_density = 7000;  ///< rho_p [kg/m^3]
   double youngs_modulus = 200e9;   ///< E of the particles [Pa] (softened by the plan)
   double poisson_ratio = 0.29;
-  double viscosity = 0.1;                 ///< eta [Pa s]
-  double fluid_density = 1000;            ///< rho_f [kg/m^3]
+  double friction = 0;          ///< Coulomb μ of the particle and plate contacts (0: frictionless, the seed)
+  double rolling_friction = 0;  ///< rolling resistance μ_r (dem/contact/rolling_resistance.hpp); 0: none
+  double viscosity = 0.1;       ///< eta [Pa s]
+  double fluid_density = 1000;  ///< rho_f [kg/m^3]
   double mu_f = 4e-7 * std::numbers::pi;  ///< the carrier's permeability [H/m]
   double permeability_ratio = 2000;       ///< mu_r = mu_p / mu_f
   double field = 1.33e4;                  ///< H0 [A/m]
@@ -106,6 +108,8 @@ struct physical_scene {
   double typical_separation = 0;    ///< nearest-neighbour centre distance [m]; 0: from the density
 
   [[nodiscard]] double beta() const { return clausius_mossotti(permeability_ratio); }
+  /// Whether the contacts need the frictional law (tangential springs, torques).
+  [[nodiscard]] bool frictional() const { return friction > 0 || rolling_friction > 0; }
   [[nodiscard]] double magnetic_time() const {
     return mrfluid::magnetic_time(viscosity, mu_f, beta(), field);
   }
@@ -263,6 +267,9 @@ inline void physical_scene::validate() const {
   require(poisson_ratio > -1.0 && poisson_ratio < 0.5, "scene.poisson_ratio", poisson_ratio,
           "must be in (-1, 0.5)");
   require(shear_rate >= 0 && std::isfinite(shear_rate), "scene.shear_rate", shear_rate, "must be >= 0 [1/s]");
+  require(friction >= 0 && std::isfinite(friction), "scene.friction", friction, "must be >= 0 and finite");
+  require(rolling_friction >= 0 && std::isfinite(rolling_friction), "scene.rolling_friction",
+          rolling_friction, "must be >= 0 and finite");
   require(duration_in != duration_unit::strain || shear_rate > 0, "scene.duration_in", "strain",
           "needs a shear rate > 0");
   require(closest_gap >= 0, "scene.closest_gap", closest_gap, "must be >= 0 (touching: 0)");
@@ -270,6 +277,18 @@ inline void physical_scene::validate() const {
 }
 
 namespace detail {
+
+/// The DEM step of a frictional scene over the frictionless one: the tangential spring k_t on the
+/// contact point's (2/7) m* (dem/contact/frictional.hpp) is stiffer than the normal one on m* by
+/// 3.5 k_t / S_n = 3.5 * 2 (1 - ν) / (2 - ν) (Hertz-Mindlin, pairs and rigid plates alike), the
+/// rolling spring by 5.625 μ_r² (k_r = 2.25 μ_r² R*² S_n on (2/5) m* R*²).
+inline double frictional_step_factor(const physical_scene& s) {
+  if (!s.frictional()) return 1.0;
+  const double nu = s.poisson_ratio;
+  const double stiffer =
+      std::max({1.0, 3.5 * 2 * (1 - nu) / (2 - nu), 5.625 * s.rolling_friction * s.rolling_friction});
+  return 1.0 / std::sqrt(stiffer);
+}
 
 inline void refuse(const std::string& group, double value, double bound, const std::string& why) {
   throw plan_infeasible(group, "mrfluid: plan refused: " + group + " = " + detail::to_text(value) +
@@ -557,7 +576,7 @@ inline scene_plan detail::plan_at_resolution(const physical_scene& s, const plan
 
     const auto ct = plan_contacts(p.particle_density);
     p.youngs_modulus = 2 * ct.e_star * (1 - nu_p * nu_p);
-    p.dem_time_step = b.dem_safety * 2 * std::sqrt(ct.m_star / ct.k_t);
+    p.dem_time_step = b.dem_safety * 2 * std::sqrt(ct.m_star / ct.k_t) * detail::frictional_step_factor(s);
     p.substeps = static_cast<int>(std::ceil(p.time_step / p.dem_time_step * (1 - 1e-12)));
     if (p.substeps > b.max_substeps)
       detail::refuse("DEM sub-steps per fluid step", p.substeps, b.max_substeps,
@@ -655,6 +674,7 @@ inline void scene_plan::write_record(std::ostream& os, const std::string& prefix
   put("viscosity_Pa_s", scene.viscosity);
   if (scene.shear_rate > 0) put("shear_rate_1_s", scene.shear_rate);
   if (scene.shear_rate > 0) put("magnetism_across_plates", magnetism_across_plates ? 1 : 0);
+  if (scene.frictional()) put("friction", scene.friction), put("rolling_friction", scene.rolling_friction);
   put("lattice_spacing_m", scene.lattice_spacing);
   put("tau", tau);
   put("time_step_s", time_step);

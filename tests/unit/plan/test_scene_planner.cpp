@@ -192,3 +192,41 @@ TEST_CASE("planner: an open resolution is the fastest with drag data that meets 
     CHECK(e.parameter() == "PSM drag error");
   }
 }
+
+TEST_CASE(
+    "planner: friction plans the DEM step for the stiffer tangential spring and builds the frictional law") {
+  physical_scene s;
+  s.shear_rate = 100;
+  s.box = {48e-6, 24e-6, 0};
+  s.particles = 16;
+  const auto plain = plan_scene(s, {}, mutual_resolved());
+  s.friction = 0.5;
+  s.rolling_friction = 0.02;
+  const auto rough = plan_scene(s, {}, mutual_resolved());
+  // friction leaves the fluid plan alone; the contact step shrinks by 1 / sqrt(3.5 * 2 (1 - nu) /
+  // (2 - nu)) (dem/contact/frictional.hpp), in whole sub-steps of the fluid step
+  CHECK(rough.time_step == plain.time_step);
+  CHECK(rough.substeps >= plain.substeps);
+  CHECK(double(rough.substeps) * rough.dem_time_step == doctest::Approx(rough.time_step).epsilon(1e-12));
+  // the planned laws: the DEM step meets the frictional critical step with the planned overlap
+  using law_t = planned_frictional_law_t<double>;
+  const auto pair = planned_pair_law<law_t>(rough);
+  const auto plate = planned_plate_law<law_t>(rough);
+  CHECK(pair.tangential().friction() == 0.5);
+  CHECK(plate.rolling().coefficient() == 0.02);
+  const double m = rough.particle_density * 4.0 / 3.0 * std::numbers::pi * std::pow(s.radius, 3);
+  const double delta = rough.bounds.overlap * s.radius;
+  CHECK(rough.dem_time_step <=
+        rough.bounds.dem_safety * critical_time_step(pair, 0.5 * s.radius, 0.5 * m, delta) * (1 + 1e-9));
+  CHECK(rough.dem_time_step <=
+        rough.bounds.dem_safety * critical_time_step(plate, s.radius, m, delta) * (1 + 1e-9));
+  // the record names the friction; a frictionless builder refuses the plan instead of dropping it
+  std::ostringstream rec;
+  rough.write_record(rec);
+  CHECK(rec.str().find("# plan.friction = 0.5") != std::string::npos);
+  CHECK_THROWS_WITH_AS(require_frictionless(rough, "test"), doctest::Contains("scene.friction"),
+                       invalid_parameter);
+  s.friction = -1;
+  CHECK_THROWS_WITH_AS(plan_scene(s, {}, mutual_resolved()), doctest::Contains("scene.friction"),
+                       invalid_parameter);
+}

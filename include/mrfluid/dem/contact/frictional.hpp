@@ -34,6 +34,7 @@
 #include <type_traits>
 
 #include "mrfluid/concepts/contact_law.hpp"
+#include "mrfluid/config.hpp"
 #include "mrfluid/dem/contact/critical_time_step.hpp"
 #include "mrfluid/dem/contact/rolling_resistance.hpp"
 #include "mrfluid/dem/contact/tangential.hpp"
@@ -76,12 +77,21 @@ template <class T>
 
 /// v with its component along n removed and rescaled to |v| (a spring carried into the rotated
 /// contact frame keeps its length; LAMMPS and LIGGGHTS do the same).
+// Only a spring that has left the plane by more than 1e-10 of its length is rotated (as LAMMPS
+// `pair granular` does). The length ratio is sqrt(|v|² / (|v|² - a²)) = (1 - x)^(-1/2), a = v·n,
+// x = a² / |v|²: for the small turns of one step (x < 1e-6) its series 1 + x/2 + 3x²/8 is exact
+// to round-off (the next term, 5x³/16, is below 1e-18), and saves the square root.
 template <class V>
-[[nodiscard]] inline V in_tangent_plane(const V& v, const V& n) noexcept {
+[[nodiscard]] MRFLUID_ALWAYS_INLINE V in_tangent_plane(const V& v, const V& n) noexcept {
   using Real = typename V::Scalar;
-  const Real before = v.squaredNorm();
-  if (before == Real(0)) return v;
-  const V t = v - v.dot(n) * n;
+  const Real along = v.dot(n), before = v.squaredNorm();
+  const Real along2 = along * along;
+  if (!(along2 > Real(1e-20) * before)) return v;
+  const V t = v - along * n;
+  if (along2 < Real(1e-6) * before) {
+    const Real x = along2 / before;
+    return t * (Real(1) + x * (Real(0.5) + Real(0.375) * x));
+  }
   const Real after = t.squaredNorm();
   return after > Real(0) ? V(t * std::sqrt(before / after)) : V(V::Zero());
 }
@@ -141,8 +151,9 @@ class frictional {
   // ---- FrictionalContactLaw ------------------------------------------------------------------------
   /// One step of the contact (see the file comment): updates the springs, returns force and torques.
   template <int Dim>
-  [[nodiscard]] contact_response<Dim, real> respond(const contact_state<Dim, real>& c,
-                                                    contact_spring<Dim, real>& s, real dt) const noexcept {
+  [[nodiscard]] MRFLUID_ALWAYS_INLINE contact_response<Dim, real> respond(const contact_state<Dim, real>& c,
+                                                                          contact_spring<Dim, real>& s,
+                                                                          real dt) const noexcept {
     using vector = Eigen::Matrix<real, Dim, 1>;
     const contact_geometry<real>& g = c.normal_problem;
     const vector& n = c.normal;

@@ -19,6 +19,7 @@
 #include <string>
 
 #include "mrfluid/concepts/contact_law.hpp"
+#include "mrfluid/config.hpp"
 #include "mrfluid/core/errors.hpp"
 #include "mrfluid/dem/contact/restitution.hpp"
 
@@ -64,7 +65,7 @@ class hertz {
     return Real(4) / Real(3) * effective_modulus_ * std::sqrt(effective_radius);
   }
 
-  [[nodiscard]] Real normal_force(const contact_geometry<Real>& g) const noexcept {
+  [[nodiscard]] MRFLUID_ALWAYS_INLINE Real normal_force(const contact_geometry<Real>& g) const noexcept {
     const Real root = std::sqrt(g.effective_radius * g.overlap);         // sqrt(R* δ)
     Real f = Real(4) / Real(3) * effective_modulus_ * g.overlap * root;  // k_n δ^{3/2}
     if (damping_ratio_ > Real(0)) {
@@ -80,7 +81,7 @@ class hertz {
   }
 
   /// S_n = 2 E* sqrt(R* δ).
-  [[nodiscard]] Real stiffness(const contact_geometry<Real>& g) const noexcept {
+  [[nodiscard]] MRFLUID_ALWAYS_INLINE Real stiffness(const contact_geometry<Real>& g) const noexcept {
     return Real(2) * effective_modulus_ * std::sqrt(g.effective_radius * g.overlap);
   }
 

@@ -18,6 +18,7 @@
 #include <string>
 
 #include "mrfluid/concepts/contact_law.hpp"
+#include "mrfluid/config.hpp"
 #include "mrfluid/core/errors.hpp"
 
 namespace mrfluid {
@@ -63,7 +64,7 @@ class mindlin_tangential {
   [[nodiscard]] Real damping_ratio() const noexcept { return zeta_; }
 
   /// k_t = 8 G* sqrt(R* δ).
-  [[nodiscard]] Real stiffness(const contact_geometry<Real>& g) const noexcept {
+  [[nodiscard]] MRFLUID_ALWAYS_INLINE Real stiffness(const contact_geometry<Real>& g) const noexcept {
     return Real(8) * shear_modulus_ * std::sqrt(g.effective_radius * g.overlap);
   }
   /// γ_t = 2 sqrt(5/6) ζ_t sqrt(m* k_t).
