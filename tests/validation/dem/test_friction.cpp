@@ -341,3 +341,44 @@ TEST_CASE(
   // and friction did act: the spins changed
   CHECK((sys.particles().omega[0] - v3(5, -3, 20)).norm() > 1e-3);
 }
+
+TEST_CASE(
+    "friction in 2D (a monolayer of spheres, spin about z): rolling down a slope and the backspin "
+    "transition") {
+  using v2 = Eigen::Vector2d;
+  using law_t = hertz_mindlin;
+  const auto run = [](double theta, double mu, const v2& v0, double w0, double t_end) {
+    const auto law = floor_law<law_t>(mu, 0.5);
+    const double k = law.normal().penalty_coefficient(R);
+    const double overlap = std::pow(mass * g * std::cos(theta) / k, 2.0 / 3.0);
+    mrfluid::particle_set<2> p;
+    p.add_with_mass(v2(0, R - overlap), R, mass, v0);
+    p.omega[0] = w0;
+    const mrfluid::periodic_box<2> box(v2(-1, -1), v2(1, 1), {false, false});
+    std::vector<mrfluid::flat_wall<2>> walls{mrfluid::flat_wall<2>::make(v2::Zero(), v2(0, 1))};
+    mrfluid::dem_system<2, law_t> sys(p, box, law, law, walls);
+    const v2 gravity(g * std::sin(theta), -g * std::cos(theta));
+    const double dt = 0.1 * sys.critical_time_step();
+    sys.evaluate_initial_contacts();
+    sys.particles().force[0] += mass * gravity;
+    sys.complete_initial_forces();
+    while (sys.time() < t_end - 0.5 * dt) {
+      sys.advance(dt);
+      sys.evaluate_contacts();
+      sys.particles().force[0] += mass * gravity;
+      sys.finish_step(dt);
+    }
+    return std::pair{sys.particles().velocity[0], sys.particles().omega[0]};
+  };
+  // rolling without slip: a = (5/7) g sin(theta), omega = -v / R (the 3D tolerances, same reasons)
+  const double theta = 20 * pi / 180, t = 0.02;
+  const auto [v, w] = run(theta, 0.5, v2::Zero(), 0.0, t);
+  CHECK(v.x() == doctest::Approx(5.0 / 7.0 * g * std::sin(theta) * t).epsilon(1e-3));
+  CHECK(w == doctest::Approx(-v.x() / R).epsilon(2e-3));
+  // backspin on a flat: rolls at (5 v0 - 2 R w0) / 7 once 2 (v0 + R w0) / (7 mu g) has passed
+  const double mu = 0.3, v0 = 0.05, w0 = 0.02 / R;
+  const double t_roll = 2 * (v0 + R * w0) / (7 * mu * g);
+  const auto [vb, wb] = run(0.0, mu, v2(v0, 0), w0, 2 * t_roll);
+  CHECK(vb.x() == doctest::Approx((5 * v0 - 2 * R * w0) / 7).epsilon(1e-3));
+  CHECK(wb == doctest::Approx(-vb.x() / R).epsilon(2e-3));
+}
