@@ -382,3 +382,53 @@ TEST_CASE(
   CHECK(vb.x() == doctest::Approx((5 * v0 - 2 * R * w0) / 7).epsilon(1e-3));
   CHECK(wb == doctest::Approx(-vb.x() / R).epsilon(2e-3));
 }
+
+TEST_CASE(
+    "Chung & Ooi (2011) Test 4: oblique impacts of an aluminium oxide sphere on a rigid plane, 5-85 "
+    "degrees") {
+  // Chung & Ooi, Granular Matter 13:643 (2011), Test 4: R = 2.5 mm, rho = 4000 kg/m^3,
+  // E = 380 GPa, nu = 0.23, mu = 0.092, a resultant speed of 3.9 m/s at incident angles 5-85
+  // degrees, against a rigid plane; Hertz-Mindlin, elastic. Reference: their figures' curves as
+  // digitised in the Kratos Multiphysics DEM benchmark suite (DEMApplication, Chung-Ooi test 4
+  // paper data): the tangential restitution coefficient v_t'/v_t of the centre, the rebound spin
+  // [rad/s] and the rebound angle of the contact patch [degrees].
+  struct point {
+    double angle, e_t, omega, rebound;
+  };
+  const point reference[] = {
+      {5.17, 0.9481, -19.27, 3.76},   {10.16, 0.6870, -213.0, -1.56}, {14.99, 0.6244, -377.8, -5.54},
+      {20.06, 0.6161, -510.6, -7.54}, {25.05, 0.6343, -599.4, -7.54}, {30.12, 0.6837, -616.5, -3.55},
+      {35.03, 0.7372, -582.3, 3.43},  {40.02, 0.7809, -544.8, 11.57}, {50.0, 0.8451, -457.0, 29.35},
+      {59.98, 0.8929, -357.5, 47.79}, {69.96, 0.9316, -246.2, 64.58}, {80.02, 0.9662, -126.3, 78.70},
+      {85.01, 0.9827, -63.1, 84.52}};
+  const double r = 2.5e-3, density = 4000, v = 3.9, inf = std::numeric_limits<double>::infinity();
+  const hertz_mindlin law(mrfluid::hertz<>({3.8e11, 0.23}, {inf, 0.23}),
+                          mrfluid::mindlin_tangential<>({3.8e11, 0.23, 0.092}, {inf, 0.23, 0.092}));
+  const double m = density * 4.0 / 3.0 * pi * r * r * r;
+  for (const point& ref : reference) {
+    // the digitised angles are within 0.2 degrees of the nominal 5, 10, ... 85
+    const double theta = std::round(ref.angle / 5) * 5 * pi / 180;
+    const double vn = v * std::cos(theta), vt = v * std::sin(theta);
+    mrfluid::particle_set<3> p;
+    p.add_with_mass(v3(0, r * 1.00001, 0), r, m, v3(vt, -vn, 0));
+    const mrfluid::periodic_box<3> box(v3(-1, -1, -1), v3(1, 1, 1), {false, false, false});
+    std::vector<mrfluid::flat_wall<3>> walls{mrfluid::flat_wall<3>::make(v3::Zero(), v3(0, 1, 0))};
+    mrfluid::dem_system<3, hertz_mindlin> sys(p, box, law, law, walls);
+    const double dt = 0.01 * sys.critical_time_step();
+    bool touched = false;
+    for (int k = 0; k < 10000000 && !(touched && sys.contacts() == 0); ++k) {
+      sys.step(dt);
+      touched = touched || sys.contacts() > 0;
+    }
+    REQUIRE(touched);
+    const auto& q = sys.particles();
+    const double vc = q.velocity[0].x() + q.omega[0].z() * r;  // the contact patch's tangential speed
+    CAPTURE(ref.angle);
+    // Tolerances: what reading a printed curve allows (~0.005 in e_t, ~5 rad/s, ~0.5 degree), twice
+    // that where the curves are steepest (10-15 degrees: the stick-slip transition); measured
+    // worst: 0.010, 8.7 rad/s, 1.0 degree, all at 10 degrees.
+    CHECK(std::abs(q.velocity[0].x() / vt - ref.e_t) < 0.015);
+    CHECK(std::abs(q.omega[0].z() - ref.omega) < 10.0);
+    CHECK(std::abs(std::atan(vc / q.velocity[0].y()) * 180 / pi - ref.rebound) < 1.5);
+  }
+}
