@@ -145,9 +145,6 @@ class dem_system {
   static constexpr bool substeps_contacts = MultipleTimeStepIntegrator<integrator_type, particles_type>;
   /// Whether the contacts carry friction (tangential and rolling springs): a FrictionalContactLaw.
   static constexpr bool frictional_contacts = FrictionalContactLawIn<Law, Dim>;
-  static_assert(!(frictional_contacts && substeps_contacts),
-                "mrfluid::dem_system: collision sub-stepping (respa) takes normal-only contact laws; a "
-                "frictional law needs a single-step integrator (central_difference, velocity_verlet)");
   /// The springs of the frictional contacts (an empty type for a normal-only law).
   using history_type =
       std::conditional_t<frictional_contacts, contact_history<Dim, real>, no_contact_history>;
@@ -195,7 +192,7 @@ class dem_system {
   void evaluate_initial_contacts() {
     compute_contacts();
     if constexpr (substeps_contacts) {
-      integrator_.hold_contacts(p_);
+      integrator_.hold_contacts(p_, frictional_contacts);
       p_.clear_forces();
     }
   }
@@ -309,8 +306,8 @@ class dem_system {
     real e = contact_energy(std::span<const index_pair>(neighbours_.pairs()), p_, box(), pair_law_) +
              wall_contact_energy(std::span<const wall_type>(walls_), p_, wall_law_);
     if constexpr (frictional_contacts) {
-      e += frictional_spring_energy(history_, p_, box(), std::span<const wall_type>(walls_), pair_law_,
-                                    wall_law_);
+      e += frictional_spring_energy(contact_springs(), p_, box(), std::span<const wall_type>(walls_),
+                                    pair_law_, wall_law_);
     }
     return e;
   }
@@ -324,7 +321,14 @@ class dem_system {
   [[nodiscard]] const std::vector<wall_type>& walls() const noexcept { return walls_; }
   [[nodiscard]] const verlet_list<Dim, real>& neighbours() const noexcept { return neighbours_; }
   /// The frictional contacts' springs and the slip work so far (frictional laws only).
-  [[nodiscard]] const history_type& contact_springs() const noexcept { return history_; }
+  /// With collision sub-stepping the springs live in the integrator (the contacts are sub-stepped).
+  [[nodiscard]] const history_type& contact_springs() const noexcept {
+    if constexpr (frictional_contacts && substeps_contacts) {
+      return integrator_.contact_springs();
+    } else {
+      return history_;
+    }
+  }
   [[nodiscard]] const contact_statistics<real>& contact_stats() const noexcept { return stats_; }
   [[nodiscard]] std::size_t contacts() const noexcept { return stats_.contacts; }
   [[nodiscard]] const Law& pair_law() const noexcept { return pair_law_; }

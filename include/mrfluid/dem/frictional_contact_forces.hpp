@@ -94,20 +94,21 @@ void accumulate_frictional_contact_forces(std::span<const index_pair> pairs, std
   history.end_pass(slip);
 }
 
-/// Wall contacts of every particle with a frictional law: forces and torques into the particles,
-/// wall.force reset and accumulated, springs in `history`.
-template <class Law, int Dim, class Real>
+/// Wall contacts of the particles index(0..count-1) with a frictional law: forces and torques into
+/// the particles, wall.force reset and accumulated, springs in `history`.
+template <class Law, int Dim, class Real, class Index>
 requires FrictionalContactLawIn<Law, Dim>
-void accumulate_frictional_wall_forces(std::span<flat_wall<Dim, Real>> walls, particle_set<Dim, Real>& p,
-                                       const Law& law, Real dt, contact_history<Dim, Real>& history,
-                                       contact_statistics<Real>& stats) {
+void accumulate_frictional_wall_forces_of(std::span<flat_wall<Dim, Real>> walls, particle_set<Dim, Real>& p,
+                                          const Law& law, Real dt, contact_history<Dim, Real>& history,
+                                          contact_statistics<Real>& stats, std::size_t count, Index&& index) {
   using vector = Eigen::Matrix<Real, Dim, 1>;
   history.prepare_walls(walls.size(), p.size());
   Real slip(0);
   for (std::size_t w = 0; w < walls.size(); ++w) {
     auto& wall = walls[w];
     vector total = vector::Zero();
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::size_t i = index(k);
       auto& spring = history.wall_spring(w, i);
       auto& touching = history.wall_touching(w, i);
       const Real overlap = p.radius[i] - wall.distance(p.position[i]);
@@ -133,6 +134,27 @@ void accumulate_frictional_wall_forces(std::span<flat_wall<Dim, Real>> walls, pa
     wall.force = total;
   }
   history.add_slip_work(slip);
+}
+
+/// Wall contacts of every particle with a frictional law.
+template <class Law, int Dim, class Real>
+requires FrictionalContactLawIn<Law, Dim>
+void accumulate_frictional_wall_forces(std::span<flat_wall<Dim, Real>> walls, particle_set<Dim, Real>& p,
+                                       const Law& law, Real dt, contact_history<Dim, Real>& history,
+                                       contact_statistics<Real>& stats) {
+  accumulate_frictional_wall_forces_of(walls, p, law, dt, history, stats, p.size(),
+                                       [](std::size_t k) { return k; });
+}
+
+/// The same for the particles listed in `subset` only (collision sub-stepping's active particles).
+template <class Law, int Dim, class Real>
+requires FrictionalContactLawIn<Law, Dim>
+void accumulate_frictional_wall_forces(std::span<flat_wall<Dim, Real>> walls, particle_set<Dim, Real>& p,
+                                       const Law& law, Real dt, contact_history<Dim, Real>& history,
+                                       contact_statistics<Real>& stats,
+                                       std::span<const std::uint32_t> subset) {
+  accumulate_frictional_wall_forces_of(walls, p, law, dt, history, stats, subset.size(),
+                                       [subset](std::size_t k) { return subset[k]; });
 }
 
 /// Energy stored in the springs of the last pass (pairs and walls) [J].

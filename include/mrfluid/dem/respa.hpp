@@ -1,5 +1,6 @@
 // Collision sub-stepping as an integrator policy: r-RESPA multiple time stepping (Tuckerman, Berne
-// & Martyna 1992) around an integrator with an opening half kick (velocity Verlet).
+// & Martyna 1992) around an integrator with an opening half kick (velocity Verlet). Frictional
+// laws included: their contact torques are held and sub-stepped like the contact forces.
 //
 //   dem_system<2, hertz<>, respa<velocity_verlet>> sys(particles, box, law, respa<velocity_verlet>(8));
 //
@@ -91,6 +92,7 @@ class respa_integrator {
   /// after it (for the neighbour-list lookahead of the step).
   Real pre_force(particles_type& p, Real dt) {
     p.force = substepping_.slow_force;
+    if (substepping_.holds_torques()) p.torque = substepping_.slow_torque;
     inner_.opening_kick(p, dt);
     return substepping_.prepare(p, dt);
   }
@@ -101,20 +103,32 @@ class respa_integrator {
                         const Law& wall_law, Real max_radius, Real dt, contact_statistics<Real>& stats) {
     substepping_.advance(p, pairs, box, walls, pair_law, wall_law, max_radius, dt, stats);
   }
-  /// Keeps the contact forces now in particles.force apart (the initial evaluation).
-  void hold_contacts(const particles_type& p) { substepping_.contact_force = p.force; }
+  /// Keeps the contact forces now in particles.force apart (the initial evaluation); with a
+  /// frictional law (`torques`) the contact torques too.
+  void hold_contacts(const particles_type& p, bool torques = false) {
+    substepping_.contact_force = p.force;
+    substepping_.hold_torques(torques);
+    if (torques) substepping_.contact_torque = p.torque;
+  }
   /// The closing kick with the slow forces now in particles.force, then particles.force += F_c.
   void post_force(particles_type& p, Real dt) {
-    substepping_.slow_force = p.force;
+    keep_slow(p);
     inner_.post_force(p, dt);
     add_held_contacts(p);
   }
   /// particles.force (the slow forces) += the held contact forces, and the slow part kept.
   void complete_initial_forces(particles_type& p) {
-    substepping_.slow_force = p.force;
+    keep_slow(p);
     add_held_contacts(p);
   }
-  void reset() noexcept { inner_.reset(); }
+  void reset() noexcept {
+    inner_.reset();
+    substepping_.clear_springs();
+  }
+  /// The frictional contacts' springs (a frictional law's contacts live in the sub-steps).
+  [[nodiscard]] const contact_history<Dim, Real>& contact_springs() const noexcept {
+    return substepping_.contact_springs();
+  }
 
   /// Checkpoint hooks (the split forces are part of the state between steps).
   template <class Writer>
@@ -129,8 +143,15 @@ class respa_integrator {
   [[nodiscard]] std::size_t state_size() const noexcept { return substepping_.state_size(); }
 
  private:
+  void keep_slow(const particles_type& p) {
+    substepping_.slow_force = p.force;
+    if (substepping_.holds_torques()) substepping_.slow_torque = p.torque;
+  }
   void add_held_contacts(particles_type& p) const {
     for (std::size_t i = 0; i < p.size(); ++i) p.force[i] += substepping_.contact_force[i];
+    if (substepping_.holds_torques()) {
+      for (std::size_t i = 0; i < p.size(); ++i) p.torque[i] += substepping_.contact_torque[i];
+    }
   }
 
   Inner inner_;

@@ -14,6 +14,7 @@
 #include <mrfluid/dem/contact/hertz.hpp>
 #include <mrfluid/dem/contact/linear_spring_dashpot.hpp>
 #include <mrfluid/dem/dem_system.hpp>
+#include <mrfluid/dem/respa.hpp>
 #include <mrfluid/integrate/velocity_verlet.hpp>
 #include <mrfluid/io/checkpoint.hpp>
 
@@ -163,7 +164,12 @@ TEST_CASE(
   CHECK(!h.find(3, c, s));
 }
 
-TEST_CASE("friction: a checkpoint restart continues bit for bit (springs, wall springs, slip work)") {
+namespace {
+// A 2D pile of 24 spheres settling on a floor under gravity (a slow force), frictional contacts
+// with rolling resistance: 3000 steps, a checkpoint, 2000 more from the original and from the
+// restored copy; `integ` the integrator of both.
+template <class Integ>
+void check_restart(Integ integ, double step_factor) {
   namespace fs = std::filesystem;
   const fs::path path = fs::temp_directory_path() / "mrfluid_test_friction.ckpt";
   const rolling_law law({{2e5, 0.3, 0.2}, {2e5, 0.3, 0.4, 0.2}, {0.05, 0.1}});
@@ -172,7 +178,7 @@ TEST_CASE("friction: a checkpoint restart continues bit for bit (springs, wall s
     for (int b = 0; b < 4; ++b) p.add_with_mass(v2(1.1 * a + 0.6 + 0.05 * b, 1.05 * b + 0.55), 0.5, 1.0);
   const mrfluid::periodic_box<2> box(v2(0, 0), v2(7, 8), {true, false});
   std::vector<mrfluid::flat_wall<2>> walls{mrfluid::flat_wall<2>::make(v2(0, 0), v2(0, 1))};
-  using sys_t = mrfluid::dem_system<2, rolling_law>;
+  using sys_t = mrfluid::dem_system<2, rolling_law, Integ>;
   const auto gravity_step = [](sys_t& s, double dt) {
     if (!s.forces_ready()) {
       s.evaluate_initial_contacts();
@@ -184,8 +190,8 @@ TEST_CASE("friction: a checkpoint restart continues bit for bit (springs, wall s
     for (auto& f : s.particles().force) f.y() -= 9.81;
     s.finish_step(dt);
   };
-  sys_t a(p, box, law, law, walls);
-  const double dt = a.recommended_time_step();
+  sys_t a(p, box, law, law, walls, integ);
+  const double dt = step_factor * a.recommended_time_step();
   for (int s = 0; s < 3000; ++s) gravity_step(a, dt);
   REQUIRE(a.contact_springs().pair_contacts().size() > 5);
   {
@@ -193,7 +199,7 @@ TEST_CASE("friction: a checkpoint restart continues bit for bit (springs, wall s
     a.save(w, "dem.");
     w.write(path);
   }
-  sys_t b(p, box, law, law, walls);
+  sys_t b(p, box, law, law, walls, integ);
   b.load(mrfluid::checkpoint_reader(path), "dem.");
   for (int s = 0; s < 2000; ++s) gravity_step(a, dt), gravity_step(b, dt);
   CHECK(a.particles().position == b.particles().position);
@@ -201,4 +207,13 @@ TEST_CASE("friction: a checkpoint restart continues bit for bit (springs, wall s
   CHECK(a.contact_springs().slip_work() == b.contact_springs().slip_work());
   CHECK(a.contact_springs().slip_work() > 0);
   fs::remove(path);
+}
+}  // namespace
+
+TEST_CASE("friction: a checkpoint restart continues bit for bit (springs, wall springs, slip work)") {
+  check_restart(mrfluid::central_difference{}, 1.0);
+}
+
+TEST_CASE("friction with collision sub-stepping: a restart continues bit for bit (held torques, springs)") {
+  check_restart(mrfluid::respa<mrfluid::velocity_verlet>(4), 4.0);
 }

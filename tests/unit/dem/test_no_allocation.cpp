@@ -60,28 +60,32 @@ TEST_CASE("dem_system: no allocation inside step() after warm-up, with and witho
 }
 
 TEST_CASE(
-    "dem_system with friction: no allocation inside step() after warm-up (springs kept across rebuilds)") {
+    "dem_system with friction: no allocation inside step() after warm-up, with and without sub-stepping") {
   using v2 = Eigen::Vector2d;
   using law_t = mrfluid::frictional<mrfluid::hertz<>, mrfluid::mindlin_tangential<>,
                                     mrfluid::elastic_plastic_rolling<>>;
-  mrfluid::particle_set<2> p;
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> u(-1, 1);
-  for (int a = 0; a < 20; ++a)
-    for (int b = 0; b < 20; ++b)
-      p.add_with_mass(v2(2.5 * a + 1.5, 2.5 * b + 1.5), 1.0, 1.0, v2(u(rng), u(rng)));
-  const mrfluid::periodic_box<2> box(v2(0, 0), v2(50, 50), {true, false});
-  std::vector<mrfluid::flat_wall<2>> walls{mrfluid::flat_wall<2>::make(v2(0, 0), v2(0, 1)),
-                                           mrfluid::flat_wall<2>::make(v2(0, 50), v2(0, -1), v2(1, 0))};
-  const law_t law({{1e5, 0.3}, {1e5, 0.3, 0.5}, {0.1}});
-  mrfluid::dem_system<2, law_t, mrfluid::velocity_verlet> sys(p, box, law, law, walls);
-  const double dt = sys.recommended_time_step();
-  for (int s = 0; s < 3000; ++s) sys.step(dt);
-  const std::size_t rebuilds = sys.neighbours().rebuilds();
-  const long before = allocations.load();
-  for (int s = 0; s < 3000; ++s) sys.step(dt);
-  const long during = allocations.load() - before;
-  CHECK(sys.neighbours().rebuilds() > rebuilds);
-  CHECK(sys.contact_springs().slip_work() > 0);
-  CHECK(during == 0);
+  const auto check = [](auto integ, double step_factor) {
+    mrfluid::particle_set<2> p;
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (int a = 0; a < 20; ++a)
+      for (int b = 0; b < 20; ++b)
+        p.add_with_mass(v2(2.5 * a + 1.5, 2.5 * b + 1.5), 1.0, 1.0, v2(u(rng), u(rng)));
+    const mrfluid::periodic_box<2> box(v2(0, 0), v2(50, 50), {true, false});
+    std::vector<mrfluid::flat_wall<2>> walls{mrfluid::flat_wall<2>::make(v2(0, 0), v2(0, 1)),
+                                             mrfluid::flat_wall<2>::make(v2(0, 50), v2(0, -1), v2(1, 0))};
+    const law_t law({{1e5, 0.3}, {1e5, 0.3, 0.5}, {0.1}});
+    mrfluid::dem_system<2, law_t, decltype(integ)> sys(p, box, law, law, walls, integ);
+    const double dt = step_factor * sys.recommended_time_step();
+    for (int s = 0; s < 3000; ++s) sys.step(dt);
+    const std::size_t rebuilds = sys.neighbours().rebuilds();
+    const long before = allocations.load();
+    for (int s = 0; s < 3000; ++s) sys.step(dt);
+    const long during = allocations.load() - before;
+    CHECK(sys.neighbours().rebuilds() > rebuilds);
+    CHECK(sys.contact_springs().slip_work() > 0);
+    CHECK(during == 0);
+  };
+  check(mrfluid::velocity_verlet{}, 1.0);
+  check(mrfluid::respa<mrfluid::velocity_verlet>(8), 8.0);
 }

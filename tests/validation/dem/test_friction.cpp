@@ -19,6 +19,8 @@
 #include <mrfluid/dem/contact/hertz.hpp>
 #include <mrfluid/dem/contact/linear_spring_dashpot.hpp>
 #include <mrfluid/dem/dem_system.hpp>
+#include <mrfluid/dem/respa.hpp>
+#include <mrfluid/integrate/velocity_verlet.hpp>
 
 namespace {
 
@@ -53,18 +55,19 @@ Law floor_law(double mu, double damping, double mu_r = 0, double youngs = E) {
 
 // One sphere on the floor y = 0 (a wall, normal +y) in a large closed box, at its static overlap
 // under the normal load m g cos θ.
-template <class Law>
+template <class Law, class Integ = mrfluid::central_difference>
 struct on_floor {
-  using system = mrfluid::dem_system<3, Law>;
+  using system = mrfluid::dem_system<3, Law, Integ>;
   system sys;
   v3 gravity;
 
   on_floor(const Law& law, double theta, const v3& v0 = v3::Zero(), const v3& w0 = v3::Zero(),
-           double inertia_factor = 1)
-      : sys(make(law, theta, v0, w0, inertia_factor)),
+           double inertia_factor = 1, Integ integ = {})
+      : sys(make(law, theta, v0, w0, inertia_factor, std::move(integ))),
         gravity(g * std::sin(theta), -g * std::cos(theta), 0) {}
 
-  static system make(const Law& law, double theta, const v3& v0, const v3& w0, double inertia_factor) {
+  static system make(const Law& law, double theta, const v3& v0, const v3& w0, double inertia_factor,
+                     Integ integ) {
     const double k = law.normal().penalty_coefficient(R);
     const double overlap = std::pow(mass * g * std::cos(theta) / k, 2.0 / 3.0);
     mrfluid::particle_set<3> p;
@@ -73,7 +76,7 @@ struct on_floor {
     p.inertia[0] *= inertia_factor;
     const mrfluid::periodic_box<3> box(v3(-1, -1, -1), v3(1, 1, 1), {false, false, false});
     std::vector<mrfluid::flat_wall<3>> walls{mrfluid::flat_wall<3>::make(v3::Zero(), v3(0, 1, 0))};
-    return system(p, box, law, law, walls);
+    return system(p, box, law, law, walls, std::move(integ));
   }
   void add_gravity() { sys.particles().force[0] += mass * gravity; }
   // steps of dt to time t (the driver's forces between evaluate_contacts and finish_step)
@@ -214,13 +217,13 @@ struct impact_result {
   double kinetic_before, kinetic_after, slip_work;
 };
 
-template <class Law>
-impact_result impact(const Law& law, double vn, double vt, double dt_fraction = 0.02) {
+template <class Law, class Integ = mrfluid::central_difference>
+impact_result impact(const Law& law, double vn, double vt, double dt_fraction = 0.02, Integ integ = {}) {
   mrfluid::particle_set<3> p;
   p.add_with_mass(v3(0, R * 1.0001, 0), R, mass, v3(vt, -vn, 0));
   const mrfluid::periodic_box<3> box(v3(-1, -1, -1), v3(1, 1, 1), {false, false, false});
   std::vector<mrfluid::flat_wall<3>> walls{mrfluid::flat_wall<3>::make(v3::Zero(), v3(0, 1, 0))};
-  mrfluid::dem_system<3, Law> sys(p, box, law, law, walls);
+  mrfluid::dem_system<3, Law, Integ> sys(p, box, law, law, walls, std::move(integ));
   const double ke0 = sys.kinetic_energy();
   const double dt = dt_fraction * sys.critical_time_step();
   bool touched = false;
@@ -431,4 +434,28 @@ TEST_CASE(
     CHECK(std::abs(q.omega[0].z() - ref.omega) < 10.0);
     CHECK(std::abs(std::atan(vc / q.velocity[0].y()) * 180 / pi - ref.rebound) < 1.5);
   }
+}
+
+TEST_CASE(
+    "friction with collision sub-stepping (respa<velocity_verlet>, M = 8): rolling, and the Coulomb "
+    "impulse") {
+  // The contact torques are held and sub-stepped like the contact forces (dem/collision_substepping.hpp);
+  // gravity is a slow force kicking at the outer step. The same closed forms and tolerances as the
+  // single-step tests above.
+  using respa = mrfluid::respa<mrfluid::velocity_verlet>;
+  const double theta = 20 * pi / 180;
+  on_floor<hertz_mindlin, respa> s(floor_law<hertz_mindlin>(0.5, 0.5), theta, v3::Zero(), v3::Zero(), 1,
+                                   respa(8));
+  const double dt = 8 * step_of(s), t = 0.02;  // the critical-step check applies to dt / M
+  s.run_to(t, dt);
+  const double v = 5.0 / 7.0 * g * std::sin(theta) * t;
+  CHECK(s.particles().velocity[0].x() == doctest::Approx(v).epsilon(1e-3));
+  CHECK(s.particles().omega[0].z() == doctest::Approx(-v / R).epsilon(2e-3));
+  CHECK(s.sys.integrator().active_particles() == 1);
+  const double mu = 0.1, vn = 0.1, vt = 0.2;
+  const auto r = impact(floor_law<hertz_mindlin>(mu, 0.0, 0.0, 1e10), vn, vt, 0.16, respa(8));
+  CHECK(r.velocity.y() == doctest::Approx(vn).epsilon(1e-4));
+  CHECK(r.velocity.x() == doctest::Approx(vt - 2 * mu * vn).epsilon(1e-4));
+  CHECK(r.omega.z() == doctest::Approx(-5 * mu * vn / R).epsilon(1e-3));
+  CHECK(r.kinetic_before - r.kinetic_after == doctest::Approx(r.slip_work).epsilon(2e-3));
 }
