@@ -28,3 +28,12 @@ foreach(src ${mrfluid_bench_sources})
   target_link_libraries(mrfluid_bench_${name} PRIVATE mrfluid_native benchmark::benchmark)
   target_include_directories(mrfluid_bench_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()
+
+# Peer comparisons (bench/peers/*.cpp): plain programs that run a scene a peer code runs too, from
+# the same start state (bench/lammps_friction.py drives them): mrfluid_peer_<name>.
+file(GLOB mrfluid_peer_sources ${CMAKE_CURRENT_SOURCE_DIR}/peers/*.cpp)
+foreach(src ${mrfluid_peer_sources})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(mrfluid_peer_${name} ${src})
+  target_link_libraries(mrfluid_peer_${name} PRIVATE mrfluid_native)
+endforeach()
