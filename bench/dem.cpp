@@ -22,7 +22,8 @@
 // and the contact history cost; the time step is the frictional law's (the tangential spring is
 // stiffer), so particles_per_s compare per step. dem_step/2D/packing_lammps/friction is the scene
 // of bench/lammps_friction.py (the square packing, not restored, velocity Verlet like LAMMPS'
-// nve/sphere), timed against LAMMPS `pair granular` hertz/material + mindlin in the same run.
+// nve/sphere) under Google Benchmark; the LAMMPS comparison itself runs
+// bench/peers/friction_packing.cpp from the state file both codes read.
 //
 // Reproduce (docs/performance.md):
 //   cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DMRFLUID_NATIVE=ON

@@ -40,7 +40,8 @@ int main(int argc, char** argv) {
       std::istringstream s(line);
       double x, y, vx, vy;
       char c;
-      if (!(s >> x >> c >> y >> c >> vx >> c >> vy)) throw std::runtime_error("bad line in " + std::string(argv[1]) + ": " + line);
+      if (!(s >> x >> c >> y >> c >> vx >> c >> vy))
+        throw std::runtime_error("bad line in " + std::string(argv[1]) + ": " + line);
       p.add_with_mass(v2(x, y), R, m, v2(vx, vy));
     }
     const law_t law({{2e8, 0.3}, {2e8, 0.3, 0.5}});
@@ -59,11 +60,11 @@ int main(int argc, char** argv) {
     out.precision(17);
     const auto& q = sys.particles();
     for (std::size_t i = 0; i < q.size(); ++i)
-      out << q.position[i].x() << ',' << q.position[i].y() << ',' << q.velocity[i].x() << ',' << q.velocity[i].y()
-          << ',' << q.omega[i] << '\n';
+      out << q.position[i].x() << ',' << q.position[i].y() << ',' << q.velocity[i].x() << ','
+          << q.velocity[i].y() << ',' << q.omega[i] << '\n';
     const double n = double(q.size());
-    std::printf("dt %.17g\nparticle_steps_per_s %.6g\ncontacts_per_particle %.4g\n", h, n * double(steps) / seconds,
-                contacts / (double(steps) * n));
+    std::printf("dt %.17g\nparticle_steps_per_s %.6g\ncontacts_per_particle %.4g\n", h,
+                n * double(steps) / seconds, contacts / (double(steps) * n));
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "mrfluid_peer_friction_packing: %s\n", e.what());
