@@ -30,62 +30,47 @@ void* operator new(std::size_t n) {
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
-TEST_CASE("dem_system: no allocation inside step() after warm-up, with and without collision sub-stepping") {
+namespace {
+// 400 spheres with random velocities between a fixed floor and a moving lid (periodic along x):
+// 3000 warm-up steps (the lists and histories grow to their working size), then 3000 steps during
+// which no operator new may run, while the neighbour list is rebuilt.
+template <class Law, class Integ>
+void check_no_allocation(const Law& law, Integ integ, double step_factor, unsigned seed) {
   using v2 = Eigen::Vector2d;
-  // plain velocity Verlet, and respa with 8 contact sub-steps
-  const auto check = [](auto integ) {
-    mrfluid::particle_set<2> p;
-    std::mt19937 rng(4);
-    std::uniform_real_distribution<double> u(-1, 1);
-    for (int a = 0; a < 20; ++a)
-      for (int b = 0; b < 20; ++b)
-        p.add_with_mass(v2(2.5 * a + 1.5, 2.5 * b + 1.5), 1.0, 1.0, v2(u(rng), u(rng)));
-    const mrfluid::periodic_box<2> box(v2(0, 0), v2(50, 50), {true, false});
-    std::vector<mrfluid::flat_wall<2>> walls{mrfluid::flat_wall<2>::make(v2(0, 0), v2(0, 1)),
-                                             mrfluid::flat_wall<2>::make(v2(0, 50), v2(0, -1), v2(1, 0))};
-    const mrfluid::hertz<> law({.youngs_modulus = 1e5, .poisson_ratio = 0.3});
-    mrfluid::dem_system<2, mrfluid::hertz<>, decltype(integ)> sys(p, box, law, law, walls, integ);
-    const double dt = sys.recommended_time_step();
-    for (int s = 0; s < 3000; ++s) sys.step(dt);  // warm-up: lists grow to their working size
-    const std::size_t rebuilds = sys.neighbours().rebuilds();
-    const long before = allocations.load();
-    for (int s = 0; s < 3000; ++s) sys.step(dt);
-    const long during = allocations.load() - before;
-    MESSAGE("rebuilds during the measured steps: " << sys.neighbours().rebuilds() - rebuilds);
-    CHECK(sys.neighbours().rebuilds() > rebuilds);  // rebuilds happened and did not allocate
-    CHECK(during == 0);
-  };
-  check(mrfluid::velocity_verlet{});
-  check(mrfluid::respa<mrfluid::velocity_verlet>(8));
+  mrfluid::particle_set<2> p;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int a = 0; a < 20; ++a)
+    for (int b = 0; b < 20; ++b)
+      p.add_with_mass(v2(2.5 * a + 1.5, 2.5 * b + 1.5), 1.0, 1.0, v2(u(rng), u(rng)));
+  const mrfluid::periodic_box<2> box(v2(0, 0), v2(50, 50), {true, false});
+  std::vector<mrfluid::flat_wall<2>> walls{mrfluid::flat_wall<2>::make(v2(0, 0), v2(0, 1)),
+                                           mrfluid::flat_wall<2>::make(v2(0, 50), v2(0, -1), v2(1, 0))};
+  mrfluid::dem_system<2, Law, Integ> sys(p, box, law, law, walls, integ);
+  const double dt = step_factor * sys.recommended_time_step();
+  for (int s = 0; s < 3000; ++s) sys.step(dt);
+  const std::size_t rebuilds = sys.neighbours().rebuilds();
+  const long before = allocations.load();
+  for (int s = 0; s < 3000; ++s) sys.step(dt);
+  const long during = allocations.load() - before;
+  MESSAGE("rebuilds during the measured steps: " << sys.neighbours().rebuilds() - rebuilds);
+  CHECK(sys.neighbours().rebuilds() > rebuilds);  // rebuilds happened and did not allocate
+  if constexpr (mrfluid::FrictionalContactLaw<Law>) CHECK(sys.contact_springs().slip_work() > 0);
+  CHECK(during == 0);
+}
+}  // namespace
+
+TEST_CASE("dem_system: no allocation inside step() after warm-up, with and without collision sub-stepping") {
+  const mrfluid::hertz<> law({.youngs_modulus = 1e5, .poisson_ratio = 0.3});
+  check_no_allocation(law, mrfluid::velocity_verlet{}, 1.0, 4);
+  check_no_allocation(law, mrfluid::respa<mrfluid::velocity_verlet>(8), 1.0, 4);
 }
 
 TEST_CASE(
     "dem_system with friction: no allocation inside step() after warm-up, with and without sub-stepping") {
-  using v2 = Eigen::Vector2d;
   using law_t = mrfluid::frictional<mrfluid::hertz<>, mrfluid::mindlin_tangential<>,
                                     mrfluid::elastic_plastic_rolling<>>;
-  const auto check = [](auto integ, double step_factor) {
-    mrfluid::particle_set<2> p;
-    std::mt19937 rng(5);
-    std::uniform_real_distribution<double> u(-1, 1);
-    for (int a = 0; a < 20; ++a)
-      for (int b = 0; b < 20; ++b)
-        p.add_with_mass(v2(2.5 * a + 1.5, 2.5 * b + 1.5), 1.0, 1.0, v2(u(rng), u(rng)));
-    const mrfluid::periodic_box<2> box(v2(0, 0), v2(50, 50), {true, false});
-    std::vector<mrfluid::flat_wall<2>> walls{mrfluid::flat_wall<2>::make(v2(0, 0), v2(0, 1)),
-                                             mrfluid::flat_wall<2>::make(v2(0, 50), v2(0, -1), v2(1, 0))};
-    const law_t law({{1e5, 0.3}, {1e5, 0.3, 0.5}, {0.1}});
-    mrfluid::dem_system<2, law_t, decltype(integ)> sys(p, box, law, law, walls, integ);
-    const double dt = step_factor * sys.recommended_time_step();
-    for (int s = 0; s < 3000; ++s) sys.step(dt);
-    const std::size_t rebuilds = sys.neighbours().rebuilds();
-    const long before = allocations.load();
-    for (int s = 0; s < 3000; ++s) sys.step(dt);
-    const long during = allocations.load() - before;
-    CHECK(sys.neighbours().rebuilds() > rebuilds);
-    CHECK(sys.contact_springs().slip_work() > 0);
-    CHECK(during == 0);
-  };
-  check(mrfluid::velocity_verlet{}, 1.0);
-  check(mrfluid::respa<mrfluid::velocity_verlet>(8), 8.0);
+  const law_t law({{1e5, 0.3}, {1e5, 0.3, 0.5}, {0.1}});
+  check_no_allocation(law, mrfluid::velocity_verlet{}, 1.0, 5);
+  check_no_allocation(law, mrfluid::respa<mrfluid::velocity_verlet>(8), 8.0, 5);
 }

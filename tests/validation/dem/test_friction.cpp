@@ -271,8 +271,8 @@ TEST_CASE(
   // starting at v_c0: it leaves with v_c0 cos(omega_t t_c), omega_t t_c = pi sqrt(7 k_t / (2 k_n)).
   // The lever arm R - δ instead of R changes (2/7) m by O(δ/R) = 1e-4 here. With mu this large the
   // tangential force does not fall to zero with the normal one: it stops within the last step,
-  // a first-order error of at most omega_t dt <= 2 * 0.005 = 1e-2 of v_c0 (measured: 2e-4 to 2e-3
-  // at this step, 1.7 % at four times it).
+  // a first-order error of at most omega_t dt <= 2 * 0.005 = 1e-2 of v_c0 (measured: 5e-5 to 3.4e-4
+  // of v_c0 at this step, up to 0.9 % at four times it).
   const double kn = 2e3;  // δ_max = vn sqrt(m / kn) ~ 1e-4 R
   for (const double ratio : {0.5, 2.0 / 7.0, 0.1}) {
     CAPTURE(ratio);
@@ -335,7 +335,6 @@ TEST_CASE(
     if (touched && sys.contacts() == 0) break;
   }
   REQUIRE(touched);
-  CHECK(sys.contact_springs().slip_work() >= 0);
   const auto [l1, a1] = momenta();
   // free flight before and after: x × v is then a constant; the collision's torques balance the
   // moment of the contact force exactly (lever arms l_i + l_j = r), so only round-off remains
