@@ -14,6 +14,7 @@ option(MRFLUID_INSTALL "Generate the install target" ${MRFLUID_IS_TOP_LEVEL})
 option(MRFLUID_NATIVE "Compile benchmarks and examples with -march=native" OFF)
 option(MRFLUID_SANITIZE "Build tests with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MRFLUID_WERROR "Treat warnings as errors in the project's own targets" OFF)
+option(MRFLUID_OPENMP "Run the hot loops on all cores with OpenMP (the compiler's runtime), when found" ON)
 option(MRFLUID_SCENE_FILES "mrfluid::scene: JSON scene files and command lines (nlohmann-json3-dev, libcli11-dev)" ON)
 
 # A good guest: the host's build type and flags are never touched when mrfluid is a subproject
@@ -33,6 +34,20 @@ target_include_directories(mrfluid INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(mrfluid INTERFACE cxx_std_20)
 target_link_libraries(mrfluid INTERFACE Eigen3::Eigen)
+
+# ---- threads (core/parallel.hpp): exported with the target, so a downstream project inherits them
+set(MRFLUID_OPENMP_FOUND OFF)
+if(MRFLUID_OPENMP)
+  find_package(OpenMP COMPONENTS CXX)
+  if(OpenMP_CXX_FOUND)
+    set(MRFLUID_OPENMP_FOUND ON)
+    target_link_libraries(mrfluid INTERFACE OpenMP::OpenMP_CXX)
+    target_compile_definitions(mrfluid INTERFACE MRFLUID_OPENMP=1)
+  else()
+    message(STATUS "mrfluid: OpenMP not found: the library runs on one thread")
+  endif()
+endif()
+message(STATUS "mrfluid: threads (OpenMP): ${MRFLUID_OPENMP_FOUND}")
 
 # ---- scene files and command lines (plan/scene_file.hpp, plan/scene_command_line.hpp) ------
 # A separate target, so that a project that only includes the models needs neither package.

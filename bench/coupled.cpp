@@ -22,6 +22,8 @@
 #include <numbers>
 #include <random>
 
+#include "threads.hpp"
+
 namespace {
 
 using namespace mrfluid;
@@ -94,6 +96,7 @@ void set_counters(benchmark::State& state, int substeps) {
 
 template <class Streaming>
 void BM_coupled_seed_shear(benchmark::State& state) {
+  const auto threads = bench::threads_of(state, 0);
   using magnet = mutual_dipole<2>;
   auto dem = make_dem();
   const double dt_dem = dem.recommended_time_step();
@@ -107,11 +110,13 @@ void BM_coupled_seed_shear(benchmark::State& state) {
 }
 BENCHMARK(BM_coupled_seed_shear<two_lattice>)
     ->Name("BM_coupled_seed_shear/mutual")
-    ->Unit(benchmark::kMillisecond);
+    ->ArgName("threads")
+    ->Apply([](auto* b) { bench::per_thread_count(b); }) -> Unit(benchmark::kMillisecond);
 // the same scene with the in-place AA streaming (one population array: half the memory traffic)
 BENCHMARK(BM_coupled_seed_shear<aa_pattern>)
     ->Name("BM_coupled_seed_shear/mutual_aa")
-    ->Unit(benchmark::kMillisecond);
+    ->ArgName("threads")
+    ->Apply([](auto* b) { bench::per_thread_count(b); }) -> Unit(benchmark::kMillisecond);
 
 void BM_stepper(benchmark::State& state) {
   using magnet = fixed_dipole<2>;

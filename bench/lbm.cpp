@@ -1,5 +1,6 @@
-// Fluid update throughput: the library's lattice_fluid and hand-written reference kernels,
-// single-threaded, against the memory-bandwidth roofline (bench/roofline.hpp).
+// Fluid update throughput: the library's lattice_fluid (1 and 2 threads, the last argument; wall
+// time) and hand-written single-threaded reference kernels, against the memory-bandwidth roofline
+// (bench/roofline.hpp, one core).
 //
 // Counters: MLUPS        million lattice-node updates per second;
 //           roofline_pct MLUPS as a percentage of B / (2 Q sizeof(Real)), B the best of a STREAM
@@ -31,6 +32,7 @@
 
 #include "reference_lbm.hpp"
 #include "roofline.hpp"
+#include "threads.hpp"
 
 namespace {
 
@@ -137,6 +139,7 @@ void BM_reference_D3Q19(benchmark::State& state) {
 template <class L, class Real, class Streaming, class Collision = mrfluid::bgk>
 void BM_library(benchmark::State& state) {
   using fluid_t = mrfluid::lattice_fluid<L, Collision, Real, Streaming>;
+  const auto threads = mrfluid::bench::threads_of(state, int(fluid_t::D));
   typename fluid_t::params p;
   std::size_t nodes = 1;
   for (std::size_t a = 0; a < fluid_t::D; ++a) {
@@ -167,8 +170,14 @@ void BM_library(benchmark::State& state) {
 template <class Real>
 void register_cases(const char* real) {
   const std::string r = std::string("<") + real + ">";
+  // the hand-written references run on one thread, the library with 1 and 2 (last argument)
   const auto add = [&](const std::string& name, auto fn, std::vector<std::int64_t> args) {
-    benchmark::RegisterBenchmark((name + r).c_str(), fn)->Args(args)->Unit(benchmark::kMillisecond);
+    auto* b = benchmark::RegisterBenchmark((name + r).c_str(), fn)->Unit(benchmark::kMillisecond);
+    if (name.find("library") != std::string::npos) {
+      mrfluid::bench::per_thread_count(b, args);
+    } else {
+      b->Args(args);
+    }
   };
   for (const auto& [nx, ny] : {std::pair<std::int64_t, std::int64_t>{475, 201}, {2048, 2048}}) {
     add("D2Q9_pull_reference", BM_reference_D2Q9_pull<Real>, {nx, ny});

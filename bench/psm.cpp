@@ -43,6 +43,7 @@
 #include <vector>
 
 #include "roofline.hpp"
+#include "threads.hpp"
 
 namespace {
 
@@ -108,6 +109,7 @@ scene scene_for(const benchmark::State& state) {
 
 template <class Collision>
 void BM_fluid(benchmark::State& state) {
+  const auto threads = mrfluid::bench::threads_of(state, 4);
   const scene s = scene_for(state);
   mrfluid::lattice_fluid<mrfluid::D2Q9, Collision> fluid(fluid_params<Collision>(s));
   for (auto _ : state) {
@@ -119,6 +121,7 @@ void BM_fluid(benchmark::State& state) {
 
 template <class Policy>
 void BM_psm_step(benchmark::State& state) {
+  const auto threads = mrfluid::bench::threads_of(state, 4);
   const scene s = scene_for(state);
   mrfluid::solid_coverage<2> cov(mrfluid::lattice_extent<2>{{int(s.nx), int(s.ny)}, {true, !s.walls}});
   cov.build(s.x, s.r, s.v, s.w);
@@ -132,6 +135,7 @@ void BM_psm_step(benchmark::State& state) {
 
 template <class Policy>
 void BM_psm_coupled(benchmark::State& state) {
+  const auto threads = mrfluid::bench::threads_of(state, 4);
   scene s = scene_for(state);
   mrfluid::solid_coverage<2> cov(mrfluid::lattice_extent<2>{{int(s.nx), int(s.ny)}, {true, !s.walls}});
   mrfluid::lattice_fluid<mrfluid::D2Q9, Policy> fluid(fluid_params<Policy>(s));
@@ -147,6 +151,7 @@ void BM_psm_coupled(benchmark::State& state) {
 }
 
 void BM_coverage_build(benchmark::State& state) {
+  const auto threads = mrfluid::bench::threads_of(state, 4);
   const scene s = scene_for(state);
   mrfluid::solid_coverage<2> cov(mrfluid::lattice_extent<2>{{int(s.nx), int(s.ny)}, {true, !s.walls}});
   for (auto _ : state) {
@@ -168,8 +173,10 @@ void register_cases() {
   using superposition_trt = mrfluid::psm<mrfluid::trt, W::noble_torczynski, S::superposition>;
   for (const auto& args :
        {std::vector<std::int64_t>{475, 201, 1, 341}, std::vector<std::int64_t>{2048, 2048, 0, 14836}}) {
+    // every case with 1 and 2 threads (its last argument)
     const auto add = [&](const char* name, auto fn) {
-      benchmark::RegisterBenchmark(name, fn)->Args(args)->Unit(benchmark::kMillisecond);
+      mrfluid::bench::per_thread_count(benchmark::RegisterBenchmark(name, fn)->Unit(benchmark::kMillisecond),
+                                       args);
     };
     add("D2Q9_bgk", BM_fluid<mrfluid::bgk>);
     add("D2Q9_trt", BM_fluid<mrfluid::trt>);
@@ -180,12 +187,14 @@ void register_cases() {
     add("D2Q9_psm_seed_coupled", BM_psm_coupled<seed>);
     add("D2Q9_psm_trt_seed_coupled", BM_psm_coupled<seed_trt>);
     // No particle at all: the psm policy's overhead over its fluid collision when nothing is covered.
-    benchmark::RegisterBenchmark("D2Q9_psm_no_particles_step", BM_psm_step<seed>)
-        ->Args({args[0], args[1], args[2], 0})
-        ->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark("D2Q9_psm_trt_no_particles_step", BM_psm_step<seed_trt>)
-        ->Args({args[0], args[1], args[2], 0})
-        ->Unit(benchmark::kMillisecond);
+    mrfluid::bench::per_thread_count(
+        benchmark::RegisterBenchmark("D2Q9_psm_no_particles_step", BM_psm_step<seed>)
+            ->Unit(benchmark::kMillisecond),
+        {args[0], args[1], args[2], 0});
+    mrfluid::bench::per_thread_count(
+        benchmark::RegisterBenchmark("D2Q9_psm_trt_no_particles_step", BM_psm_step<seed_trt>)
+            ->Unit(benchmark::kMillisecond),
+        {args[0], args[1], args[2], 0});
     add("coverage_build", BM_coverage_build);
   }
 }

@@ -19,7 +19,10 @@ function(mrfluid_add_test)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
-  set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT})
+  # ctest runs tests side by side on every core: each test on one thread (unit_threads sets its own
+  # counts), and idle OpenMP threads sleep instead of spinning on a core another test needs.
+  set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT}
+    ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
 endfunction()
 
 # mrfluid_add_failtest(NAME <name> SOURCE <file> REGEX <expected diagnostic>)

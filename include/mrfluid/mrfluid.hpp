@@ -10,6 +10,7 @@
 #include "mrfluid/config.hpp"
 #include "mrfluid/core/box.hpp"
 #include "mrfluid/core/errors.hpp"
+#include "mrfluid/core/parallel.hpp"
 #include "mrfluid/core/particles.hpp"
 #include "mrfluid/core/units.hpp"
 #include "mrfluid/coupling/coupled_stepper.hpp"

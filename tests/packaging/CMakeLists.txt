@@ -5,9 +5,9 @@ set(work ${CMAKE_CURRENT_BINARY_DIR})
 add_test(NAME packaging_find_package
   COMMAND ${CMAKE_COMMAND}
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DCONSUMER_DIR=${consumer}
-    -DWORK_DIR=${work}/find_package -DMODE=find_package -DEXPECT_SCENE=${MRFLUID_SCENE_FILES} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
+    -DWORK_DIR=${work}/find_package -DMODE=find_package -DEXPECT_SCENE=${MRFLUID_SCENE_FILES} -DEXPECT_THREADS=${MRFLUID_OPENMP_FOUND} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
 add_test(NAME packaging_add_subdirectory
   COMMAND ${CMAKE_COMMAND}
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DCONSUMER_DIR=${consumer}
-    -DWORK_DIR=${work}/add_subdirectory -DMODE=add_subdirectory -DEXPECT_SCENE=${MRFLUID_SCENE_FILES} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
+    -DWORK_DIR=${work}/add_subdirectory -DMODE=add_subdirectory -DEXPECT_SCENE=${MRFLUID_SCENE_FILES} -DEXPECT_THREADS=${MRFLUID_OPENMP_FOUND} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
 set_tests_properties(packaging_find_package packaging_add_subdirectory PROPERTIES LABELS packaging TIMEOUT 600)

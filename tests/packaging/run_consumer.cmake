@@ -19,7 +19,8 @@ else()
 endif()
 # the host's own Release flags (the macro is checked by main.cpp): mrfluid must keep them
 run(${CMAKE_COMMAND} -S ${CONSUMER_DIR} -B ${WORK_DIR}/build -DCMAKE_BUILD_TYPE=Release
-    "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -DNDEBUG -DMRFLUID_CONSUMER_HOST_FLAGS" ${args})
+    "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -DNDEBUG -DMRFLUID_CONSUMER_HOST_FLAGS"
+    -DMRFLUID_CONSUMER_EXPECT_THREADS=${EXPECT_THREADS} ${args})
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
 run(${WORK_DIR}/build/consumer)
 if(EXPECT_SCENE)  # mrfluid was built with MRFLUID_SCENE_FILES: the consumer must have found it

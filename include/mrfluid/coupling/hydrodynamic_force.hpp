@@ -19,10 +19,13 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstddef>
+#include <span>
+#include <string>
 #include <type_traits>
 #include <vector>
 
 #include "mrfluid/core/errors.hpp"
+#include "mrfluid/core/parallel.hpp"
 #include "mrfluid/coupling/coupling_units.hpp"
 #include "mrfluid/coupling/solid_fraction.hpp"
 
@@ -36,6 +39,25 @@ struct hydrodynamic_loads {
   using angular = std::conditional_t<Dim == 2, Real, Eigen::Matrix<Real, 3, 1>>;
   std::vector<vector> force;
   std::vector<angular> torque;
+
+  /// A particle's force and torque together (the sums of sum_hydrodynamic_loads).
+  struct load {
+    vector force = vector::Zero();
+    angular torque = angular_zero();
+    load& operator+=(const load& o) {
+      force += o.force, torque += o.torque;
+      return *this;
+    }
+  };
+  std::vector<load> total, partial;  ///< sum_hydrodynamic_loads' work space
+
+  static angular angular_zero() {
+    if constexpr (Dim == 2) {
+      return Real(0);
+    } else {
+      return angular::Zero();
+    }
+  }
 
   void resize(std::size_t n) {
     force.assign(n, vector::Zero());
@@ -53,20 +75,28 @@ struct hydrodynamic_loads {
   }
 };
 
-/// Sums the PSM entry forces of the last collision into per-particle force and torque.
+/// Sums the PSM entry forces of the last collision into per-particle force and torque, in the
+/// map's fixed order (solid_coverage::reduce_per_particle), so the loads do not depend on the
+/// thread count. `particles` must be the count the map was built for.
 template <int Dim, class Real>
 void sum_hydrodynamic_loads(const solid_coverage<Dim, Real>& coverage, std::size_t particles,
                             hydrodynamic_loads<Dim, Real>& out) {
+  require(particles == coverage.particle_count() || coverage.entries().empty(), "particles", particles,
+          "must be the number of particles the coverage map was built for (" +
+              std::to_string(coverage.particle_count()) + ")");
   out.resize(particles);
-  for (const auto& e : coverage.entries()) {
-    const auto p = static_cast<std::size_t>(e.particle);
-    require(p < particles, "particle index", p, "the coverage map refers to more particles than given");
-    out.force[p] += e.force;
+  using load = typename hydrodynamic_loads<Dim, Real>::load;
+  out.total.assign(particles, load{});
+  coverage.reduce_per_particle(std::span<load>(out.total), out.partial, [](const auto& e) {
     if constexpr (Dim == 2) {
-      out.torque[p] += e.offset[0] * e.force[1] - e.offset[1] * e.force[0];
+      return load{e.force, e.offset[0] * e.force[1] - e.offset[1] * e.force[0]};
     } else {
-      out.torque[p] += e.offset.cross(e.force);
+      return load{e.force, e.offset.cross(e.force)};
     }
+  });
+  for (std::size_t p = 0; p < coverage.particle_count(); ++p) {
+    out.force[p] = out.total[p].force;
+    out.torque[p] = out.total[p].torque;
   }
 }
 
@@ -85,23 +115,29 @@ void add_hydrodynamic_loads(const hydrodynamic_loads<Dim, Real>& loads, const co
                             Particles& particles) {
   require(loads.force.size() == particles.size(), "hydrodynamic loads", loads.force.size(),
           "one load per particle is needed");
-  for (std::size_t p = 0; p < particles.size(); ++p) {
-    const double r = static_cast<double>(particles.radius[p]);
-    const double fs = units.hydrodynamic_force_to_physical(1.0, r);
-    const double ts = units.hydrodynamic_torque_to_physical(1.0, r);
-    for (int a = 0; a < Dim; ++a) {
-      particles.force[p][a] +=
-          static_cast<typename Particles::real>(fs * static_cast<double>(loads.force[p][a]));
-    }
-    if constexpr (Dim == 2) {
-      particles.torque[p] += static_cast<typename Particles::real>(ts * static_cast<double>(loads.torque[p]));
-    } else {
-      for (int a = 0; a < 3; ++a) {
-        particles.torque[p][a] +=
-            static_cast<typename Particles::real>(ts * static_cast<double>(loads.torque[p][a]));
-      }
-    }
-  }
+  parallel_for(
+      particles.size(),
+      [&](std::size_t first, std::size_t last) {
+        for (std::size_t p = first; p < last; ++p) {
+          const double r = static_cast<double>(particles.radius[p]);
+          const double fs = units.hydrodynamic_force_to_physical(1.0, r);
+          const double ts = units.hydrodynamic_torque_to_physical(1.0, r);
+          for (int a = 0; a < Dim; ++a) {
+            particles.force[p][a] +=
+                static_cast<typename Particles::real>(fs * static_cast<double>(loads.force[p][a]));
+          }
+          if constexpr (Dim == 2) {
+            particles.torque[p] +=
+                static_cast<typename Particles::real>(ts * static_cast<double>(loads.torque[p]));
+          } else {
+            for (int a = 0; a < 3; ++a) {
+              particles.torque[p][a] +=
+                  static_cast<typename Particles::real>(ts * static_cast<double>(loads.torque[p][a]));
+            }
+          }
+        }
+      },
+      2048);
 }
 
 }  // namespace mrfluid

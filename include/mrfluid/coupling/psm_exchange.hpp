@@ -29,6 +29,7 @@
 
 #include "mrfluid/core/box.hpp"
 #include "mrfluid/core/errors.hpp"
+#include "mrfluid/core/parallel.hpp"
 #include "mrfluid/core/particles.hpp"
 #include "mrfluid/core/units.hpp"
 #include "mrfluid/coupling/coupling_units.hpp"
@@ -49,6 +50,8 @@ class psm_exchange {
 
   /// Relative tolerance of the consistency checks (tau, viscosity, box length).
   static constexpr double consistency_tolerance = 1e-9;
+  /// Particles below which a thread is not worth its start in the per-particle loops.
+  static constexpr std::size_t per_particle_chunk = 2048;
 
   /// `fluid` is any lattice_fluid (its extent, boundaries, tau and viscosity are checked against
   /// `units` and `box`); `particles` the number of particles the loads are kept for.
@@ -85,12 +88,17 @@ class psm_exchange {
   void map_particles(const particles_type& p) {
     const Real inv_h = Real(1) / h_;
     const Real inv_c = dt_ * inv_h;  // 1 / (h / dt)
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      x_[i] = (p.position[i] - lower_) * inv_h;
-      r_[i] = p.radius[i] * inv_h;
-      v_[i] = p.velocity[i] * inv_c;
-      w_[i] = p.omega[i] * dt_;
-    }
+    parallel_for(
+        p.size(),
+        [&](std::size_t first, std::size_t last) {
+          for (std::size_t i = first; i < last; ++i) {
+            x_[i] = (p.position[i] - lower_) * inv_h;
+            r_[i] = p.radius[i] * inv_h;
+            v_[i] = p.velocity[i] * inv_c;
+            w_[i] = p.omega[i] * dt_;
+          }
+        },
+        per_particle_chunk);
     coverage_->build(x_, r_, v_, w_);
   }
 

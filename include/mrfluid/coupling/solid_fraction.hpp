@@ -32,15 +32,18 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <numbers>
 #include <span>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "mrfluid/concepts/collision.hpp"
 #include "mrfluid/config.hpp"
 #include "mrfluid/core/errors.hpp"
+#include "mrfluid/core/parallel.hpp"
 #include "mrfluid/core/sizes.hpp"
 
 namespace mrfluid {
@@ -280,9 +283,13 @@ inline constexpr int max_corner_lines = 64;
 /// the overlap was found in, so that offset is right across periodic edges. Cells are found from
 /// the bounding box [x - r, x + r]; cells beyond a walled axis are skipped. Along a periodic axis
 /// the particle must fit in the lattice (2r + 2 <= n) so that no cell is reached from two images.
+///
+/// With a row range [row0, row1) only the cells of those rows (linear row index y + ny z of the
+/// folded cell) are visited, in the same order (solid_coverage's bands).
 template <int Dim, class Real, class F>
 void for_each_covered_cell(const lattice_extent<Dim>& lat, const Eigen::Matrix<Real, Dim, 1>& x, Real r,
-                           F&& f) {
+                           F&& f, std::size_t row0 = 0,
+                           std::size_t row1 = std::numeric_limits<std::size_t>::max()) {
   using vec = Eigen::Matrix<Real, Dim, 1>;
   std::array<int, Dim> lo{}, hi{};
   for (int k = 0; k < Dim; ++k) {
@@ -310,8 +317,17 @@ void for_each_covered_cell(const lattice_extent<Dim>& lat, const Eigen::Matrix<R
       std::array<detail::corner_line<Real>, max_corner_lines> col, row;  // NOLINT: set before use
       for (int c = 0; c < columns; ++c)
         col[std::size_t(c)] = detail::corner_line<Real>::column(Real(lo[0] + c) - x[0], r);
-      for (int w = 0; w < rows; ++w)
-        row[std::size_t(w)] = detail::corner_line<Real>::row(Real(lo[1] + w) - x[1], r);
+      // (row lines only next to a row of cells in [row0, row1): the other rows are skipped below)
+      const auto in_rows = [&](int w) {
+        if (w < 0 || w + 1 >= rows) return false;
+        const int v = (lo[1] + w) % lat.n[1];
+        const auto y = std::size_t(v < 0 ? v + lat.n[1] : v);
+        return y >= row0 && y < row1;
+      };
+      for (int w = 0; w < rows; ++w) {
+        if (in_rows(w) || in_rows(w - 1))
+          row[std::size_t(w)] = detail::corner_line<Real>::row(Real(lo[1] + w) - x[1], r);
+      }
       // Per column and row of cells: the folded node coordinate, the tests' extent and the offset
       // of the cell centre (the same values as the per-cell path's).
       std::array<int, max_corner_lines> fold_x, fold_y;                      // NOLINT: set before use
@@ -336,6 +352,7 @@ void for_each_covered_cell(const lattice_extent<Dim>& lat, const Eigen::Matrix<R
         off_y[k] = y0 + Real(0.5) - x[1];
       }
       for (std::size_t w0 = 0; w0 + 1 < std::size_t(rows); ++w0) {
+        if (std::size_t(fold_y[w0]) < row0 || std::size_t(fold_y[w0]) >= row1) continue;
         for (std::size_t c0 = 0; c0 + 1 < std::size_t(columns); ++c0) {
           const Real g = detail::disc_cell_area(ext_x[c0], ext_y[w0], r, [&](int k) {
             // corner k: 0 (x1, y1), 1 (x0, y1), 2 (x1, y0), 3 (x0, y0)
@@ -361,7 +378,9 @@ void for_each_covered_cell(const lattice_extent<Dim>& lat, const Eigen::Matrix<R
       int w = i[kk] % lat.n[kk];
       node[kk] = w < 0 ? w + lat.n[kk] : w;
     }
-    const Real g = cell_solid_fraction<Dim, Real>(x, r, corner);
+    std::size_t row = static_cast<std::size_t>(node[1]);
+    if constexpr (Dim == 3) row += static_cast<std::size_t>(lat.n[1]) * static_cast<std::size_t>(node[2]);
+    const Real g = row >= row0 && row < row1 ? cell_solid_fraction<Dim, Real>(x, r, corner) : Real(0);
     if (g > Real(0)) f(node, static_cast<const vec&>(offset), g);
     int k = 0;
     for (; k < Dim; ++k) {
@@ -421,6 +440,12 @@ class solid_coverage {
     words_per_row_ = (nx_ + 63) / 64;
     row_first_.assign(head_.size() / nx_ + 1, 0);
     bits_.assign((row_first_.size() - 1) * words_per_row_, 0);
+    shared_.assign((head_.size() + 63) / 64, 0);
+    const std::size_t rows = row_first_.size() - 1;
+    rows_per_band_ = std::max<std::size_t>(1, nodes_per_band / nx_);
+    bands_.resize((rows + rows_per_band_ - 1) / rows_per_band_);
+    for (std::size_t b = 0; b < bands_.size(); ++b)
+      bands_[b].row0 = b * rows_per_band_, bands_[b].row1 = std::min(rows, (b + 1) * rows_per_band_);
   }
 
   [[nodiscard]] const lattice_extent<Dim>& extent() const noexcept { return lat_; }
@@ -436,8 +461,8 @@ class solid_coverage {
     (void)require_allocation(n, sizeof(index) + 1, "lattice_extent.n", detail::extent_text(lat.n));
     return n;
   }
-  [[nodiscard]] const std::vector<entry>& entries() const noexcept { return entries_; }
-  [[nodiscard]] std::vector<entry>& entries() noexcept { return entries_; }
+  [[nodiscard]] std::span<const entry> entries() const noexcept { return {entries_.data(), count_}; }
+  [[nodiscard]] std::span<entry> entries() noexcept { return {entries_.data(), count_}; }
   /// One node's view for lbm/psm.hpp, handed to the collision in its context (concepts/collision.hpp,
   /// NodeField): the map's entries and the node's first entry. Valid until the next build().
   struct cell_view {
@@ -471,13 +496,48 @@ class solid_coverage {
     }
     return c;
   }
-  /// After a sweep with run cells: their forces into the entries.
-  void finish() noexcept {
-    for (std::size_t k = 0; k < slots_; ++k) {
-      entry& e = entries_[static_cast<std::size_t>(slot_entry_[k])];
-      for (std::size_t a = 0; a < std::size_t(Dim); ++a)
-        e.force[static_cast<Eigen::Index>(a)] = slot_force_[a][k];
-    }
+  /// After a sweep with run cells: their forces into the entries (each band's by the thread that
+  /// built it).
+  void finish() {
+    for_each_band_chunk([&](std::size_t b0, std::size_t b1) {
+      const std::size_t end = b1 < bands_.size() ? bands_[b1].first_slot : slots_;
+      for (std::size_t k = bands_[b0].first_slot; k < end; ++k) {
+        entry& e = entries_[static_cast<std::size_t>(slot_entry_[k])];
+        for (std::size_t a = 0; a < std::size_t(Dim); ++a)
+          e.force[static_cast<Eigen::Index>(a)] = slot_force_[a][k];
+      }
+    });
+  }
+
+  /// Rows per band: the map's unit of work for threads (nodes_per_band whole rows). A sweep whose
+  /// threads take the rows of the same band chunks (lattice_fluid does) reads what its own thread
+  /// built.
+  [[nodiscard]] std::size_t rows_per_band() const noexcept { return rows_per_band_; }
+
+  /// For each particle p, out[p] = the sum over its entries of term(entry), in a fixed order that
+  /// does not depend on the thread count: each band sums its particles' entries (in entry order,
+  /// on the band's thread) into `partial` (one T per (particle, band) pair), then each particle's
+  /// partials are added to out[p] in band order. out must hold particle_count() values.
+  template <class T, class Term>
+  void reduce_per_particle(std::span<T> out, std::vector<T>& partial, Term&& term) const {
+    partial.resize(band_range_.size());
+    for_each_band_chunk([&](std::size_t b0, std::size_t b1) {
+      for (std::size_t k = band_pair_first_[b0]; k < band_pair_first_[b1]; ++k) {
+        T sum{};
+        for (std::size_t e = band_range_[k][0]; e < band_range_[k][1]; ++e) sum += term(entries_[e]);
+        partial[k] = sum;
+      }
+    });
+    const std::size_t n = particle_count();
+    require(out.size() >= n, "out", out.size(), "one value per particle of the map is needed");
+    parallel_for(
+        n,
+        [&](std::size_t first, std::size_t last) {
+          for (std::size_t p = first; p < last; ++p)
+            for (std::size_t j = pair_begin_[p]; j < pair_begin_[p + 1]; ++j)
+              out[p] += partial[pair_slot_[j]];
+        },
+        256);
   }
 
   /// First entry of a node (none for a pure fluid node); follow entry::next.
@@ -506,22 +566,17 @@ class solid_coverage {
     return std::min(g, Real(1));
   }
 
-  void clear() noexcept {
-    for (const entry& e : entries_) head_[e.node] = none;
-    entries_.clear();
-    if (bits_dirty_) {  // a build() that threw before find_runs(): bits the runs do not reflect
-      std::fill(bits_.begin(), bits_.end(), std::uint64_t(0));
-      bits_dirty_ = false;
-    } else {
-      for (const node_run& r : runs_) {
-        const std::size_t row = r.lo / nx_, x0 = r.lo - row * nx_, x1 = r.hi - row * nx_;
-        std::uint64_t* w = bits_.data() + row * words_per_row_;
-        for (std::size_t k = x0 / 64; k <= (x1 - 1) / 64; ++k) w[k] = 0;
-      }
-    }
-    if (!runs_.empty()) std::fill(row_first_.begin(), row_first_.end(), std::size_t(0));
+  /// Empties the map (every node pure fluid).
+  void clear() {
+    // each band by the thread that built it (its heads and bits stay in that core's cache)
+    for_each_band_chunk([&](std::size_t first, std::size_t last) {
+      for (std::size_t b = first; b < last; ++b) clear_band(bands_[b]);
+    });
+    count_ = 0;
     runs_.clear();
+    std::fill(row_first_.begin(), row_first_.end(), std::size_t(0));
     slots_ = 0;
+    pair_begin_.assign(1, 0);
   }
 
   /// Rebuilds the map from particle centres x, radii r, velocities v and angular velocities w, all
@@ -531,50 +586,43 @@ class solid_coverage {
              const std::vector<Angular>& w) {
     require(r.size() == x.size() && v.size() == x.size() && w.size() == x.size(), "particle arrays", x.size(),
             "positions, radii, velocities and angular velocities must have the same length");
+    require(x.size() < std::size_t(INT32_MAX), "particles", x.size(), "at most 2^31 - 1");
     clear();
-    for (std::size_t p = 0; p < x.size(); ++p) {
-      if (!(r[p] > Real(0))) require(false, "radius[" + std::to_string(p) + "]", r[p], "must be positive");
-      for_each_covered_cell<Dim, Real>(
-          lat_, x[p], r[p], [&](const std::array<int, Dim>& cell, const vector& off, Real g) {
-            const std::size_t node = lat_.linear(cell);
-            const index next = head_[node];
-            head_[node] = static_cast<index>(entries_.size());
-            mark(cell);
-            entries_.push_back(
-                {node, static_cast<index>(p), next, g, off, v[p] + cross(w[p], off), vector::Zero()});
-          });
+    bin_particles(x, r);  // checks every particle first: the band sweeps below do not throw
+    // Each band maps its particles into its own rows, in particle order, with its own entries,
+    // links, bits, shared nodes and runs (so a thread reads back what it wrote); the bands are then
+    // placed one after the other.
+    const std::size_t chunks = chunk_count(bands_.size());
+    parallel_chunks(bands_.size(), chunks, [&](std::size_t c, std::size_t first, std::size_t last) {
+      for (std::size_t b = first; b < last; ++b) map_band(b, c == 0, x, r, v, w);
+    });
+    std::size_t runs = 0;
+    for (band_state& b : bands_) {
+      if (!b.direct) b.first = count_, count_ += b.count;
+      b.first_run = runs, b.first_slot = slots_;
+      runs += b.runs.size(), slots_ += b.slots;
     }
-    require(entries_.size() < std::size_t(INT32_MAX), "coverage entries", entries_.size(),
+    require(count_ < std::size_t(INT32_MAX), "coverage entries", count_,
             "at most 2^31 - 1 (node, particle) overlaps");
-    // The multi-particle rule: scale a cell's fractions down to a total of one.
-    for (entry& e : entries_) {
-      const index first = head_[e.node];
-      if (entries_[static_cast<std::size_t>(first)].next == none) continue;  // a single particle
-      if (&entries_[static_cast<std::size_t>(first)] != &e) continue;        // handle each node once
-      Real sum = 0;
-      for (index k = first; k != none; k = entries_[static_cast<std::size_t>(k)].next) {
-        sum += entries_[static_cast<std::size_t>(k)].gamma;
-      }
-      if (sum > Real(1)) {
-        for (index k = first; k != none; k = entries_[static_cast<std::size_t>(k)].next) {
-          entries_[static_cast<std::size_t>(k)].gamma /= sum;
-        }
-      }
-    }
-    if (slot_entry_.size() < entries_.size()) {  // room for a run cell per entry (grows only)
-      slot_entry_.resize(entries_.size());
-      slot_gamma_.resize(entries_.size());
+    if (entries_.size() < count_) entries_.resize(count_);  // the storage grows only
+    runs_.resize(runs);
+    if (slot_entry_.size() < slots_) {
+      slot_entry_.resize(slots_);
+      slot_gamma_.resize(slots_);
       for (std::size_t a = 0; a < std::size_t(Dim); ++a)
-        slot_velocity_[a].resize(entries_.size()), slot_force_[a].resize(entries_.size());
+        slot_velocity_[a].resize(slots_), slot_force_[a].resize(slots_);
     }
-    if (bits_dirty_) find_runs();
+    for_each_band_chunk([&](std::size_t first, std::size_t last) {
+      for (std::size_t b = first; b < last; ++b) place_band(b);
+    });
+    row_first_.back() = runs_.size();
   }
 
   /// Refreshes the solid velocity of every entry, V + omega x offset, keeping the fractions (for a
   /// particle whose velocity changed but whose position did not, e.g. a fixed axis of rotation).
   template <class Angular>
   void set_velocities(const std::vector<vector>& v, const std::vector<Angular>& w) {
-    for (entry& e : entries_) {
+    for (entry& e : entries()) {
       const auto p = static_cast<std::size_t>(e.particle);
       require(p < v.size() && p < w.size(), "particle velocities", v.size(), "one per particle of the map");
       e.velocity = v[p] + cross(w[p], e.offset);
@@ -592,6 +640,9 @@ class solid_coverage {
     build(ps.position, ps.radius, ps.velocity, ps.omega);
   }
 
+  /// The number of particles of the last build.
+  [[nodiscard]] std::size_t particle_count() const noexcept { return pair_begin_.size() - 1; }
+
   /// omega x r: in 2D omega is the z-component, so omega x (rx, ry) = omega (-ry, rx).
   template <class Angular>
   static vector cross(const Angular& w, const vector& off) noexcept {
@@ -602,88 +653,277 @@ class solid_coverage {
     }
   }
 
+  /// Nodes per band (rounded to whole rows): the map's unit of work for threads. Fixed by the
+  /// lattice alone, so the map (and every sum over it) does not depend on the thread count.
+  static constexpr std::size_t nodes_per_band = 16384;
+
  private:
-  /// Sets the bit of a covered cell (its row from the cell's coordinates: no division).
-  void mark(const std::array<int, Dim>& cell) noexcept {
-    std::size_t row = 0;
-    for (int k = Dim - 1; k >= 1; --k) {
-      const auto kk = static_cast<std::size_t>(k);
-      row = row * static_cast<std::size_t>(lat_.n[kk]) + static_cast<std::size_t>(cell[kk]);
-    }
-    const auto x = static_cast<std::size_t>(cell[0]);
-    bits_[row * words_per_row_ + x / 64] |= std::uint64_t(1) << (x % 64);
-    bits_dirty_ = true;
+  /// Calls f(b0, b1) for the bands of each thread (contiguous chunks, in parallel): the partition
+  /// every pass over the bands uses, so a band's data stay with one thread.
+  template <class F>
+  void for_each_band_chunk(F&& f) const {
+    parallel_chunks(bands_.size(), chunk_count(bands_.size()),
+                    [&](std::size_t, std::size_t b0, std::size_t b1) { f(b0, b1); });
   }
 
-  /// Runs of covered nodes, row by row: the 0/1 transitions of each word of the bit rows.
-  void find_runs() {
-    const std::size_t rows = row_first_.size() - 1;
-    for (std::size_t r = 0; r < rows; ++r) {
-      row_first_[r] = runs_.size();
-      const std::size_t off = r * nx_;
-      const std::uint64_t* w = bits_.data() + r * words_per_row_;
-      bool in = false;
-      std::size_t lo = 0;
-      for (std::size_t k = 0; k < words_per_row_; ++k) {
-        const std::uint64_t m = w[k];
-        // bit j of t: node 64 k + j differs from the node before it (a run starts or ends there)
-        std::uint64_t t = m ^ ((m << 1) | std::uint64_t(in ? 1 : 0));
-        while (t != 0) {
-          const std::size_t x = 64 * k + static_cast<std::size_t>(std::countr_zero(t));
-          if (!in) {
-            lo = x;
-          } else {
-            add_run(off, off + lo, off + x);
-          }
-          in = !in;
-          t &= t - 1;
+  /// One band of rows [row0, row1): what build() made there before placing it.
+  struct band_state {
+    std::size_t row0 = 0, row1 = 0;
+    std::vector<entry> entries;             ///< this band's entries unless direct (band-local indices)
+    std::size_t count = 0;                  ///< its entries
+    bool direct = false;                    ///< written straight into entries_ (global indices)
+    std::vector<node_run> runs;             ///< its runs (slots counted from the band's first)
+    std::vector<std::size_t> shared_nodes;  ///< its nodes covered by several particles
+    std::size_t slots = 0;                  ///< its run cells
+    std::size_t first = 0, first_run = 0, first_slot = 0;  ///< where it was placed
+  };
+
+  /// Resets the band's nodes to pure fluid (its heads, bits and shared bits, through its runs).
+  void clear_band(band_state& b) noexcept {
+    for (const node_run& r : b.runs) {
+      std::fill(head_.begin() + std::ptrdiff_t(r.lo), head_.begin() + std::ptrdiff_t(r.hi), none);
+      const std::size_t row = r.lo / nx_, x0 = r.lo - row * nx_, x1 = r.hi - row * nx_;
+      std::uint64_t* word = bits_.data() + row * words_per_row_;
+      for (std::size_t k = x0 / 64; k <= (x1 - 1) / 64; ++k) word[k] = 0;
+    }
+    for (const std::size_t n : b.shared_nodes) shared_[n / 64] = 0;
+    b.runs.clear(), b.shared_nodes.clear();
+    b.slots = 0, b.count = 0;
+  }
+
+  /// The bands each particle reaches (checked: positive radius, finite position, fits a periodic
+  /// axis), as pairs (particle, band) in particle order, and each band's pairs in particle order.
+  void bin_particles(const std::vector<vector>& x, const std::vector<Real>& r) {
+    pair_band_.clear();
+    pair_begin_.assign(1, 0);
+    std::array<std::size_t, 2 * max_corner_lines> bands{};
+    for (std::size_t p = 0; p < x.size(); ++p) {
+      if (!(r[p] > Real(0))) require(false, "radius[" + std::to_string(p) + "]", r[p], "must be positive");
+      std::size_t count = 0;
+      for_each_covered_row(p, x[p], r[p], [&](std::size_t row) {
+        const std::size_t b = row / rows_per_band_;
+        if (std::find(bands.begin(), bands.begin() + std::ptrdiff_t(count), b) !=
+            bands.begin() + std::ptrdiff_t(count))
+          return;
+        if (count < bands.size()) bands[count++] = b;
+      });
+      std::sort(bands.begin(), bands.begin() + std::ptrdiff_t(count));
+      for (std::size_t k = 0; k < count; ++k) pair_band_.push_back(static_cast<std::uint32_t>(bands[k]));
+      pair_begin_.push_back(pair_band_.size());
+    }
+    band_range_.resize(pair_band_.size());
+    pair_slot_.resize(pair_band_.size());
+    // counting sort of the pairs by band (stable: particle order within a band)
+    band_pair_first_.assign(bands_.size() + 1, 0);
+    for (const std::uint32_t b : pair_band_) ++band_pair_first_[b + 1];
+    for (std::size_t b = 0; b < bands_.size(); ++b) band_pair_first_[b + 1] += band_pair_first_[b];
+    band_pairs_.resize(pair_band_.size());
+    band_fill_.assign(band_pair_first_.begin(), band_pair_first_.end() - 1);
+    for (std::size_t p = 0; p + 1 < pair_begin_.size(); ++p) {
+      for (std::size_t k = pair_begin_[p]; k < pair_begin_[p + 1]; ++k) {
+        pair_slot_[k] = band_fill_[pair_band_[k]];
+        band_pairs_[band_fill_[pair_band_[k]]++] = static_cast<std::uint32_t>(p);
+      }
+    }
+  }
+
+  /// Calls f(row) for the rows (linear index y + ny z, folded) of the particle's bounding box.
+  template <class F>
+  void for_each_covered_row(std::size_t p, const vector& x, Real r, F&& f) const {
+    std::array<int, Dim> lo{}, hi{};
+    for (int k = 0; k < Dim; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      if (lat_.periodic[kk]) {
+        require(Real(2) * r + Real(2) <= Real(lat_.n[kk]), "particle radius", r,
+                "a particle must fit in the periodic lattice (2 r + 2 <= n along each periodic axis)");
+      }
+      if (!(std::isfinite(x[k]) && std::abs(x[k]) < Real(1e9)))
+        require(
+            false, "particle position (lattice units)", x[k],
+            "must be finite and within 1e9 lattice units of the origin (particle " + std::to_string(p) + ")");
+      lo[kk] = static_cast<int>(std::floor(x[k] - r));
+      hi[kk] = static_cast<int>(std::floor(x[k] + r));
+      if (!lat_.periodic[kk]) lo[kk] = std::max(lo[kk], 0), hi[kk] = std::min(hi[kk], lat_.n[kk] - 1);
+      if (lo[kk] > hi[kk]) return;
+    }
+    const auto fold = [](int v, int n) {
+      const int m = v % n;
+      return static_cast<std::size_t>(m < 0 ? m + n : m);
+    };
+    const auto ny = static_cast<std::size_t>(lat_.n[1]);
+    if constexpr (Dim == 2) {
+      for (int y = lo[1]; y <= hi[1]; ++y) f(fold(y, lat_.n[1]));
+    } else {
+      for (int z = lo[2]; z <= hi[2]; ++z)
+        for (int y = lo[1]; y <= hi[1]; ++y) f(fold(y, lat_.n[1]) + ny * fold(z, lat_.n[2]));
+    }
+  }
+
+  /// Band b: its particles' cells in its rows (entries, links, bits, shared nodes), the
+  /// multi-particle rule, its runs.
+  /// Direct: the band's entries go straight into entries_ behind count_ (global indices; the
+  /// bands of the first thread), otherwise into the band's own list (band-local indices, placed
+  /// later).
+  template <class Angular>
+  void map_band(std::size_t bi, bool direct, const std::vector<vector>& x, const std::vector<Real>& r,
+                const std::vector<vector>& v, const std::vector<Angular>& w) {
+    band_state& b = bands_[bi];
+    b.direct = direct;
+    std::vector<entry>& out = direct ? entries_ : b.entries;
+    const std::size_t start = direct ? count_ : 0;
+    std::size_t n = start;
+    const std::size_t node0 = b.row0 * nx_, node1 = b.row1 * nx_;
+    for (std::size_t k = band_pair_first_[bi]; k < band_pair_first_[bi + 1]; ++k) {
+      const std::size_t p = band_pairs_[k];
+      const std::size_t begin = n;
+      for_each_covered_cell<Dim, Real>(
+          lat_, x[p], r[p],
+          [&](const std::array<int, Dim>& cell, const vector& off, Real g) {
+            const std::size_t node = lat_.linear(cell);
+            if (node < node0 || node >= node1) return;
+            const index previous = head_[node];
+            const entry e{node, static_cast<index>(p),   previous,      g,
+                          off,  v[p] + cross(w[p], off), vector::Zero()};
+            if (n == out.size()) {
+              out.push_back(e);
+            } else {
+              out[n] = e;
+            }
+            const std::size_t bit = (node / nx_) * words_per_row_ * 64 + node % nx_;
+            bits_[bit / 64] |= std::uint64_t(1) << (bit % 64);
+            if (previous != none) {  // a node covered by several particles, listed once
+              std::uint64_t& word = shared_[node / 64];
+              const std::uint64_t mask = std::uint64_t(1) << (node % 64);
+              if ((word & mask) == 0) word |= mask, b.shared_nodes.push_back(node);
+            }
+            head_[node] = static_cast<index>(n++);
+          },
+          b.row0, b.row1);
+      band_range_[k] = {begin, n};
+    }
+    b.count = n - start;
+    if (direct) b.first = start, count_ = n;
+    // The multi-particle rule: scale a cell's fractions down to a total of one.
+    for (const std::size_t node : b.shared_nodes) {
+      Real sum = 0;
+      for (index k = head_[node]; k != none; k = out[static_cast<std::size_t>(k)].next)
+        sum += out[static_cast<std::size_t>(k)].gamma;
+      if (sum > Real(1)) {
+        for (index k = head_[node]; k != none; k = out[static_cast<std::size_t>(k)].next)
+          out[static_cast<std::size_t>(k)].gamma /= sum;
+      }
+    }
+    for (std::size_t row = b.row0; row < b.row1; ++row) {
+      row_first_[row] = b.runs.size();  // band-local until placed
+      scan_row(row, b);
+    }
+  }
+
+  /// Band b placed at its offsets: entries copied with global links, heads made global, runs and
+  /// run cells written, the particles' entry ranges made global.
+  void place_band(std::size_t bi) {
+    band_state& b = bands_[bi];
+    if (!b.direct) {
+      const auto first = static_cast<index>(b.first);
+      for (std::size_t k = 0; k < b.count; ++k) {
+        entry e = b.entries[k];
+        if (e.next != none) e.next += first;
+        // the node's head is its last (highest) local entry: made global once, at that entry
+        if (head_[e.node] == static_cast<index>(k)) head_[e.node] = static_cast<index>(k) + first;
+        entries_[b.first + k] = e;
+      }
+      for (std::size_t k = band_pair_first_[bi]; k < band_pair_first_[bi + 1]; ++k)
+        band_range_[k][0] += b.first, band_range_[k][1] += b.first;
+    }
+    for (std::size_t row = b.row0; row < b.row1; ++row) row_first_[row] += b.first_run;
+    std::size_t slot = b.first_slot;
+    for (std::size_t k = 0; k < b.runs.size(); ++k) {
+      node_run run = b.runs[k];
+      if (run.uniform) {
+        run.slot = slot;
+        for (std::size_t n = run.lo; n < run.hi; ++n, ++slot) {
+          const auto e = static_cast<std::size_t>(head_[n]);
+          slot_entry_[slot] = static_cast<index>(e);
+          slot_gamma_[slot] = entries_[e].gamma;
+          for (std::size_t a = 0; a < std::size_t(Dim); ++a)
+            slot_velocity_[a][slot] = entries_[e].velocity[static_cast<Eigen::Index>(a)];
         }
       }
-      if (in) add_run(off, off + lo, off + nx_);  // a run that ends the row
+      runs_[b.first_run + k] = run;
     }
-    row_first_[rows] = runs_.size();
-    bits_dirty_ = false;
+  }
+
+  [[nodiscard]] bool shared(std::size_t node) const noexcept {
+    return (shared_[node / 64] >> (node % 64)) & 1U;
+  }
+
+  /// The runs of row r (0/1 transitions of each word of its bits) appended to the band's.
+  void scan_row(std::size_t r, band_state& b) const {
+    const std::size_t off = r * nx_;
+    const std::uint64_t* word = bits_.data() + r * words_per_row_;
+    bool in = false;
+    std::size_t lo = 0;
+    for (std::size_t k = 0; k < words_per_row_; ++k) {
+      const std::uint64_t m = word[k];
+      // bit j of t: node 64 k + j differs from the node before it (a run starts or ends there)
+      std::uint64_t t = m ^ ((m << 1) | std::uint64_t(in ? 1 : 0));
+      while (t != 0) {
+        const std::size_t x = 64 * k + static_cast<std::size_t>(std::countr_zero(t));
+        if (!in) {
+          lo = x;
+        } else {
+          add_run(off, off + lo, off + x, b);
+        }
+        in = !in;
+        t &= t - 1;
+      }
+    }
+    if (in) add_run(off, off + lo, off + nx_, b);  // a run that ends the row
   }
 
   /// Whether a covered node gets a run cell: one covering particle, not at either end of its row.
   [[nodiscard]] bool one_particle(std::size_t node, std::size_t row_offset) const noexcept {
     const std::size_t x = node - row_offset;
-    return x != 0 && x + 1 != nx_ && entries_[static_cast<std::size_t>(head_[node])].next == none;
+    return x != 0 && x + 1 != nx_ && !shared(node);
   }
 
   /// The covered run [lo, hi) of the row at row_offset, split into uniform runs (one particle per
-  /// node, their data appended to the run cells) and the others.
-  void add_run(std::size_t row_offset, std::size_t lo, std::size_t hi) {
-    for (std::size_t b = lo; b < hi;) {
-      const bool one = one_particle(b, row_offset);
-      std::size_t e = b + 1;
+  /// node; their run cells are counted here and filled by place_band) and the others.
+  void add_run(std::size_t row_offset, std::size_t lo, std::size_t hi, band_state& b) const {
+    for (std::size_t s = lo; s < hi;) {
+      const bool one = one_particle(s, row_offset);
+      std::size_t e = s + 1;
       while (e < hi && one_particle(e, row_offset) == one) ++e;
-      node_run r{b, e};
+      node_run run{s, e};
       if (one) {
-        r.uniform = true;
-        r.slot = slots_;
-        for (std::size_t n = b; n < e; ++n, ++slots_) {
-          const entry& en = entries_[static_cast<std::size_t>(head_[n])];
-          slot_entry_[slots_] = head_[n];
-          slot_gamma_[slots_] = en.gamma;
-          for (std::size_t a = 0; a < std::size_t(Dim); ++a)
-            slot_velocity_[a][slots_] = en.velocity[static_cast<Eigen::Index>(a)];
-        }
+        run.uniform = true;
+        run.slot = b.slots;
+        b.slots += e - s;
       }
-      runs_.push_back(r);
-      b = e;
+      b.runs.push_back(run);
+      s = e;
     }
   }
 
   lattice_extent<Dim> lat_;
-  std::size_t nx_ = 1;
+  std::size_t nx_ = 1, rows_per_band_ = 1;
   std::vector<index> head_;
-  std::vector<entry> entries_;
+  std::vector<entry> entries_;  ///< the first count_ are the map's (the storage grows only)
+  std::size_t count_ = 0;
   std::size_t words_per_row_ = 1;
   std::vector<std::uint64_t> bits_;     ///< bit x % 64 of word x / 64 of a row: a particle covers node x
-  bool bits_dirty_ = false;             ///< bits set since the last find_runs()
+  std::vector<std::uint64_t> shared_;   ///< bit n % 64 of word n / 64: several particles cover node n
   std::vector<node_run> runs_;          ///< covered nodes as runs along x, sorted
   std::vector<std::size_t> row_first_;  ///< per row: its first run in runs_ (rows + 1 entries)
+  std::vector<band_state> bands_;
+  // The (particle, band) pairs of the last build, in particle order (pair_begin_ per particle:
+  // pair_band_ the band, pair_slot_ its place in band order) and in band order (band_pair_first_
+  // per band: band_pairs_ the particle, band_range_ its entries there; written by the band's thread).
+  std::vector<std::uint32_t> pair_band_;
+  std::vector<std::size_t> pair_begin_{0}, pair_slot_;
+  std::vector<std::size_t> band_pair_first_, band_fill_;
+  std::vector<std::uint32_t> band_pairs_;
+  std::vector<std::array<std::size_t, 2>> band_range_;
   // Run cells (nodes covered by one particle), in the order of the uniform runs: the entry, its
   // fraction and velocity, and the force the sweep leaves for finish().
   std::size_t slots_ = 0;  ///< run cells in use

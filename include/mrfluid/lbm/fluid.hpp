@@ -55,6 +55,7 @@
 #include "mrfluid/concepts/lattice.hpp"
 #include "mrfluid/config.hpp"
 #include "mrfluid/core/errors.hpp"
+#include "mrfluid/core/parallel.hpp"
 #include "mrfluid/core/sizes.hpp"
 #include "mrfluid/lattice/invariants.hpp"
 #include "mrfluid/lattice/unroll.hpp"
@@ -688,56 +689,91 @@ class lattice_fluid {
     }
   }
 
-  /// The streaming sweeps (two_lattice pull, AA streaming step), row by row.
+  /// The streaming sweeps (two_lattice pull, AA streaming step), row by row, the rows split over
+  /// the threads (core/parallel.hpp): every node is written by its own row only, so the result does
+  /// not depend on the thread count.
   template <stream_kind Kind, class Field>
   void sweep_rows(Field& nodes) {
-    row_plan plan{};
-    for (std::size_t z = 0; z < nz_; ++z)
-      for (std::size_t y = 0; y < ny_; ++y) {
-        const std::size_t row = y + ny_ * z, off = row * nx_;
-        bool wall = false;
-        for (std::size_t i = 0; i < Q; ++i) {
-          const auto o = std::size_t(L::opposite[i]);
-          const int cx = L::c[i][0];
-          const link in = follow(y, z, i, -1);
-          plan.rbounce[i] = in.face >= 0;
-          plan.radd[i] = in.face >= 0 ? delta_[std::size_t(in.face)][i] : Real(0);
-          plan.wadd[i] = Real(0);
-          plan.wbounce[i] = false;
-          wall = wall || in.face >= 0;
-          if constexpr (Kind == stream_kind::pull) {
-            plan.src[i] = in.face >= 0 ? a_[o] + off + cx : a_[i] + in.row * nx_;
-            plan.dst[i] = b_[i] + off;
-          } else {
-            plan.src[i] = in.face >= 0 ? a_[i] + off + cx : a_[o] + in.row * nx_;
-            const link out = follow(y, z, i, +1);
-            plan.wbounce[i] = out.face >= 0;
-            plan.wadd[i] = out.face >= 0 ? delta_[std::size_t(out.face)][o] : Real(0);
-            plan.dst[i] = out.face >= 0 ? a_[o] + off - cx : a_[i] + out.row * nx_;
-            wall = wall || out.face >= 0;
-          }
-        }
-        if constexpr (in_place) {
-          for (std::size_t i = 0; i < Q; ++i) assert(plan.dst[i] == plan.src[std::size_t(L::opposite[i])]);
-        }
-        if constexpr (Kind == stream_kind::pull) {
-          dispatch_row<true, false>(plan, wall, off, nx_, nodes);
-        } else {
-          dispatch_row<true, true>(plan, wall, off, nx_, nodes);
-        }
-      }
+    const std::span<const std::size_t> split = row_split(nodes);
+    parallel_chunks(split.size() - 1, split.size() - 1, [&](std::size_t c, std::size_t, std::size_t) {
+      row_plan plan{};
+      for (std::size_t row = split[c]; row < split[c + 1]; ++row)
+        sweep_row<Kind>(plan, row % ny_, row / ny_, nodes);
+    });
   }
 
-  /// AA local step: no streaming, so the whole domain is one contiguous loop.
+  /// The rows of each thread's chunk, as boundaries (chunks + 1 of them): equal rows, or, with a
+  /// field that works in bands of rows (solid_coverage::rows_per_band), the rows of the band chunks
+  /// its own threads take, so that each thread reads the cells it built. Any split gives the same
+  /// bits.
+  template <class Field>
+  std::span<const std::size_t> row_split(Field& nodes) {
+    const std::size_t rows = ny_ * nz_;
+    std::size_t unit = rows_per_chunk(), units = rows;
+    if constexpr (requires { nodes.rows_per_band(); }) unit = std::max<std::size_t>(1, nodes.rows_per_band());
+    units = (rows + unit - 1) / unit;
+    const std::size_t chunks = requires { nodes.rows_per_band(); }
+    ? chunk_count(units) : chunk_count(rows, unit);
+    if (split_.size() < chunks + 1) split_.resize(chunks + 1);
+    for (std::size_t c = 0; c <= chunks; ++c) {
+      split_[c] = requires { nodes.rows_per_band(); }
+      ? std::min(rows, chunk_begin(units, c, chunks) * unit) : chunk_begin(rows, c, chunks);
+    }
+    return {split_.data(), chunks + 1};
+  }
+
+  template <stream_kind Kind, class Field>
+  void sweep_row(row_plan& plan, std::size_t y, std::size_t z, Field& nodes) {
+    const std::size_t row = y + ny_ * z, off = row * nx_;
+    bool wall = false;
+    for (std::size_t i = 0; i < Q; ++i) {
+      const auto o = std::size_t(L::opposite[i]);
+      const int cx = L::c[i][0];
+      const link in = follow(y, z, i, -1);
+      plan.rbounce[i] = in.face >= 0;
+      plan.radd[i] = in.face >= 0 ? delta_[std::size_t(in.face)][i] : Real(0);
+      plan.wadd[i] = Real(0);
+      plan.wbounce[i] = false;
+      wall = wall || in.face >= 0;
+      if constexpr (Kind == stream_kind::pull) {
+        plan.src[i] = in.face >= 0 ? a_[o] + off + cx : a_[i] + in.row * nx_;
+        plan.dst[i] = b_[i] + off;
+      } else {
+        plan.src[i] = in.face >= 0 ? a_[i] + off + cx : a_[o] + in.row * nx_;
+        const link out = follow(y, z, i, +1);
+        plan.wbounce[i] = out.face >= 0;
+        plan.wadd[i] = out.face >= 0 ? delta_[std::size_t(out.face)][o] : Real(0);
+        plan.dst[i] = out.face >= 0 ? a_[o] + off - cx : a_[i] + out.row * nx_;
+        wall = wall || out.face >= 0;
+      }
+    }
+    if constexpr (in_place) {
+      for (std::size_t i = 0; i < Q; ++i) assert(plan.dst[i] == plan.src[std::size_t(L::opposite[i])]);
+    }
+    if constexpr (Kind == stream_kind::pull) {
+      dispatch_row<true, false>(plan, wall, off, nx_, nodes);
+    } else {
+      dispatch_row<true, true>(plan, wall, off, nx_, nodes);
+    }
+  }
+
+  /// AA local step: no streaming, so a chunk of whole rows is one contiguous loop.
   template <class Field>
   void local_sweep(Field& nodes) {
-    row_plan plan{};
-    for (std::size_t i = 0; i < Q; ++i) {
-      plan.src[i] = a_[i];
-      plan.dst[i] = a_[std::size_t(L::opposite[i])];
-    }
-    dispatch_row<false, false>(plan, false, 0, n_, nodes);
+    const std::span<const std::size_t> split = row_split(nodes);
+    parallel_chunks(split.size() - 1, split.size() - 1, [&](std::size_t c, std::size_t, std::size_t) {
+      row_plan plan{};
+      const std::size_t off = split[c] * nx_;
+      for (std::size_t i = 0; i < Q; ++i) {
+        plan.src[i] = a_[i] + off;
+        plan.dst[i] = a_[std::size_t(L::opposite[i])] + off;
+      }
+      dispatch_row<false, false>(plan, false, off, (split[c + 1] - split[c]) * nx_, nodes);
+    });
   }
+
+  /// Rows below which a thread is not worth its start (~4096 nodes: a few microseconds of work).
+  [[nodiscard]] std::size_t rows_per_chunk() const noexcept { return std::max<std::size_t>(1, 4096 / nx_); }
 
   /// Momentum exchange over every wall link of the last step (see lbm/boundaries.hpp).
   void measure_wall_forces() {
@@ -810,6 +846,7 @@ class lattice_fluid {
   population_storage<Real> a_, b_;
   std::array<std::array<Real, Q>, 2 * D> delta_{};
   std::array<std::array<double, D>, 2 * D> wall_force_{};
+  std::vector<std::size_t> split_;  ///< the threads' row chunks (row_split)
   bool has_walls_ = false, force_on_ = false, swapped_ = true;
   std::size_t t_ = 0;
 };

@@ -18,12 +18,16 @@ endif()
 
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE mrfluid::mrfluid)
+# The threads the library was built with reach the consumer through the target (main.cpp checks).
+if(MRFLUID_CONSUMER_EXPECT_THREADS)
+  target_compile_definitions(consumer PRIVATE MRFLUID_CONSUMER_EXPECT_THREADS=1)
+endif()
 
 # The options the installation was built with reach the consumer (find_package), and the scene
 # target (JSON scene files, command lines) works downstream when it was built.
 if(MRFLUID_CONSUMER_MODE STREQUAL "find_package")
-  if(NOT DEFINED mrfluid_SCENE_FILES OR NOT mrfluid_VERSION VERSION_GREATER_EQUAL 0.1)
-    message(FATAL_ERROR "find_package(mrfluid) did not expose mrfluid_SCENE_FILES or mrfluid_VERSION")
+  if(NOT DEFINED mrfluid_SCENE_FILES OR NOT DEFINED mrfluid_OPENMP OR NOT mrfluid_VERSION VERSION_GREATER_EQUAL 0.1)
+    message(FATAL_ERROR "find_package(mrfluid) did not expose mrfluid_SCENE_FILES, mrfluid_OPENMP or mrfluid_VERSION")
   endif()
 endif()
 if(TARGET mrfluid::scene)

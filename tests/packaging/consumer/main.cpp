@@ -7,6 +7,13 @@
 #error "the host's CMAKE_CXX_FLAGS_RELEASE did not reach the compiler"
 #endif
 
+// The library's threads come with its target: a consumer of a threaded build runs threaded.
+#if defined(MRFLUID_CONSUMER_EXPECT_THREADS)
+static_assert(mrfluid::threads_enabled, "mrfluid was built with OpenMP but the consumer did not inherit it");
+#else
+static_assert(!mrfluid::threads_enabled, "mrfluid was built without OpenMP but the consumer runs threaded");
+#endif
+
 int main() {
   const mrfluid::periodic_box<2> box({0.0, 0.0}, {1.0, 1.0}, {true, true});
   std::printf("mrfluid %s consumer: box area %.3f\n", mrfluid::version_string, box.volume());

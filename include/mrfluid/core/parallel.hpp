@@ -1,0 +1,132 @@
+// Threads: the one place mrfluid starts them (OpenMP, the compiler's runtime; built in when the
+// build defines MRFLUID_OPENMP, which the CMake option of the same name does).
+//
+// Every parallel loop of the library is a parallel_for over n work items split into contiguous
+// chunks, one per thread, in order: [n t / T, n (t + 1) / T) for thread t of T. A loop whose items
+// write disjoint data (lattice rows, particles, pairs into their own slots) then gives the same
+// bits for any T, because every item does the same arithmetic in the same order; reductions are
+// made deterministic by their callers (per-item results summed in item order, never atomics). So a
+// run with 1, 2 or 7 threads gives the same results bit for bit (tests/unit/core/test_threads.cpp).
+//
+// An exception thrown by an item stops that thread's chunk; after the loop the exception of the
+// lowest chunk is rethrown, which is the one a serial loop would have thrown first (the chunks are
+// in item order and each stops at its first failure).
+//
+// The thread count is OpenMP's (OMP_NUM_THREADS, or set_thread_count); without OpenMP it is 1 and
+// parallel_for calls the body once on the whole range, the serial code exactly.
+#pragma once
+
+#include <cstddef>
+#include <exception>
+#include <limits>
+
+#include "mrfluid/core/errors.hpp"
+
+#if defined(MRFLUID_OPENMP)
+#include <omp.h>
+#endif
+
+namespace mrfluid {
+
+/// Whether this build runs the hot loops on threads (OpenMP).
+#if defined(MRFLUID_OPENMP)
+inline constexpr bool threads_enabled = true;
+#else
+inline constexpr bool threads_enabled = false;
+#endif
+
+/// The number of threads the library's loops use when called from this thread.
+[[nodiscard]] inline int thread_count() noexcept {
+#if defined(MRFLUID_OPENMP)
+  return omp_in_parallel() ? 1 : omp_get_max_threads();
+#else
+  return 1;
+#endif
+}
+
+/// Sets the number of threads the library's loops use when called from this thread (OpenMP's
+/// omp_set_num_threads). Without OpenMP only 1 is accepted.
+inline void set_thread_count(int threads) {
+  require(threads >= 1, "threads", threads, "must be at least 1");
+#if defined(MRFLUID_OPENMP)
+  omp_set_num_threads(threads);
+#else
+  require(threads == 1, "threads", threads, "this build has no threads (MRFLUID_OPENMP is off): only 1");
+#endif
+}
+
+/// Sets the thread count for its lifetime and restores the previous one (tests, benchmarks).
+class thread_count_scope {
+ public:
+  explicit thread_count_scope(int threads) : previous_(thread_count()) { set_thread_count(threads); }
+  ~thread_count_scope() {
+#if defined(MRFLUID_OPENMP)
+    omp_set_num_threads(previous_);
+#endif
+  }
+  thread_count_scope(const thread_count_scope&) = delete;
+  thread_count_scope& operator=(const thread_count_scope&) = delete;
+
+ private:
+  int previous_;
+};
+
+/// The first item of chunk t of n items split into `chunks` contiguous chunks.
+[[nodiscard]] constexpr std::size_t chunk_begin(std::size_t n, std::size_t t, std::size_t chunks) noexcept {
+  // n t / chunks without overflow for any n below 2^64 / chunks
+  return n / chunks * t + n % chunks * t / chunks;
+}
+
+/// The number of chunks parallel_for splits n items into: one per thread, but none below
+/// min_chunk items (so 1 with one thread or fewer than 2 min_chunk items).
+[[nodiscard]] inline std::size_t chunk_count(std::size_t n, std::size_t min_chunk = 1) noexcept {
+  const auto threads = static_cast<std::size_t>(thread_count());
+  const std::size_t most = min_chunk == 0 ? n : n / min_chunk;
+  const std::size_t chunks = threads < most ? threads : most;
+  return chunks == 0 ? 1 : chunks;
+}
+
+/// Calls body(c, begin, end) for the chunks c = 0 .. chunks - 1 of [0, n) (contiguous, in order),
+/// in parallel; body(0, 0, n) on the calling thread when chunks <= 1. See the file comment for what
+/// makes a loop's result independent of the thread count.
+template <class Body>
+void parallel_chunks(std::size_t n, std::size_t chunks, Body&& body) {
+  if (chunks <= 1) {
+    if (n != 0) body(std::size_t(0), std::size_t(0), n);
+    return;
+  }
+#if defined(MRFLUID_OPENMP)
+  std::exception_ptr error;
+  std::size_t error_chunk = std::numeric_limits<std::size_t>::max();
+#pragma omp parallel num_threads(static_cast <int>(chunks))
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const auto team = static_cast<std::size_t>(omp_get_num_threads());
+    // The team may be smaller than asked (OMP_THREAD_LIMIT): its threads share the chunks.
+    for (std::size_t c = t; c < chunks; c += team) {
+      try {
+        body(c, chunk_begin(n, c, chunks), chunk_begin(n, c + 1, chunks));
+      } catch (...) {
+#pragma omp critical(mrfluid_parallel_error)
+        {
+          if (c < error_chunk) error_chunk = c, error = std::current_exception();
+        }
+        break;
+      }
+    }
+  }
+  if (error) std::rethrow_exception(error);
+#else
+  for (std::size_t c = 0; c < chunks; ++c) body(c, chunk_begin(n, c, chunks), chunk_begin(n, c + 1, chunks));
+#endif
+}
+
+/// Calls body(begin, end) on contiguous chunks that cover [0, n), one per thread, in parallel
+/// (chunk_count(n, min_chunk) of them; body(0, n) when that is one).
+template <class Body>
+void parallel_for(std::size_t n, Body&& body, std::size_t min_chunk = 1) {
+  parallel_chunks(n, chunk_count(n, min_chunk),
+                  [&body](std::size_t, std::size_t begin, std::size_t end) { body(begin, end); });
+}
+
+}  // namespace mrfluid
