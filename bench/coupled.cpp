@@ -119,6 +119,7 @@ BENCHMARK(BM_coupled_seed_shear<aa_pattern>)
     ->Apply([](auto* b) { bench::per_thread_count(b); }) -> Unit(benchmark::kMillisecond);
 
 void BM_stepper(benchmark::State& state) {
+  const auto threads = bench::threads_of(state, 0);
   using magnet = fixed_dipole<2>;
   auto dem = make_dem();
   const double dt_dem = dem.recommended_time_step();
@@ -127,10 +128,14 @@ void BM_stepper(benchmark::State& state) {
   for (auto _ : state) s.step();
   set_counters(state, s.substeps());
 }
-BENCHMARK(BM_stepper)->Name("BM_stepper/fixed")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_stepper)
+    ->Name("BM_stepper/fixed")
+    ->ArgName("threads")
+    ->Apply([](auto* b) { bench::per_thread_count(b); }) -> Unit(benchmark::kMillisecond);
 
 // The same work as BM_stepper/fixed, composed by hand from the same components.
 void BM_hand_composed(benchmark::State& state) {
+  const auto threads = bench::threads_of(state, 0);
   fluid_t fluid = make_fluid();
   dem_t dem = make_dem();
   fixed_dipole<2> magnet({seed_magnetism()});
@@ -178,7 +183,10 @@ void BM_hand_composed(benchmark::State& state) {
   for (auto _ : state) one_step();
   set_counters(state, ns);
 }
-BENCHMARK(BM_hand_composed)->Name("BM_hand_composed/fixed")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_hand_composed)
+    ->Name("BM_hand_composed/fixed")
+    ->ArgName("threads")
+    ->Apply([](auto* b) { bench::per_thread_count(b); }) -> Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -46,6 +46,8 @@
 #include <mrfluid/integrate/central_difference.hpp>
 #include <mrfluid/integrate/velocity_verlet.hpp>
 
+#include "threads.hpp"
+
 namespace {
 
 constexpr double R = 1e-3, rho = 7.8e3;
@@ -163,6 +165,7 @@ enum class scene { gas, chains, packing };
 
 template <int Dim, scene S, class Law = mrfluid::hertz<>>
 void BM_dem_step(benchmark::State& state) {
+  const auto threads = mrfluid::bench::threads_of(state, 2);
   const auto n = static_cast<std::size_t>(state.range(0));
   const double phi = double(state.range(1)) / 100.0;
   auto sys = S == scene::chains ? chains<Dim, Law>(n, phi)
@@ -198,6 +201,7 @@ void BM_dem_step(benchmark::State& state) {
 // The LAMMPS comparison scene (bench/lammps_friction.sh): the square packing with Hertz-Mindlin
 // friction, velocity Verlet, never restored (the friction keeps it), the same steps as LAMMPS.
 void BM_lammps_packing(benchmark::State& state) {
+  const auto threads = mrfluid::bench::threads_of(state, 1);
   auto sys = packing<2, friction_law, mrfluid::velocity_verlet>(static_cast<std::size_t>(state.range(0)));
   const double dt = sys.recommended_time_step();
   for (int s = 0; s < 20; ++s) sys.step(dt);
@@ -218,6 +222,7 @@ void BM_lammps_packing(benchmark::State& state) {
 // the price of integrating the colliding particles at dt / M. active_fraction = particles
 // sub-stepped per step / N.
 void BM_collision_substeps(benchmark::State& state) {
+  const auto threads = mrfluid::bench::threads_of(state, 3);
   const auto n = static_cast<std::size_t>(state.range(0));
   const double phi = double(state.range(1)) / 100.0;
   using respa = mrfluid::respa<mrfluid::velocity_verlet>;
@@ -237,19 +242,20 @@ void BM_collision_substeps(benchmark::State& state) {
 
 void args(benchmark::internal::Benchmark* b) {
   for (long phi : {10, 30})
-    for (long n : {1000, 10000, 100000}) b->Args({n, phi});
-  b->ArgNames({"N", "phi_pct"})->Unit(benchmark::kMicrosecond)->MinTime(0.3);
+    for (long n : {1000, 10000, 100000}) mrfluid::bench::per_thread_count(b, {n, phi});
+  b->ArgNames({"N", "phi_pct", "threads"})->Unit(benchmark::kMicrosecond)->MinTime(0.3);
 }
 void packing_args(benchmark::internal::Benchmark* b) {
-  for (long n : {1000, 10000, 100000}) b->Args({n, 0});
-  b->ArgNames({"N", "phi_pct"})->Unit(benchmark::kMicrosecond)->MinTime(0.3);
+  for (long n : {1000, 10000, 100000}) mrfluid::bench::per_thread_count(b, {n, 0});
+  b->ArgNames({"N", "phi_pct", "threads"})->Unit(benchmark::kMicrosecond)->MinTime(0.3);
 }
 
 BENCHMARK_TEMPLATE(BM_dem_step, 2, scene::gas)->Name("dem_step/2D/gas")->Apply(args);
 BENCHMARK(BM_collision_substeps)
     ->Name("dem_step/2D/gas/collision_substeps")
-    ->ArgsProduct({{10000}, {10, 30}, {1, 4, 16}})
-    ->ArgNames({"N", "phi_pct", "M"})
+    ->ArgsProduct({{10000}, {10, 30}, {1, 4, 16}, mrfluid::bench::thread_counts()})
+    ->UseRealTime()
+    ->ArgNames({"N", "phi_pct", "M", "threads"})
     ->Unit(benchmark::kMicrosecond)
     ->MinTime(0.3);
 BENCHMARK_TEMPLATE(BM_dem_step, 2, scene::chains)->Name("dem_step/2D/chains")->Apply(args);
@@ -271,11 +277,9 @@ BENCHMARK_TEMPLATE(BM_dem_step, 3, scene::packing, friction_law)
     ->Apply(packing_args);
 BENCHMARK(BM_lammps_packing)
     ->Name("dem_step/2D/packing_lammps/friction")
-    ->Arg(1024)
-    ->Arg(10000)
-    ->ArgNames({"N"})
-    ->Unit(benchmark::kMicrosecond)
-    ->Iterations(2000);
+    ->Apply([](auto* b) {
+      for (long n : {1024, 10000}) mrfluid::bench::per_thread_count(b, {n});
+    }) -> ArgNames({"N", "threads"}) -> Unit(benchmark::kMicrosecond) -> Iterations(2000);
 
 }  // namespace
 

@@ -26,6 +26,8 @@
 #include "mrfluid/magnetic/jacobi.hpp"
 #include "mrfluid/magnetic/mutual_dipole.hpp"
 
+#include "threads.hpp"
+
 namespace {
 using namespace mrfluid;
 constexpr double pi = std::numbers::pi;
@@ -128,6 +130,7 @@ scene<Dim>& cached(std::size_t n, double fraction) {
 
 template <int Dim>
 void BM_fixed(benchmark::State& state) {
+  const auto threads = mrfluid::bench::threads_of(state, 2);
   auto& s = cached<Dim>(static_cast<std::size_t>(state.range(0)), static_cast<double>(state.range(1)) / 100);
   fixed_dipole<Dim> model({props<Dim>(), 4.0, 0.0});
   run<Dim>(state, model, s);
@@ -135,6 +138,7 @@ void BM_fixed(benchmark::State& state) {
 
 template <int Dim, class Solver>
 void BM_mutual(benchmark::State& state) {
+  const auto threads = mrfluid::bench::threads_of(state, 2);
   auto& s = cached<Dim>(static_cast<std::size_t>(state.range(0)), static_cast<double>(state.range(1)) / 100);
   for (auto& m : s.p.moment) m.setZero();
   Solver solver;
@@ -145,12 +149,15 @@ void BM_mutual(benchmark::State& state) {
 
 void sizes(benchmark::internal::Benchmark* b) {
   for (long n : {1000, 10000, 100000})
-    for (long f : {10, 30}) b->Args({n, f});
+    for (long f : {10, 30}) mrfluid::bench::per_thread_count(b, {n, f});
   b->Unit(benchmark::kMicrosecond);
 }
 
 // The LAMMPS lj/cut/dipole/cut comparison scene: 1000 fixed dipoles, 3D, 20 %, r_c = 4 R.
-void lammps_scene(benchmark::internal::Benchmark* b) { b->Args({1000, 20})->Unit(benchmark::kMicrosecond); }
+void lammps_scene(benchmark::internal::Benchmark* b) {
+  mrfluid::bench::per_thread_count(b, {1000, 20});
+  b->Unit(benchmark::kMicrosecond);
+}
 
 }  // namespace
 

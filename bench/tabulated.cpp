@@ -35,6 +35,8 @@
 #include <mrfluid/magnetic/mutual_dipole.hpp>
 #include <mrfluid/magnetic/two_sphere.hpp>
 
+#include "threads.hpp"
+
 namespace {
 
 constexpr double pi = std::numbers::pi;
@@ -100,6 +102,7 @@ scene<Dim> make_scene(std::size_t n, double phi) {
 
 template <int Dim, class Model>
 void run(benchmark::State& state, Model& model) {
+  const auto threads = mrfluid::bench::threads_of(state, 2);
   auto s = make_scene<Dim>(static_cast<std::size_t>(state.range(0)), double(state.range(1)) / 100.0);
   model.update_moments(s.p, s.box, s.pairs);
   bool flip = false;
@@ -144,8 +147,8 @@ void BM_tabulated_mutual(benchmark::State& state) {
 }
 
 void args(benchmark::internal::Benchmark* b) {
-  for (long phi : {10, 30}) b->Args({2000, phi});
-  b->ArgNames({"N", "phi_pct"})->Unit(benchmark::kMicrosecond)->MinTime(0.3);
+  for (long phi : {10, 30}) mrfluid::bench::per_thread_count(b, {2000, phi});
+  b->ArgNames({"N", "phi_pct", "threads"})->Unit(benchmark::kMicrosecond)->MinTime(0.3);
 }
 
 BENCHMARK_TEMPLATE(BM_fixed, 2)->Name("magnetic/2D/fixed")->Apply(args);

@@ -6,11 +6,14 @@
 #endif
 
 // Inline hint for the small evaluators called from hot loops.
+// MRFLUID_LAMBDA_INLINE goes after a lambda's parameter list.
 #if defined(__GNUC__) || defined(__clang__)
 #define MRFLUID_ALWAYS_INLINE inline __attribute__((always_inline))
+#define MRFLUID_LAMBDA_INLINE __attribute__((always_inline))
 #define MRFLUID_RESTRICT __restrict__
 #else
 #define MRFLUID_ALWAYS_INLINE inline
+#define MRFLUID_LAMBDA_INLINE
 #define MRFLUID_RESTRICT
 #endif
 

@@ -700,14 +700,19 @@ class solid_coverage {
     for (std::size_t p = 0; p < x.size(); ++p) {
       if (!(r[p] > Real(0))) require(false, "radius[" + std::to_string(p) + "]", r[p], "must be positive");
       std::size_t count = 0;
-      for_each_covered_row(p, x[p], r[p], [&](std::size_t row) {
-        const std::size_t b = row / rows_per_band_;
-        if (std::find(bands.begin(), bands.begin() + std::ptrdiff_t(count), b) !=
-            bands.begin() + std::ptrdiff_t(count))
-          return;
-        if (count < bands.size()) bands[count++] = b;
+      bool sorted = true;
+      for_each_covered_row_range(p, x[p], r[p], [&](std::size_t row0, std::size_t row1) {
+        for (std::size_t b = row0 / rows_per_band_, e = row1 / rows_per_band_; b <= e; ++b) {
+          if (count > 0 && bands[count - 1] >= b) {  // a band seen already (3D slices, wraps)
+            if (std::find(bands.begin(), bands.begin() + std::ptrdiff_t(count), b) !=
+                bands.begin() + std::ptrdiff_t(count))
+              continue;
+            sorted = false;
+          }
+          if (count < bands.size()) bands[count++] = b;
+        }
       });
-      std::sort(bands.begin(), bands.begin() + std::ptrdiff_t(count));
+      if (!sorted) std::sort(bands.begin(), bands.begin() + std::ptrdiff_t(count));
       for (std::size_t k = 0; k < count; ++k) pair_band_.push_back(static_cast<std::uint32_t>(bands[k]));
       pair_begin_.push_back(pair_band_.size());
     }
@@ -727,9 +732,10 @@ class solid_coverage {
     }
   }
 
-  /// Calls f(row) for the rows (linear index y + ny z, folded) of the particle's bounding box.
+  /// Calls f(row0, row1) for the rows row0 .. row1 (linear index y + ny z, folded; contiguous) of
+  /// the particle's bounding box: one range per z slice, two where y wraps around.
   template <class F>
-  void for_each_covered_row(std::size_t p, const vector& x, Real r, F&& f) const {
+  void for_each_covered_row_range(std::size_t p, const vector& x, Real r, F&& f) const {
     std::array<int, Dim> lo{}, hi{};
     for (int k = 0; k < Dim; ++k) {
       const auto kk = static_cast<std::size_t>(k);
@@ -738,9 +744,8 @@ class solid_coverage {
                 "a particle must fit in the periodic lattice (2 r + 2 <= n along each periodic axis)");
       }
       if (!(std::isfinite(x[k]) && std::abs(x[k]) < Real(1e9)))
-        require(
-            false, "particle position (lattice units)", x[k],
-            "must be finite and within 1e9 lattice units of the origin (particle " + std::to_string(p) + ")");
+        require(false, "particle position (lattice units)", x[k],
+                "must be finite and within 1e9 lattice units of the origin (particle " + std::to_string(p) + ")");
       lo[kk] = static_cast<int>(std::floor(x[k] - r));
       hi[kk] = static_cast<int>(std::floor(x[k] + r));
       if (!lat_.periodic[kk]) lo[kk] = std::max(lo[kk], 0), hi[kk] = std::min(hi[kk], lat_.n[kk] - 1);
@@ -751,21 +756,29 @@ class solid_coverage {
       return static_cast<std::size_t>(m < 0 ? m + n : m);
     };
     const auto ny = static_cast<std::size_t>(lat_.n[1]);
+    // the y rows of one z slice at row offset `base`: folded, split where they wrap
+    const auto slice = [&](std::size_t base) {
+      const std::size_t y0 = fold(lo[1], lat_.n[1]), y1 = fold(hi[1], lat_.n[1]);
+      if (y0 <= y1) {
+        f(base + y0, base + y1);
+      } else {
+        f(base + y0, base + ny - 1);
+        f(base, base + y1);
+      }
+    };
     if constexpr (Dim == 2) {
-      for (int y = lo[1]; y <= hi[1]; ++y) f(fold(y, lat_.n[1]));
+      slice(0);
     } else {
-      for (int z = lo[2]; z <= hi[2]; ++z)
-        for (int y = lo[1]; y <= hi[1]; ++y) f(fold(y, lat_.n[1]) + ny * fold(z, lat_.n[2]));
+      for (int z = lo[2]; z <= hi[2]; ++z) slice(ny * fold(z, lat_.n[2]));
     }
   }
 
-  /// Band b: its particles' cells in its rows (entries, links, bits, shared nodes), the
-  /// multi-particle rule, its runs.
   /// Direct: the band's entries go straight into entries_ behind count_ (global indices; the
   /// bands of the first thread), otherwise into the band's own list (band-local indices, placed
   /// later).
+  // flatten: the cell visitor and its callback inlined into one loop (as the serial map was).
   template <class Angular>
-  void map_band(std::size_t bi, bool direct, const std::vector<vector>& x, const std::vector<Real>& r,
+  [[gnu::flatten]] void map_band(std::size_t bi, bool direct, const std::vector<vector>& x, const std::vector<Real>& r,
                 const std::vector<vector>& v, const std::vector<Angular>& w) {
     band_state& b = bands_[bi];
     b.direct = direct;
@@ -789,7 +802,7 @@ class solid_coverage {
             } else {
               out[n] = e;
             }
-            const std::size_t bit = (node / nx_) * words_per_row_ * 64 + node % nx_;
+            const std::size_t bit = bit_index(cell);
             bits_[bit / 64] |= std::uint64_t(1) << (bit % 64);
             if (previous != none) {  // a node covered by several particles, listed once
               std::uint64_t& word = shared_[node / 64];
@@ -851,6 +864,13 @@ class solid_coverage {
       }
       runs_[b.first_run + k] = run;
     }
+  }
+
+  /// The bit of a covered cell in bits_ (its row from the cell's coordinates: no division).
+  [[nodiscard]] std::size_t bit_index(const std::array<int, Dim>& cell) const noexcept {
+    std::size_t row = static_cast<std::size_t>(cell[1]);
+    if constexpr (Dim == 3) row += static_cast<std::size_t>(lat_.n[1]) * static_cast<std::size_t>(cell[2]);
+    return row * words_per_row_ * 64 + static_cast<std::size_t>(cell[0]);
   }
 
   [[nodiscard]] bool shared(std::size_t node) const noexcept {

@@ -36,6 +36,7 @@
 #include "mrfluid/core/box.hpp"
 #include "mrfluid/core/errors.hpp"
 #include "mrfluid/core/index_pair.hpp"
+#include "mrfluid/core/parallel.hpp"
 
 namespace mrfluid {
 
@@ -72,11 +73,59 @@ class cell_list {
   template <class F>
   void for_each_pair(std::span<const vector> x, F&& f) {
     bin(x);
+    visit_cells(0, total_cells(), x, f);
+  }
+
+  /// Writes every pair within range into `pairs` (cleared first), in for_each_pair's order. With
+  /// threads each takes a contiguous range of cells and the ranges' pairs are joined in order: the
+  /// same list for any thread count.
+  void find_pairs(std::span<const vector> x, std::vector<index_pair>& pairs) {
+    bin(x);
+    const int ncell = total_cells();
+    const std::size_t chunks = chunk_count(static_cast<std::size_t>(ncell), cells_per_chunk);
+    const auto collect = [&x, this](int first, int last, std::vector<index_pair>& out) {
+      out.clear();
+      visit_cells(first, last, x, [&out](std::uint32_t i, std::uint32_t j, const vector&, Real) {
+        out.push_back({i, j});
+      });
+    };
+    if (chunks <= 1) {
+      collect(0, ncell, pairs);
+      return;
+    }
+    if (chunk_pairs_.size() < chunks) chunk_pairs_.resize(chunks);
+    parallel_chunks(static_cast<std::size_t>(ncell), chunks,
+                    [&](std::size_t c, std::size_t first, std::size_t last) {
+                      collect(static_cast<int>(first), static_cast<int>(last), chunk_pairs_[c]);
+                    });
+    std::size_t total = 0;
+    for (std::size_t c = 0; c < chunks; ++c) total += chunk_pairs_[c].size();
+    pairs.resize(total);
+    parallel_chunks(chunks, chunks, [&](std::size_t c, std::size_t, std::size_t) {
+      std::size_t at = 0;
+      for (std::size_t k = 0; k < c; ++k) at += chunk_pairs_[k].size();
+      std::copy(chunk_pairs_[c].begin(), chunk_pairs_[c].end(), pairs.begin() + std::ptrdiff_t(at));
+    });
+  }
+
+  [[nodiscard]] std::vector<index_pair> find_pairs(std::span<const vector> x) {
+    std::vector<index_pair> pairs;
+    find_pairs(x, pairs);
+    return pairs;
+  }
+
+ private:
+  /// Cells below which a thread is not worth its start in find_pairs().
+  static constexpr std::size_t cells_per_chunk = 256;
+
+  /// The pairs of the cells first .. last - 1 with their neighbours (each unordered pair of cells
+  /// once), as f(i, j, d, r2), in cell order.
+  template <class F>
+  void visit_cells(int first, int last, std::span<const vector> x, F&& f) const {
     const Real r2max = range_ * range_;
     const detail::image_folder<Dim, Real> fold(box_);
     std::array<int, Dim> c{};
-    const int ncell = total_cells();
-    for (int lin = 0; lin < ncell; ++lin) {
+    for (int lin = first; lin < last; ++lin) {
       // coordinates of cell `lin` (axis 0 fastest)
       int rest = lin;
       for (int a = 0; a < Dim; ++a) c[a] = rest % n_[a], rest /= n_[a];
@@ -99,21 +148,6 @@ class cell_list {
     }
   }
 
-  /// Writes every pair within range into `pairs` (cleared first).
-  void find_pairs(std::span<const vector> x, std::vector<index_pair>& pairs) {
-    pairs.clear();
-    for_each_pair(x, [&pairs](std::uint32_t i, std::uint32_t j, const vector&, Real) {
-      pairs.push_back({i, j});
-    });
-  }
-
-  [[nodiscard]] std::vector<index_pair> find_pairs(std::span<const vector> x) {
-    std::vector<index_pair> pairs;
-    find_pairs(x, pairs);
-    return pairs;
-  }
-
- private:
   [[nodiscard]] int total_cells() const noexcept {
     int t = 1;
     for (int a = 0; a < Dim; ++a) t *= n_[a];
@@ -237,6 +271,7 @@ class cell_list {
   std::array<Real, Dim> inv_w_{};
   std::array<std::vector<axis_neighbours>, Dim> axis_nbr_;
   std::vector<std::uint32_t> start_, fill_, order_;
+  std::vector<std::vector<index_pair>> chunk_pairs_;  ///< find_pairs() with threads: each chunk's pairs
   std::vector<int> cell_of_;
 };
 

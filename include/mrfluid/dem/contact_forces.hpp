@@ -14,6 +14,7 @@
 #include "mrfluid/concepts/contact_law.hpp"
 #include "mrfluid/config.hpp"
 #include "mrfluid/core/box.hpp"
+#include "mrfluid/core/parallel.hpp"
 #include "mrfluid/core/particles.hpp"
 #include "mrfluid/dem/pair_loop.hpp"
 #include "mrfluid/dem/walls.hpp"
@@ -21,7 +22,9 @@
 namespace mrfluid {
 
 /// Accumulates the pair contact forces of `pairs` (any list containing every touching pair,
-/// e.g. a Verlet list with range >= 2 R_max) into particles.force.
+/// e.g. a Verlet list with range >= 2 R_max) into particles.force. With threads the forces are
+/// evaluated per pair on threads and added, with the statistics, in pair order on the calling
+/// thread (pair_loop's scheme): the same bits for any thread count.
 template <ContactLaw Law, int Dim, class Real>
 void accumulate_contact_forces(std::span<const index_pair> pairs, particle_set<Dim, Real>& p,
                                const periodic_box<Dim, Real>& box, const Law& law, Real max_radius,
@@ -33,23 +36,63 @@ void accumulate_contact_forces(std::span<const index_pair> pairs, particle_set<D
   std::size_t contacts = 0;
   Real worst = stats.max_overlap_ratio;
   std::size_t worst_i = stats.worst_particle;
-  pair_loop(
-      pairs, p, box,
-      [&](std::uint32_t i, std::uint32_t j, const vector& d, Real r) -> vector {
-        const Real ri = radius[i], rj = radius[j];
-        const Real overlap = ri + rj - r;
-        if (!(overlap > Real(0))) return vector::Zero();
-        const Real inv_r = Real(1) / r;
-        const vector n = d * inv_r;
-        const Real mi = mass[i], mj = mass[j];
-        const contact_geometry<Real> g{overlap, (vel[i] - vel[j]).dot(n), ri * rj / (ri + rj),
-                                       mi * mj / (mi + mj)};
-        ++contacts;
-        const Real ratio = overlap / (ri < rj ? ri : rj);
-        if (ratio > worst) worst = ratio, worst_i = i;
-        return -law.normal_force(g) * n;
-      },
-      Real(2) * max_radius);
+  // The force on i; `ratio` the overlap over the smaller radius (left as it is when not touching).
+  const auto contact = [&](std::uint32_t i, std::uint32_t j, const vector& d, Real r, Real& ratio)
+                           MRFLUID_LAMBDA_INLINE -> vector {
+    const Real ri = radius[i], rj = radius[j];
+    const Real overlap = ri + rj - r;
+    if (!(overlap > Real(0))) return vector::Zero();
+    const Real inv_r = Real(1) / r;
+    const vector n = d * inv_r;
+    const Real mi = mass[i], mj = mass[j];
+    const contact_geometry<Real> g{overlap, (vel[i] - vel[j]).dot(n), ri * rj / (ri + rj),
+                                   mi * mj / (mi + mj)};
+    ratio = overlap / (ri < rj ? ri : rj);
+    return -law.normal_force(g) * n;
+  };
+  const auto note = [&](std::uint32_t i, Real ratio) MRFLUID_LAMBDA_INLINE {
+    ++contacts;
+    if (ratio > worst) worst = ratio, worst_i = i;
+  };
+  const Real range = Real(2) * max_radius;
+  const std::size_t chunks = chunk_count(pairs.size(), detail::pairs_per_chunk);
+  if (chunks > 1) {
+    struct touch {
+      vector force;
+      Real ratio;
+    };
+    auto& results = detail::pair_results<touch>();
+    if (results.size() < pairs.size()) results.resize(pairs.size());  // grows only
+    const detail::image_folder<Dim, Real> fold(box);
+    parallel_chunks(pairs.size(), chunks, [&](std::size_t, std::size_t first, std::size_t last) {
+      for (std::size_t k = first; k < last; ++k) {
+        const index_pair& pr = pairs[k];
+        const vector d = fold.minimum_image(p.position[pr.i], p.position[pr.j]);
+        const Real r2 = d.squaredNorm();
+        auto& out = results[k];
+        out.valid = r2 < range * range && r2 != Real(0);
+        out.value.ratio = Real(0);
+        if (out.valid) out.value.force = contact(pr.i, pr.j, d, std::sqrt(r2), out.value.ratio);
+      }
+    });
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      if (!results[k].valid) continue;
+      const index_pair& pr = pairs[k];
+      p.force[pr.i] += results[k].value.force;
+      p.force[pr.j] -= results[k].value.force;
+      if (results[k].value.ratio > Real(0)) note(pr.i, results[k].value.ratio);
+    }
+  } else {
+    pair_loop(
+        pairs, p, box,
+        [&](std::uint32_t i, std::uint32_t j, const vector& d, Real r) -> vector {
+          Real ratio(0);
+          const vector f = contact(i, j, d, r, ratio);
+          if (ratio > Real(0)) note(i, ratio);
+          return f;
+        },
+        range);
+  }
   stats.contacts += contacts;
   stats.max_overlap_ratio = worst;
   stats.worst_particle = worst_i;

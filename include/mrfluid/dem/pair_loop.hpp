@@ -23,6 +23,7 @@
 #include <limits>
 #include <span>
 #include <type_traits>
+#include <vector>
 
 #include "mrfluid/config.hpp"
 #include "mrfluid/core/box.hpp"
@@ -46,6 +47,22 @@ template <class T>
 struct is_pair_force : std::false_type {};
 template <int Dim, class Real>
 struct is_pair_force<pair_force<Dim, Real>> : std::true_type {};
+
+/// Pairs below which a thread is not worth its start in a threaded pair loop (contact forces).
+inline constexpr std::size_t pairs_per_chunk = 2048;
+
+/// One pair's result in a threaded pair loop: evaluated on threads, added in pair order afterwards.
+template <class T>
+struct pair_result {
+  T value;
+  bool valid;
+};
+/// The calling thread's buffer of pair results (grows only: no allocation once warm).
+template <class T>
+std::vector<pair_result<T>>& pair_results() {
+  thread_local std::vector<pair_result<T>> results;
+  return results;
+}
 }  // namespace detail
 
 /// Runs `eval` over every pair of `pairs` closer than `cutoff` and accumulates what it returns

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -20,6 +21,7 @@
 #include "mrfluid/core/box.hpp"
 #include "mrfluid/core/errors.hpp"
 #include "mrfluid/core/index_pair.hpp"
+#include "mrfluid/core/parallel.hpp"
 #include "mrfluid/dem/cell_list.hpp"
 
 namespace mrfluid {
@@ -59,11 +61,27 @@ class verlet_list {
     if (!(limit > Real(0))) return true;
     const Real limit2 = limit * limit;
     const detail::image_folder<Dim, Real> fold(cells_.box());
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      const Real d2 = fold.minimum_image(reference_[i], x[i]).squaredNorm();
-      if (!(d2 <= limit2)) return true;  // also NaN: rebuild (the driver reports the NaN)
+    if (chunk_count(x.size(), particles_per_chunk) <= 1) {
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        const Real d2 = fold.minimum_image(reference_[i], x[i]).squaredNorm();
+        if (!(d2 <= limit2)) return true;  // also NaN: rebuild (the driver reports the NaN)
+      }
+      return false;
     }
-    return false;
+    std::atomic<bool> moved{false};  // any of the chunks: the answer does not depend on the order
+    parallel_for(
+        x.size(),
+        [&](std::size_t first, std::size_t last) {
+          for (std::size_t i = first; i < last; ++i) {
+            const Real d2 = fold.minimum_image(reference_[i], x[i]).squaredNorm();
+            if (!(d2 <= limit2)) {  // also NaN: rebuild (the driver reports the NaN)
+              moved.store(true, std::memory_order_relaxed);
+              return;
+            }
+          }
+        },
+        particles_per_chunk);
+    return moved.load(std::memory_order_relaxed);
   }
 
   /// Forces a rebuild at the next update (e.g. after particles were moved by hand).

@@ -24,6 +24,7 @@
 #include <string>
 
 #include "mrfluid/concepts/integrator.hpp"
+#include "mrfluid/core/parallel.hpp"
 #include "mrfluid/core/particles.hpp"
 
 namespace mrfluid {
@@ -40,22 +41,37 @@ class central_difference {
     const std::size_t n = p.size();
     const Real dt_prev = static_cast<Real>(previous_dt_);
     if (!started_) {
-      for (std::size_t i = 0; i < n; ++i) {  // Eq. 2.9
-        p.velocity[i] += (p.force[i] - p.damping[i] * p.velocity[i]) * (Real(0.5) * dt / p.mass[i]);
-        p.position[i] += dt * p.velocity[i];
-        p.omega[i] += (p.torque[i] - p.angular_damping[i] * p.omega[i]) * (Real(0.5) * dt / p.inertia[i]);
-      }
+      // Eq. 2.9 (the steps captured by value: a captured reference could alias the stores)
+      parallel_for(
+          n,
+          [&p, dt](std::size_t first, std::size_t last) {
+            for (std::size_t i = first; i < last; ++i) {
+              p.velocity[i] += (p.force[i] - p.damping[i] * p.velocity[i]) * (Real(0.5) * dt / p.mass[i]);
+              p.position[i] += dt * p.velocity[i];
+              p.omega[i] +=
+                  (p.torque[i] - p.angular_damping[i] * p.omega[i]) * (Real(0.5) * dt / p.inertia[i]);
+            }
+          },
+          particles_per_chunk);
     } else {
       const Real dt_half = Real(0.5) * (dt_prev + dt);  // Eq. 2.5
-      for (std::size_t i = 0; i < n; ++i) {             // Eqs. 2.6, 2.7
-        const Real m2 = Real(2) * p.mass[i], c = p.damping[i];
-        const Real inv = Real(1) / (m2 + c * dt);
-        p.velocity[i] = ((m2 - c * dt_prev) * inv) * p.velocity[i] + (Real(2) * dt_half * inv) * p.force[i];
-        p.position[i] += dt * p.velocity[i];
-        const Real j2 = Real(2) * p.inertia[i], cr = p.angular_damping[i];
-        const Real inv_r = Real(1) / (j2 + cr * dt);
-        p.omega[i] = ((j2 - cr * dt_prev) * inv_r) * p.omega[i] + (Real(2) * dt_half * inv_r) * p.torque[i];
-      }
+      // Eqs. 2.6, 2.7
+      parallel_for(
+          n,
+          [&p, dt, dt_prev, dt_half](std::size_t first, std::size_t last) {
+            for (std::size_t i = first; i < last; ++i) {
+              const Real m2 = Real(2) * p.mass[i], c = p.damping[i];
+              const Real inv = Real(1) / (m2 + c * dt);
+              p.velocity[i] =
+                  ((m2 - c * dt_prev) * inv) * p.velocity[i] + (Real(2) * dt_half * inv) * p.force[i];
+              p.position[i] += dt * p.velocity[i];
+              const Real j2 = Real(2) * p.inertia[i], cr = p.angular_damping[i];
+              const Real inv_r = Real(1) / (j2 + cr * dt);
+              p.omega[i] =
+                  ((j2 - cr * dt_prev) * inv_r) * p.omega[i] + (Real(2) * dt_half * inv_r) * p.torque[i];
+            }
+          },
+          particles_per_chunk);
     }
     started_ = true;
     previous_dt_ = static_cast<double>(dt);

@@ -16,6 +16,7 @@
 
 #include "mrfluid/concepts/hydrodynamics.hpp"
 #include "mrfluid/concepts/integrator.hpp"
+#include "mrfluid/core/parallel.hpp"
 #include "mrfluid/core/particles.hpp"
 #include "mrfluid/hydrodynamics/stokes_drag.hpp"
 
@@ -35,12 +36,17 @@ class overdamped {
 
   template <class Particles>
   void post_force(Particles& p, typename Particles::real dt) {
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const real R = p.radius[i];
-      p.velocity[i] = p.force[i] / drag_.translational_coefficient(R);
-      p.position[i] += dt * p.velocity[i];
-      p.omega[i] = p.torque[i] / drag_.rotational_coefficient(R);
-    }
+    parallel_for(
+        p.size(),
+        [&p, dt, this](std::size_t first, std::size_t last) {
+          for (std::size_t i = first; i < last; ++i) {
+            const real R = p.radius[i];
+            p.velocity[i] = p.force[i] / drag_.translational_coefficient(R);
+            p.position[i] += dt * p.velocity[i];
+            p.omega[i] = p.torque[i] / drag_.rotational_coefficient(R);
+          }
+        },
+        particles_per_chunk);
   }
 
   void reset() {}

@@ -12,6 +12,7 @@
 #include <cstddef>
 
 #include "mrfluid/concepts/integrator.hpp"
+#include "mrfluid/core/parallel.hpp"
 #include "mrfluid/core/particles.hpp"
 
 namespace mrfluid {
@@ -27,10 +28,15 @@ class velocity_verlet {
   void pre_force(particle_set<Dim, Real>& p, Real dt) noexcept {
     const std::size_t n = p.size();
     const Real h = Real(0.5) * dt;
-    for (std::size_t i = 0; i < n; ++i) {
-      open(p, i, h);
-      p.position[i] += dt * p.velocity[i];
-    }
+    parallel_for(
+        n,
+        [&p, h, dt](std::size_t first, std::size_t last) {
+          for (std::size_t i = first; i < last; ++i) {
+            open(p, i, h);
+            p.position[i] += dt * p.velocity[i];
+          }
+        },
+        particles_per_chunk);
   }
 
   /// The opening half kick of pre_force without the drift (the outer kick of collision
@@ -39,19 +45,31 @@ class velocity_verlet {
   void opening_kick(particle_set<Dim, Real>& p, Real dt) noexcept {
     const std::size_t n = p.size();
     const Real h = Real(0.5) * dt;
-    for (std::size_t i = 0; i < n; ++i) open(p, i, h);
+    parallel_for(
+        n,
+        [&p, h](std::size_t first, std::size_t last) {
+          for (std::size_t i = first; i < last; ++i) {
+            open(p, i, h);
+          }
+        },
+        particles_per_chunk);
   }
 
   template <int Dim, class Real>
   void post_force(particle_set<Dim, Real>& p, Real dt) noexcept {
     const std::size_t n = p.size();
     const Real h = Real(0.5) * dt;
-    for (std::size_t i = 0; i < n; ++i) {
-      const Real a = h / p.mass[i];
-      p.velocity[i] = (p.velocity[i] + a * p.force[i]) / (Real(1) + a * p.damping[i]);
-      const Real b = h / p.inertia[i];
-      p.omega[i] = (p.omega[i] + b * p.torque[i]) / (Real(1) + b * p.angular_damping[i]);
-    }
+    parallel_for(
+        n,
+        [&p, h](std::size_t first, std::size_t last) {
+          for (std::size_t i = first; i < last; ++i) {
+            const Real a = h / p.mass[i];
+            p.velocity[i] = (p.velocity[i] + a * p.force[i]) / (Real(1) + a * p.damping[i]);
+            const Real b = h / p.inertia[i];
+            p.omega[i] = (p.omega[i] + b * p.torque[i]) / (Real(1) + b * p.angular_damping[i]);
+          }
+        },
+        particles_per_chunk);
   }
 
   void reset() noexcept {}

@@ -1,1 +1,1 @@
-mrfluid_add_test(NAME unit_threads SOURCES test_parallel_for.cpp test_threads_fluid.cpp test_threads_coupled.cpp)
+mrfluid_add_test(NAME unit_threads SOURCES test_parallel_for.cpp test_threads_fluid.cpp test_threads_coupled.cpp test_threads_particles.cpp)
