@@ -58,6 +58,10 @@ def run(args):
             else:
                 todo.append((rate, field, d))
     print(f"shear sweep: {len(todo)} cases to run, {args.jobs} at a time")
+    # the cores shared out: each case runs on cores / jobs threads (a threaded build would otherwise
+    # start one thread per core in every case); OMP_NUM_THREADS set by the caller wins
+    env = dict(os.environ)
+    env.setdefault("OMP_NUM_THREADS", str(max(1, (os.cpu_count() or 1) // max(1, args.jobs))))
 
     def one(case):
         rate, field, d = case
@@ -66,7 +70,7 @@ def run(args):
                "--out", d] + args.extra
         t0 = time.time()
         with open(os.path.join(d, "log.txt"), "w") as log:
-            rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
+            rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT, env=env)
         if rc == 0 and args.keep:  # the small records, for a sweep that goes on elsewhere or later
             k = case_dir(args.keep, rate, field)
             os.makedirs(k, exist_ok=True)

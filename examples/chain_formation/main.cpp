@@ -72,6 +72,7 @@
 #include <vector>
 
 #include "mrfluid/core/box.hpp"
+#include "mrfluid/core/parallel.hpp"
 #include "mrfluid/coupling/coupled_stepper.hpp"
 #include "mrfluid/dem/contact/hertz.hpp"
 #include "mrfluid/integrate/overdamped.hpp"
@@ -478,6 +479,8 @@ int main(int argc, char** argv) {
       plan.write_record(f);
     }
     if (o.resolved) plan.print(std::cout);
+    std::printf("  threads: %d (OMP_NUM_THREADS; the results do not depend on it)\n",
+                mrfluid::thread_count());
 
     dem_params<double> dp;
     dp.allow_above_critical_time_step =

@@ -42,6 +42,7 @@
 #include <string>
 #include <vector>
 
+#include "mrfluid/core/parallel.hpp"
 #include "mrfluid/io/atomic_file.hpp"
 #include "mrfluid/io/particle_state.hpp"
 #include "mrfluid/io/plot_script.hpp"
@@ -258,6 +259,8 @@ int main(int argc, char** argv) {
         "  shear rate %.4g 1/s (top plate at %.4g m/s), field %.4g A/m across the gap, eta = %.3g Pa s\n",
         r.scene.shear_rate, r.scene.shear_rate * r.scene.gap(), r.scene.field, r.scene.viscosity);
     plan.print(std::cout);
+    std::printf("  threads: %d (OMP_NUM_THREADS; the results do not depend on it)\n",
+                mrfluid::thread_count());
     fs::create_directories(o.out);
     {
       std::ofstream f(fs::path(o.out) / "plan.txt");

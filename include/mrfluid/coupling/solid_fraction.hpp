@@ -744,8 +744,9 @@ class solid_coverage {
                 "a particle must fit in the periodic lattice (2 r + 2 <= n along each periodic axis)");
       }
       if (!(std::isfinite(x[k]) && std::abs(x[k]) < Real(1e9)))
-        require(false, "particle position (lattice units)", x[k],
-                "must be finite and within 1e9 lattice units of the origin (particle " + std::to_string(p) + ")");
+        require(
+            false, "particle position (lattice units)", x[k],
+            "must be finite and within 1e9 lattice units of the origin (particle " + std::to_string(p) + ")");
       lo[kk] = static_cast<int>(std::floor(x[k] - r));
       hi[kk] = static_cast<int>(std::floor(x[k] + r));
       if (!lat_.periodic[kk]) lo[kk] = std::max(lo[kk], 0), hi[kk] = std::min(hi[kk], lat_.n[kk] - 1);
@@ -778,8 +779,9 @@ class solid_coverage {
   /// later).
   // flatten: the cell visitor and its callback inlined into one loop (as the serial map was).
   template <class Angular>
-  [[gnu::flatten]] void map_band(std::size_t bi, bool direct, const std::vector<vector>& x, const std::vector<Real>& r,
-                const std::vector<vector>& v, const std::vector<Angular>& w) {
+  [[gnu::flatten]] void map_band(std::size_t bi, bool direct, const std::vector<vector>& x,
+                                 const std::vector<Real>& r, const std::vector<vector>& v,
+                                 const std::vector<Angular>& w) {
     band_state& b = bands_[bi];
     b.direct = direct;
     std::vector<entry>& out = direct ? entries_ : b.entries;

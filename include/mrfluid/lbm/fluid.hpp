@@ -708,17 +708,16 @@ class lattice_fluid {
   /// bits.
   template <class Field>
   std::span<const std::size_t> row_split(Field& nodes) {
+    constexpr bool banded = requires { nodes.rows_per_band(); };
     const std::size_t rows = ny_ * nz_;
-    std::size_t unit = rows_per_chunk(), units = rows;
-    if constexpr (requires { nodes.rows_per_band(); }) unit = std::max<std::size_t>(1, nodes.rows_per_band());
-    units = (rows + unit - 1) / unit;
-    const std::size_t chunks = requires { nodes.rows_per_band(); }
-    ? chunk_count(units) : chunk_count(rows, unit);
+    std::size_t unit = rows_per_chunk();
+    if constexpr (banded) unit = std::max<std::size_t>(1, nodes.rows_per_band());
+    const std::size_t units = (rows + unit - 1) / unit;
+    const std::size_t chunks = banded ? chunk_count(units) : chunk_count(rows, unit);
     if (split_.size() < chunks + 1) split_.resize(chunks + 1);
-    for (std::size_t c = 0; c <= chunks; ++c) {
-      split_[c] = requires { nodes.rows_per_band(); }
-      ? std::min(rows, chunk_begin(units, c, chunks) * unit) : chunk_begin(rows, c, chunks);
-    }
+    for (std::size_t c = 0; c <= chunks; ++c)
+      split_[c] =
+          banded ? std::min(rows, chunk_begin(units, c, chunks) * unit) : chunk_begin(rows, c, chunks);
     return {split_.data(), chunks + 1};
   }
 
