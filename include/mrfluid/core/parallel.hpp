@@ -132,15 +132,4 @@ void parallel_for(std::size_t n, Body&& body, std::size_t min_chunk = 1) {
 /// Particles below which a thread is not worth its start in a per-particle loop (a few ns each).
 inline constexpr std::size_t particles_per_chunk = 2048;
 
-/// Calls f(i) for i in [0, n), in parallel_for's chunks: for per-item updates that write item i only.
-template <class F>
-void parallel_for_each_index(std::size_t n, F&& f, std::size_t min_chunk = particles_per_chunk) {
-  parallel_for(
-      n,
-      [&f](std::size_t begin, std::size_t end) {
-        for (std::size_t i = begin; i < end; ++i) f(i);
-      },
-      min_chunk);
-}
-
 }  // namespace mrfluid

@@ -34,11 +34,7 @@ std::string run(int threads, typename Fluid::params p, std::size_t steps) {
 
 template <class Fluid>
 void same_for_every_thread_count(const typename Fluid::params& p) {
-  const std::string serial = run<Fluid>(1, p, 11);
-  for (int t : thread_runs::counts()) {
-    CAPTURE(t);
-    CHECK(run<Fluid>(t, p, 11) == serial);
-  }
+  thread_runs::same_for_every_thread_count([&](int t) { return run<Fluid>(t, p, 11); });
 }
 
 }  // namespace

@@ -66,11 +66,7 @@ std::string run(int threads, Magnet magnet, int steps) {
 
 template <class Integrator, class Magnet>
 void same_for_every_thread_count(const Magnet& magnet) {
-  const std::string serial = run<Integrator>(1, magnet, 12);
-  for (int t : thread_runs::counts()) {
-    CAPTURE(t);
-    CHECK(run<Integrator>(t, magnet, 12) == serial);
-  }
+  thread_runs::same_for_every_thread_count([&](int t) { return run<Integrator>(t, magnet, 12); });
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 // its checkpoint (every population, particle state, moment, spring and counter).
 #pragma once
 
+#include <doctest/doctest.h>
+
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -46,6 +48,16 @@ std::string fluid_bytes(const Fluid& f, const std::string& name) {
   auto bytes = file_bytes(path);
   std::filesystem::remove(path);
   return bytes;
+}
+
+/// Checks that run(threads) -> bytes gives the one-thread bytes for every count of counts().
+template <class Run>
+void same_for_every_thread_count(Run&& run) {
+  const std::string serial = run(1);
+  for (int t : counts()) {
+    CAPTURE(t);
+    CHECK(run(t) == serial);
+  }
 }
 
 }  // namespace thread_runs
