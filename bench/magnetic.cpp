@@ -1,5 +1,6 @@
 // Cost per particle per step of the magnetic models: fixed dipoles, and mutual dipoles with the
-// Gauss-Seidel, Jacobi and CG policies, for 10^3-10^5 particles at 10 % and 30 %, 2D and 3D.
+// Gauss-Seidel (index and coloured order), Jacobi and CG policies, for 10^3-10^5 particles at 10 % and 30 %,
+// 2D and 3D.
 //
 // One benchmark iteration is one force evaluation of a time step: every particle is displaced by
 // a small random amount (1e-3 R, alternating sign, so the configuration stays put on average and
@@ -31,6 +32,11 @@
 namespace {
 using namespace mrfluid;
 constexpr double pi = std::numbers::pi;
+
+/// Gauss-Seidel in the multicolour order (parallel sweeps; gauss_seidel.hpp).
+struct coloured_gauss_seidel : gauss_seidel {
+  coloured_gauss_seidel() { order = sweep_order::coloured; }
+};
 
 template <int Dim>
 struct scene {
@@ -165,10 +171,12 @@ BENCHMARK(BM_fixed<3>)->Apply(lammps_scene)->Name("lammps_scene/fixed_3d");
 BENCHMARK(BM_mutual<3, gauss_seidel>)->Apply(lammps_scene)->Name("lammps_scene/mutual_gs_3d");
 BENCHMARK(BM_fixed<2>)->Apply(sizes)->Name("fixed_2d");
 BENCHMARK(BM_mutual<2, gauss_seidel>)->Apply(sizes)->Name("mutual_gs_2d");
+BENCHMARK(BM_mutual<2, coloured_gauss_seidel>)->Apply(sizes)->Name("mutual_gs_coloured_2d");
 BENCHMARK(BM_mutual<2, jacobi>)->Apply(sizes)->Name("mutual_jacobi_2d");
 BENCHMARK(BM_mutual<2, conjugate_gradient>)->Apply(sizes)->Name("mutual_cg_2d");
 BENCHMARK(BM_fixed<3>)->Apply(sizes)->Name("fixed_3d");
 BENCHMARK(BM_mutual<3, gauss_seidel>)->Apply(sizes)->Name("mutual_gs_3d");
+BENCHMARK(BM_mutual<3, coloured_gauss_seidel>)->Apply(sizes)->Name("mutual_gs_coloured_3d");
 BENCHMARK(BM_mutual<3, jacobi>)->Apply(sizes)->Name("mutual_jacobi_3d");
 BENCHMARK(BM_mutual<3, conjugate_gradient>)->Apply(sizes)->Name("mutual_cg_3d");
 

@@ -16,9 +16,12 @@
 // parallel_for calls the body once on the whole range, the serial code exactly.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <exception>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "mrfluid/core/errors.hpp"
 
@@ -131,5 +134,96 @@ void parallel_for(std::size_t n, Body&& body, std::size_t min_chunk = 1) {
 
 /// Particles below which a thread is not worth its start in a per-particle loop (a few ns each).
 inline constexpr std::size_t particles_per_chunk = 2048;
+/// Pairs below which a thread is not worth its start in a pair loop (forces, pair geometry).
+inline constexpr std::size_t pairs_per_chunk = 2048;
+
+/// to[i] = from[i] for every i of `from` (contiguous ranges, e.g. vectors or spans), on threads.
+template <class From, class To>
+void parallel_copy(const From& from, To&& to) {
+  parallel_for(
+      from.size(),
+      [&](std::size_t b, std::size_t e) {
+        const auto first = from.begin() + static_cast<std::ptrdiff_t>(b);
+        std::copy(first, first + static_cast<std::ptrdiff_t>(e - b),
+                  to.begin() + static_cast<std::ptrdiff_t>(b));
+      },
+      particles_per_chunk);
+}
+
+/// Items per block of ordered_sum: a fixed block, so the partial sums and their order do not
+/// depend on the thread count.
+inline constexpr std::size_t sum_block = 512;
+
+/// The sum of body(begin, end) -> T over the fixed blocks [k sum_block, (k + 1) sum_block) of
+/// [0, n), the blocks on threads (chunks of at least min_chunk items) and their partial sums
+/// added in block order on the calling thread: the same bits for any thread count (serially too).
+/// T needs T{} as zero and +=. body may also write per-item results (disjoint items).
+template <class T, class Body>
+T ordered_sum(std::size_t n, Body&& body, std::size_t min_chunk = particles_per_chunk) {
+  const std::size_t blocks = (n + sum_block - 1) / sum_block;
+  const auto block_sum = [&](std::size_t k) {
+    return body(k * sum_block, k + 1 < blocks ? (k + 1) * sum_block : n);
+  };
+  const std::size_t chunks = chunk_count(n, min_chunk);
+  T total{};
+  if (chunks <= 1) {
+    for (std::size_t k = 0; k < blocks; ++k) total += block_sum(k);
+    return total;
+  }
+  thread_local std::vector<T> partial_sums;
+  partial_sums.resize(blocks);             // grows only once warm
+  T* const partial = partial_sums.data();  // the caller's buffer (each thread has its own thread_local)
+  parallel_chunks(blocks, chunks < blocks ? chunks : blocks,
+                  [&](std::size_t, std::size_t first, std::size_t last) {
+                    for (std::size_t k = first; k < last; ++k) partial[k] = block_sum(k);
+                  });
+  for (std::size_t k = 0; k < blocks; ++k) total += partial[k];
+  return total;
+}
+
+/// The threads of a parallel_team: this one's number, how many there are, and a barrier.
+class team_member {
+ public:
+  team_member(std::size_t thread, std::size_t size) noexcept : thread_(thread), size_(size) {}
+  [[nodiscard]] std::size_t thread() const noexcept { return thread_; }
+  [[nodiscard]] std::size_t size() const noexcept { return size_; }
+  /// Waits until every thread of the team has arrived (memory made visible, as OpenMP's barrier).
+  void barrier() const noexcept {
+#if defined(MRFLUID_OPENMP)
+    if (size_ > 1) {
+#pragma omp barrier
+    }
+#endif
+  }
+  /// The first of n items this thread takes in an even, contiguous split.
+  [[nodiscard]] std::size_t begin(std::size_t n) const noexcept { return chunk_begin(n, thread_, size_); }
+  [[nodiscard]] std::size_t end(std::size_t n) const noexcept { return chunk_begin(n, thread_ + 1, size_); }
+
+ private:
+  std::size_t thread_, size_;
+};
+
+/// Runs body(team_member) once on each of `threads` threads at once (once on the calling thread
+/// when threads <= 1), for loops that need barriers between their phases (a coloured sweep). The
+/// team may be smaller than asked (OMP_THREAD_LIMIT); the body splits its work by member.size().
+/// body must not throw (it would leave the others at a barrier): it is required to be noexcept.
+template <class Body>
+void parallel_team(std::size_t threads, Body&& body) {
+  static_assert(noexcept(body(std::declval<const team_member&>())),
+                "parallel_team: the body must be noexcept");
+#if defined(MRFLUID_OPENMP)
+  if (threads > 1) {
+#pragma omp parallel num_threads(static_cast <int>(threads))
+    {
+      const team_member me(static_cast<std::size_t>(omp_get_thread_num()),
+                           static_cast<std::size_t>(omp_get_num_threads()));
+      body(me);
+    }
+    return;
+  }
+#endif
+  (void)threads;
+  body(team_member(0, 1));
+}
 
 }  // namespace mrfluid

@@ -24,7 +24,7 @@ namespace mrfluid {
 /// Accumulates the pair contact forces of `pairs` (any list containing every touching pair,
 /// e.g. a Verlet list with range >= 2 R_max) into particles.force. With threads the forces are
 /// evaluated per pair on threads and added, with the statistics, in pair order on the calling
-/// thread (pair_loop's scheme): the same bits for any thread count.
+/// thread (ordered_pair_results): the same bits for any thread count.
 template <ContactLaw Law, int Dim, class Real>
 void accumulate_contact_forces(std::span<const index_pair> pairs, particle_set<Dim, Real>& p,
                                const periodic_box<Dim, Real>& box, const Law& law, Real max_radius,
@@ -54,45 +54,29 @@ void accumulate_contact_forces(std::span<const index_pair> pairs, particle_set<D
     ++contacts;
     if (ratio > worst) worst = ratio, worst_i = i;
   };
-  const Real range = Real(2) * max_radius;
-  const std::size_t chunks = chunk_count(pairs.size(), detail::pairs_per_chunk);
-  if (chunks > 1) {
-    struct touch {
-      vector force;
-      Real ratio;
-    };
-    auto& results = detail::pair_results<touch>();
-    if (results.size() < pairs.size()) results.resize(pairs.size());  // grows only
-    const detail::image_folder<Dim, Real> fold(box);
-    parallel_chunks(pairs.size(), chunks, [&](std::size_t, std::size_t first, std::size_t last) {
-      for (std::size_t k = first; k < last; ++k) {
+  struct touch {
+    vector force;
+    Real ratio;
+  };
+  const Real range2 = Real(4) * max_radius * max_radius;  // (2 R_max)^2
+  const detail::image_folder<Dim, Real> fold(box);
+  ordered_pair_results<touch>(
+      pairs.size(),
+      [&](std::size_t k, touch& out) MRFLUID_LAMBDA_INLINE {
         const index_pair& pr = pairs[k];
         const vector d = fold.minimum_image(p.position[pr.i], p.position[pr.j]);
         const Real r2 = d.squaredNorm();
-        auto& out = results[k];
-        out.valid = r2 < range * range && r2 != Real(0);
-        out.value.ratio = Real(0);
-        if (out.valid) out.value.force = contact(pr.i, pr.j, d, std::sqrt(r2), out.value.ratio);
-      }
-    });
-    for (std::size_t k = 0; k < pairs.size(); ++k) {
-      if (!results[k].valid) continue;
-      const index_pair& pr = pairs[k];
-      p.force[pr.i] += results[k].value.force;
-      p.force[pr.j] -= results[k].value.force;
-      if (results[k].value.ratio > Real(0)) note(pr.i, results[k].value.ratio);
-    }
-  } else {
-    pair_loop(
-        pairs, p, box,
-        [&](std::uint32_t i, std::uint32_t j, const vector& d, Real r) -> vector {
-          Real ratio(0);
-          const vector f = contact(i, j, d, r, ratio);
-          if (ratio > Real(0)) note(i, ratio);
-          return f;
-        },
-        range);
-  }
+        if (!(r2 < range2) || r2 == Real(0)) return false;
+        out.ratio = Real(0);
+        out.force = contact(pr.i, pr.j, d, std::sqrt(r2), out.ratio);
+        return true;
+      },
+      [&](std::size_t k, const touch& t) MRFLUID_LAMBDA_INLINE {
+        const index_pair& pr = pairs[k];
+        p.force[pr.i] += t.force;
+        p.force[pr.j] -= t.force;
+        if (t.ratio > Real(0)) note(pr.i, t.ratio);
+      });
   stats.contacts += contacts;
   stats.max_overlap_ratio = worst;
   stats.worst_particle = worst_i;

@@ -15,6 +15,11 @@
 // reads whatever else it needs (radii, velocities, moments) through its own captures.
 // Coincident points (r == 0) are skipped: no direction is defined, and the bad-input checks
 // reject them at start.
+//
+// Threads: an evaluator that returns a force may be called on several threads at once (it must
+// only read); the forces are then added in pair order on the calling thread, so the result has the
+// bits of the serial loop for any thread count (ordered_pair_results). A void evaluator keeps its
+// own books and always runs serially, in pair order.
 #pragma once
 
 #include <Eigen/Core>
@@ -28,6 +33,7 @@
 #include "mrfluid/config.hpp"
 #include "mrfluid/core/box.hpp"
 #include "mrfluid/core/index_pair.hpp"
+#include "mrfluid/core/parallel.hpp"
 #include "mrfluid/core/particles.hpp"
 
 namespace mrfluid {
@@ -48,9 +54,6 @@ struct is_pair_force : std::false_type {};
 template <int Dim, class Real>
 struct is_pair_force<pair_force<Dim, Real>> : std::true_type {};
 
-/// Pairs below which a thread is not worth its start in a threaded pair loop (contact forces).
-inline constexpr std::size_t pairs_per_chunk = 2048;
-
 /// One pair's result in a threaded pair loop: evaluated on threads, added in pair order afterwards.
 template <class T>
 struct pair_result {
@@ -62,6 +65,49 @@ template <class T>
 std::vector<pair_result<T>>& pair_results() {
   thread_local std::vector<pair_result<T>> results;
   return results;
+}
+}  // namespace detail
+
+/// The one driver of per-pair results that are summed into particles: for k in [0, n),
+/// value(k, out) -> bool computes pair k's result into `out` (false: the pair does not act) and
+/// use(k, out) adds it. With threads (n of at least two chunks of min_chunk) every
+/// value(k, .) runs on a thread into a buffer and use(k, .) afterwards in pair order on the calling
+/// thread; serially they alternate. Either way use sees the same results in the same order: the
+/// same bits for any thread count. `value` must only read shared data.
+template <class T, class Value, class Use>
+void ordered_pair_results(std::size_t n, Value&& value, Use&& use, std::size_t min_chunk = pairs_per_chunk) {
+  const std::size_t chunks = chunk_count(n, min_chunk);
+  if (chunks <= 1) {
+    T out{};
+    for (std::size_t k = 0; k < n; ++k)
+      if (value(k, out)) use(k, out);
+    return;
+  }
+  auto& results = detail::pair_results<T>();
+  if (results.size() < n) results.resize(n);  // grows only
+  parallel_chunks(n, chunks, [&](std::size_t, std::size_t first, std::size_t last) {
+    for (std::size_t k = first; k < last; ++k) results[k].valid = value(k, results[k].value);
+  });
+  for (std::size_t k = 0; k < n; ++k)
+    if (results[k].valid) use(k, results[k].value);
+}
+
+namespace detail {
+/// pair_loop's threaded path (out of line: kept apart, the serial loop compiles as it did alone).
+template <class T, class Particles, class Fold, class Real, class Evaluator, class Add>
+[[gnu::noinline]] void threaded_pair_loop(std::span<const index_pair> pairs, Particles& particles,
+                                          const Fold& fold, Real cut2, Evaluator& eval, const Add& add) {
+  const auto& x = particles.position;
+  ordered_pair_results<T>(
+      pairs.size(),
+      [&](std::size_t k, T& out) MRFLUID_LAMBDA_INLINE {
+        const auto d = fold.minimum_image(x[pairs[k].i], x[pairs[k].j]);
+        const Real r2 = d.squaredNorm();
+        if (!(r2 < cut2) || r2 == Real(0)) return false;
+        out = eval(pairs[k].i, pairs[k].j, d, std::sqrt(r2));
+        return true;
+      },
+      [&](std::size_t k, const T& f) MRFLUID_LAMBDA_INLINE { add(pairs[k], f); });
 }
 }  // namespace detail
 
@@ -91,25 +137,44 @@ void pair_loop(std::span<const index_pair> pairs, Particles& particles,
   const Real cut2 = cutoff * cutoff;  // inf * inf = inf: every pair
   const auto& x = particles.position;
   const detail::image_folder<Dim, Real> fold(box);
-  for (const index_pair& pr : pairs) {
-    const vector d = fold.minimum_image(x[pr.i], x[pr.j]);
-    const Real r2 = d.squaredNorm();
-    if (!(r2 < cut2) || r2 == Real(0)) continue;
-    const Real r = std::sqrt(r2);
-    if constexpr (returns_void) {
-      eval(pr.i, pr.j, d, r);
-    } else if constexpr (returns_force) {
-      const vector f = eval(pr.i, pr.j, d, r);
+  using value_type =
+      std::conditional_t<returns_void, char,
+                         std::conditional_t<returns_force, vector, std::remove_cvref_t<result>>>;
+  const auto add = [&particles](const index_pair& pr, const value_type& f) MRFLUID_LAMBDA_INLINE {
+    if constexpr (returns_force) {
       particles.force[pr.i] += f;
       particles.force[pr.j] -= f;
-    } else {
-      const auto pf = eval(pr.i, pr.j, d, r);
-      particles.force[pr.i] += pf.force;
-      particles.force[pr.j] -= pf.force;
-      particles.torque[pr.i] += pf.torque_i;
-      particles.torque[pr.j] += pf.torque_j;
+    } else if constexpr (returns_pair_force) {
+      particles.force[pr.i] += f.force;
+      particles.force[pr.j] -= f.force;
+      particles.torque[pr.i] += f.torque_i;
+      particles.torque[pr.j] += f.torque_j;
     }
+  };
+  if (returns_void || chunk_count(pairs.size(), pairs_per_chunk) <= 1) {
+    for (const index_pair& pr : pairs) {
+      const vector d = fold.minimum_image(x[pr.i], x[pr.j]);
+      const Real r2 = d.squaredNorm();
+      if (!(r2 < cut2) || r2 == Real(0)) continue;
+      const Real r = std::sqrt(r2);
+      if constexpr (returns_void) {
+        eval(pr.i, pr.j, d, r);
+      } else if constexpr (returns_force) {
+        const vector f = eval(pr.i, pr.j, d, r);
+        particles.force[pr.i] += f;
+        particles.force[pr.j] -= f;
+      } else {
+        const auto pf = eval(pr.i, pr.j, d, r);
+        particles.force[pr.i] += pf.force;
+        particles.force[pr.j] -= pf.force;
+        particles.torque[pr.i] += pf.torque_i;
+        particles.torque[pr.j] += pf.torque_j;
+      }
+    }
+    return;
   }
+  if constexpr (!returns_void)
+    detail::threaded_pair_loop<value_type>(pairs, particles, fold, cut2, eval, add);
 }
 
 }  // namespace mrfluid

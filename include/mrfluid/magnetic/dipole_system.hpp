@@ -33,6 +33,7 @@
 #include "mrfluid/core/box.hpp"
 #include "mrfluid/core/errors.hpp"
 #include "mrfluid/core/index_pair.hpp"
+#include "mrfluid/core/parallel.hpp"
 
 namespace mrfluid {
 
@@ -74,6 +75,13 @@ struct solve_result {
   [[nodiscard]] bool converged() const noexcept { return status == solver_status::converged; }
 };
 
+/// How a dipole system will be solved, which decides how it is built (dipole_system::build).
+enum class dipole_solve_kind {
+  serial_sweep,  ///< index-order Gauss-Seidel: built on the calling thread, whose cache then holds it
+  parallel,      ///< Jacobi, CG: built on threads (pair geometry by pair chunks, the table by rows)
+  coloured,      ///< coloured Gauss-Seidel: as parallel, and coloured (serially)
+};
+
 template <int Dim, class Real = double>
 class dipole_system {
  public:
@@ -84,9 +92,12 @@ class dipole_system {
     vector e;  ///< unit vector between the two centres (sign irrelevant)
   };
 
-  /// Builds the CSR table. `cp` holds C_p,i (non-zero); pairs at or beyond `cutoff` are dropped.
+  /// Builds the CSR table (and the colouring for dipole_solve_kind::coloured). `cp` holds C_p,i
+  /// (non-zero); pairs at or beyond `cutoff` are dropped. The table is the same for any thread
+  /// count and kind: the kept pairs in pair order, each row in that order.
   void build(std::span<const vector> x, std::span<const Real> cp, const periodic_box<Dim, Real>& box,
-             std::span<const index_pair> pairs, Real cutoff, const vector& H0) {
+             std::span<const index_pair> pairs, Real cutoff, const vector& H0,
+             dipole_solve_kind kind = dipole_solve_kind::parallel) {
     const std::size_t n = x.size();
     H0_ = H0;
     inv_cp_.resize(n);
@@ -99,27 +110,15 @@ class dipole_system {
       inert_ = inert_ && cp[i] == Real(0);
     }
     offset_.assign(n + 1, 0);
-    const Real cut2 = cutoff * cutoff;
-    // pass 1: distances once, count per particle
-    kept_.clear();
-    kept_.reserve(pairs.size());
-    const detail::image_folder<Dim, Real> fold(box);  // the pair driver's fast minimum image
-    for (const index_pair& pr : pairs) {
-      const vector d = fold.minimum_image(x[pr.i], x[pr.j]);
-      const Real r2 = d.squaredNorm();
-      if (!(r2 < cut2) || r2 == Real(0)) continue;
-      const Real inv_r = Real(1) / std::sqrt(r2);
-      kept_.push_back({pr, d * inv_r, inv_four_pi * inv_r * inv_r * inv_r, inv_r});
-      ++offset_[pr.i + 1];
-      ++offset_[pr.j + 1];
+    if (kind == dipole_solve_kind::serial_sweep || chunk_count(pairs.size(), pairs_per_chunk) <= 1) {
+      keep_and_fill_serially(x, box, pairs, cutoff);
+    } else {
+      keep_pairs(x, box, pairs, cutoff);
+      fill_table(n);
     }
-    for (std::size_t i = 0; i < n; ++i) offset_[i + 1] += offset_[i];
-    table_.resize(offset_[n]);
-    fill_.assign(offset_.begin(), offset_.end() - 1);
-    for (const auto& k : kept_) {
-      table_[fill_[k.pr.i]++] = {k.pr.j, k.s, k.e};
-      table_[fill_[k.pr.j]++] = {k.pr.i, k.s, k.e};
-    }
+    kind_ = kind;
+    coloured_ = kind == dipole_solve_kind::coloured;
+    if (coloured_) colour();
   }
 
   /// A pair kept within the cutoff, with its geometry: e = (x_j - x_i) / r (minimum image).
@@ -155,49 +154,214 @@ class dipole_system {
     return h;
   }
 
-  /// y = A m (scaled system).
+  /// y = A m (scaled system), rows on threads.
   void apply(std::span<const vector> m, std::span<vector> y) const {
-    for (std::size_t i = 0; i < size(); ++i) y[i] = inv_cp_[i] * m[i] - secondary_field(i, m.data());
+    parallel_for(
+        size(), [&](std::size_t b, std::size_t e) { apply_rows(m.data(), y.data(), b, e); },
+        particles_per_chunk);
   }
 
   /// ||b||_2 = sqrt(N) |H0|.
   [[nodiscard]] Real rhs_norm() const noexcept { return std::sqrt(static_cast<Real>(size())) * H0_.norm(); }
 
+  /// How build() was told the system will be solved.
+  [[nodiscard]] dipole_solve_kind kind() const noexcept { return kind_; }
+  /// Whether build() coloured the system (a coloured Gauss-Seidel asks for it).
+  [[nodiscard]] bool coloured() const noexcept { return coloured_; }
+  /// The colours of the Gauss-Seidel ordering: no two neighbours share one, so the rows of a colour
+  /// can be updated at once (on threads) and in any order with the same result. A sweep visits
+  /// colour 0, 1, ... in turn (a multicolour Gauss-Seidel; the colouring is greedy in index order).
+  [[nodiscard]] std::size_t colours() const noexcept {
+    return colour_begin_.empty() ? 0 : colour_begin_.size() - 1;
+  }
+  /// The particles of colour c, in index order.
+  [[nodiscard]] std::span<const std::uint32_t> colour_rows(std::size_t c) const noexcept {
+    return {order_.data() + colour_begin_[c], order_.data() + colour_begin_[c + 1]};
+  }
+  [[nodiscard]] std::uint32_t colour(std::size_t i) const noexcept { return colour_[i]; }
+  /// The sweeps' fixed blocks of sum_block rows: colour c has blocks [first_block(c), first_block(c + 1)).
+  [[nodiscard]] std::size_t first_block(std::size_t c) const noexcept { return block_begin_[c]; }
+
   /// The relative residual of a Gauss-Seidel iterate from its last update dm = m^k - m^{k-1},
   /// at half the cost of relative_residual: the sweep zeroed row i's residual for the moments it
-  /// saw, so what is left is sum_{j > i} T_ij dm_j (the neighbours updated after i). `r` is
-  /// scratch of N vectors.
+  /// saw, so what is left is sum_j T_ij dm_j over the neighbours updated after i: j > i in index
+  /// order (serial, like that sweep: `r` is scratch of N vectors), of a later colour when built
+  /// coloured (rows on threads).
   [[nodiscard]] Real gauss_seidel_residual(std::span<const vector> dm, std::span<vector> r) const {
-    std::fill(r.begin(), r.end(), vector::Zero());
-    for (const kept_pair& k : kept_) {
-      const std::uint32_t lo = std::min(k.pr.i, k.pr.j), hi = std::max(k.pr.i, k.pr.j);
-      const vector& d = dm[hi];
-      r[lo] += k.s * (Real(3) * k.e.dot(d) * k.e - d);
-    }
     Real sum = 0;
-    for (const vector& ri : r) sum += ri.squaredNorm();
+    if (coloured_) {
+      sum = ordered_sum<Real>(size(), [&](std::size_t b, std::size_t e) {
+        Real s = 0;
+        for (std::size_t i = b; i < e; ++i) {
+          vector ri = vector::Zero();
+          for (const neighbour& k : row(i)) {
+            if (colour_[k.j] <= colour_[i]) continue;
+            const vector& d = dm[k.j];
+            ri += k.s * (Real(3) * k.e.dot(d) * k.e - d);
+          }
+          s += ri.squaredNorm();
+        }
+        return s;
+      });
+    } else {
+      std::fill(r.begin(), r.end(), vector::Zero());
+      for (const kept_pair& k : kept_) {
+        const std::uint32_t lo = std::min(k.pr.i, k.pr.j), hi = std::max(k.pr.i, k.pr.j);
+        const vector& d = dm[hi];
+        r[lo] += k.s * (Real(3) * k.e.dot(d) * k.e - d);
+      }
+      for (const vector& ri : r) sum += ri.squaredNorm();
+    }
     const Real bn = rhs_norm();
     return bn > Real(0) ? std::sqrt(sum) / bn : std::sqrt(sum);
   }
 
   /// The relative residual ||b - A m|| / ||b|| (0 when b = 0 and m = 0).
   [[nodiscard]] Real relative_residual(std::span<const vector> m) const {
-    Real sum = 0;
-    for (std::size_t i = 0; i < size(); ++i) {
-      sum += (H0_ + secondary_field(i, m.data()) - inv_cp_[i] * m[i]).squaredNorm();
-    }
+    const Real sum = ordered_sum<Real>(size(), [&](std::size_t b, std::size_t e) {
+      Real s = 0;
+      for (std::size_t i = b; i < e; ++i)
+        s += (H0_ + secondary_field(i, m.data()) - inv_cp_[i] * m[i]).squaredNorm();
+      return s;
+    });
     const Real bn = rhs_norm();
     return bn > Real(0) ? std::sqrt(sum) / bn : std::sqrt(sum);
   }
 
  private:
   static constexpr Real inv_four_pi = Real(1) / (Real(4) * std::numbers::pi_v<Real>);
+
+  void apply_rows(const vector* MRFLUID_RESTRICT m, vector* MRFLUID_RESTRICT y, std::size_t b,
+                  std::size_t e) const {
+    for (std::size_t i = b; i < e; ++i) y[i] = inv_cp_[i] * m[i] - secondary_field(i, m);
+  }
+
+  [[nodiscard]] kept_pair kept(const vector& d, index_pair pr) const noexcept {
+    const Real inv_r = Real(1) / std::sqrt(d.squaredNorm());
+    return {pr, d * inv_r, inv_four_pi * inv_r * inv_r * inv_r, inv_r};
+  }
+
+  // One thread: the pairs' geometry and the row counts in one pass, then the rows filled in pair order.
+  void keep_and_fill_serially(std::span<const vector> x, const periodic_box<Dim, Real>& box,
+                              std::span<const index_pair> pairs, Real cutoff) {
+    const std::size_t n = x.size();
+    const Real cut2 = cutoff * cutoff;
+    kept_.clear();
+    kept_.reserve(pairs.size());
+    const detail::image_folder<Dim, Real> fold(box);  // the pair driver's fast minimum image
+    for (const index_pair& pr : pairs) {
+      const vector d = fold.minimum_image(x[pr.i], x[pr.j]);
+      const Real r2 = d.squaredNorm();
+      if (!(r2 < cut2) || r2 == Real(0)) continue;
+      kept_.push_back(kept(d, pr));
+      ++offset_[pr.i + 1];
+      ++offset_[pr.j + 1];
+    }
+    for (std::size_t i = 0; i < n; ++i) offset_[i + 1] += offset_[i];
+    table_.resize(offset_[n]);
+    fill_.assign(offset_.begin(), offset_.end() - 1);
+    for (const auto& k : kept_) {
+      table_[fill_[k.pr.i]++] = {k.pr.j, k.s, k.e};
+      table_[fill_[k.pr.j]++] = {k.pr.i, k.s, k.e};
+    }
+  }
+
+  // Threads: kept_ in pair order from pair chunks, each into its own list, joined in chunk order.
+  void keep_pairs(std::span<const vector> x, const periodic_box<Dim, Real>& box,
+                  std::span<const index_pair> pairs, Real cutoff) {
+    const Real cut2 = cutoff * cutoff;
+    const detail::image_folder<Dim, Real> fold(box);
+    const std::size_t chunks = chunk_count(pairs.size(), pairs_per_chunk);
+    if (chunk_kept_.size() < chunks) chunk_kept_.resize(chunks);
+    parallel_chunks(pairs.size(), chunks, [&](std::size_t c, std::size_t first, std::size_t last) {
+      auto& out = chunk_kept_[c];
+      out.clear();
+      out.reserve(last - first);
+      for (std::size_t k = first; k < last; ++k) {
+        const vector d = fold.minimum_image(x[pairs[k].i], x[pairs[k].j]);
+        const Real r2 = d.squaredNorm();
+        if (r2 < cut2 && r2 != Real(0)) out.push_back(kept(d, pairs[k]));
+      }
+    });
+    kept_.clear();
+    for (std::size_t c = 0; c < chunks; ++c)
+      kept_.insert(kept_.end(), chunk_kept_[c].begin(), chunk_kept_[c].end());
+  }
+
+  // The CSR table from kept_: every thread scans kept_ and counts, then fills, the rows it owns
+  // (an even split of the particles), so row i lists its pairs in pair order for any team size.
+  void fill_table(std::size_t n) {
+    const std::size_t threads = chunk_count(n, particles_per_chunk);
+    team_rows_.assign(threads + 1, 0);
+    fill_.resize(n);
+    std::uint32_t* MRFLUID_RESTRICT off = offset_.data();
+    parallel_team(threads, [&](const team_member& me) noexcept {
+      const std::size_t rb = me.begin(n), re = me.end(n);
+      const auto mine = [rb, re](std::uint32_t i) { return i >= rb && i < re; };
+      for (const kept_pair& k : kept_) {
+        if (mine(k.pr.i)) ++off[k.pr.i + 1];
+        if (mine(k.pr.j)) ++off[k.pr.j + 1];
+      }
+      // this member's rows counted from 0 (off[rb] is the member before's: not read)
+      for (std::size_t i = rb + 1; i < re; ++i) off[i + 1] += off[i];
+      team_rows_[me.thread() + 1] = re > rb ? off[re] : 0;
+      me.barrier();
+      std::uint32_t base = 0;
+      for (std::size_t t = 0; t <= me.thread(); ++t) base += team_rows_[t];
+      if (me.thread() + 1 == me.size())
+        table_.resize(base + (re > rb ? off[re] : 0));  // the last knows the total
+      for (std::size_t i = rb; i < re; ++i) off[i + 1] += base;
+      me.barrier();
+      for (std::size_t i = rb; i < re; ++i) fill_[i] = off[i];
+      for (const kept_pair& k : kept_) {
+        if (mine(k.pr.i)) table_[fill_[k.pr.i]++] = {k.pr.j, k.s, k.e};
+        if (mine(k.pr.j)) table_[fill_[k.pr.j]++] = {k.pr.i, k.s, k.e};
+      }
+    });
+  }
+
+  // Greedy colouring in index order (each particle the lowest colour none of its lower-index
+  // neighbours has), then the rows grouped by colour, in index order within a colour, and each
+  // colour cut into fixed blocks of sum_block rows (the sweeps' partial sums).
+  void colour() {
+    const auto n = static_cast<std::uint32_t>(size());
+    colour_.resize(n);
+    stamp_.clear();
+    std::uint32_t colours = n > 0 ? 1 : 0;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      for (const neighbour& k : row(i)) {
+        if (k.j >= i) continue;
+        const std::uint32_t c = colour_[k.j];
+        if (c >= stamp_.size()) stamp_.resize(c + 1, std::numeric_limits<std::uint32_t>::max());
+        stamp_[c] = i;
+      }
+      std::uint32_t c = 0;
+      while (c < stamp_.size() && stamp_[c] == i) ++c;
+      colour_[i] = c;
+      colours = std::max(colours, c + 1);
+    }
+    colour_begin_.assign(colours + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) ++colour_begin_[colour_[i] + 1];
+    for (std::uint32_t c = 0; c < colours; ++c) colour_begin_[c + 1] += colour_begin_[c];
+    order_.resize(n);
+    fill_.assign(colour_begin_.begin(), colour_begin_.end() - 1);
+    for (std::uint32_t i = 0; i < n; ++i) order_[fill_[colour_[i]]++] = i;
+    block_begin_.assign(colours + 1, 0);
+    for (std::uint32_t c = 0; c < colours; ++c)
+      block_begin_[c + 1] =
+          block_begin_[c] + (colour_begin_[c + 1] - colour_begin_[c] + sum_block - 1) / sum_block;
+  }
+
   vector H0_ = vector::Zero();
   std::vector<Real> inv_cp_, cp_;
-  bool inert_ = false;
-  std::vector<std::uint32_t> offset_, fill_;
+  bool inert_ = false, coloured_ = false;
+  dipole_solve_kind kind_ = dipole_solve_kind::parallel;
+  std::vector<std::uint32_t> offset_, fill_, team_rows_;
   std::vector<neighbour> table_;
   std::vector<kept_pair> kept_;
+  std::vector<std::vector<kept_pair>> chunk_kept_;
+  std::vector<std::uint32_t> colour_, colour_begin_, order_, stamp_;
+  std::vector<std::size_t> block_begin_;
 };
 
 namespace detail {

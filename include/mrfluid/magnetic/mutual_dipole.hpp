@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "mrfluid/concepts/magnetic_model.hpp"
+#include "mrfluid/dem/pair_loop.hpp"
 #include "mrfluid/magnetic/dipole.hpp"
 #include "mrfluid/magnetic/dipole_forces.hpp"
 #include "mrfluid/magnetic/dipole_system.hpp"
@@ -73,7 +74,9 @@ class mutual_dipole {
     const std::size_t n = p.size();
     cp_.resize(n);
     for (std::size_t i = 0; i < n; ++i) cp_[i] = prm_.magnetic.C_p(p.radius[i]);
-    sys_.build(p.position, cp_, box, pairs, rc, prm_.magnetic.H0);
+    auto kind = dipole_solve_kind::parallel;  // Gauss-Seidel says which it needs (serial or coloured)
+    if constexpr (requires { solver_.solve_kind(); }) kind = solver_.solve_kind();
+    sys_.build(p.position, cp_, box, pairs, rc, prm_.magnetic.H0, kind);
     for (std::size_t i = 0; i < n; ++i) {
       if (p.moment[i].squaredNorm() == Real(0)) p.moment[i] = cp_[i] * prm_.magnetic.H0;
     }
@@ -119,12 +122,24 @@ class mutual_dipole {
     const Real three_mu = Real(3) * prm_.magnetic.mu_f;
     const vector* MRFLUID_RESTRICT m = p.moment.data();
     vector* MRFLUID_RESTRICT f = p.force.data();
-    for (const auto& k : sys_.kept_pairs()) {
-      // force on j from i (dipole.hpp) with e from i to j; 3 mu / (4 pi r^4) = 3 mu s / r
-      const vector fj = dipole::force_from_unit(three_mu * k.s * k.inv_r, m[k.pr.i], m[k.pr.j], k.e);
-      f[k.pr.j] += fj;
-      f[k.pr.i] -= fj;
-    }
+    const auto kept = sys_.kept_pairs();
+    // on threads per pair, added in pair order (ordered_pair_results): the serial bits; serially
+    // after a serial sweep, whose thread holds the pairs in its cache (moving them costs more)
+    const std::size_t min_chunk =
+        sys_.kind() == dipole_solve_kind::serial_sweep ? kept.size() + 1 : pairs_per_chunk;
+    ordered_pair_results<vector>(
+        kept.size(),
+        [&](std::size_t q, vector& fj) MRFLUID_LAMBDA_INLINE {
+          // force on j from i (dipole.hpp) with e from i to j; 3 mu / (4 pi r^4) = 3 mu s / r
+          const auto& k = kept[q];
+          fj = dipole::force_from_unit(three_mu * k.s * k.inv_r, m[k.pr.i], m[k.pr.j], k.e);
+          return true;
+        },
+        [&](std::size_t q, const vector& fj) MRFLUID_LAMBDA_INLINE {
+          f[kept[q].pr.j] += fj;
+          f[kept[q].pr.i] -= fj;
+        },
+        min_chunk);
   }
 
   /// Sum over pairs within r_c of -mu_f m_j . H_i(r_ij) [J] with the current moments.

@@ -158,3 +158,47 @@ TEST_CASE("mutual_dipole: converged moments are parallel to the local field (no 
   const auto again = model.update_moments(p, box, pairs);
   CHECK(again.iterations == 1);
 }
+
+TEST_CASE("coloured Gauss-Seidel: no two neighbours share a colour; the same moments as index order") {
+  const periodic_box<3> box(V3::Zero(), V3(16, 14, 15), {true, true, true});
+  auto p = test::random_packing(box, 160, 1.0, 11);
+  const auto pairs = test::pairs_within(box, p, 4.0);
+  auto mp = magnetic_properties<3>::seed();
+  mp.mu_p = 100 * mp.mu_f;
+  gauss_seidel coloured{{1e-12, 500}};
+  coloured.order = sweep_order::coloured;
+  mutual_dipole<3> by_colour({mp, 4.0, 0.0, on_failure::throw_error}, coloured);
+  mutual_dipole<3> by_index({mp, 4.0, 0.0, on_failure::throw_error}, gauss_seidel{{1e-12, 500}});
+  auto q = p;
+  const auto rc = by_colour.update_moments(p, box, pairs);
+  const auto ri = by_index.update_moments(q, box, pairs);
+  const auto& sys = by_colour.system();
+  REQUIRE(sys.coloured());
+  REQUIRE(sys.colours() > 2);  // a real colouring, not one colour per sweep
+  std::size_t rows = 0;
+  for (std::size_t c = 0; c < sys.colours(); ++c) {
+    rows += sys.colour_rows(c).size();
+    for (std::uint32_t i : sys.colour_rows(c)) {
+      CHECK(sys.colour(i) == c);
+      for (const auto& k : sys.row(i)) CHECK(sys.colour(k.j) != c);  // the property the threads rely on
+    }
+  }
+  CHECK(rows == p.size());
+  // both orders converge to the one solution of A m = b: to the tolerance (1e-12) times the
+  // condition of A, which at mu_r = 100 and these gaps stays below 1e3
+  double scale = 0;
+  for (const auto& m : q.moment) scale = std::max(scale, m.norm());
+  for (std::size_t i = 0; i < p.size(); ++i) CHECK((p.moment[i] - q.moment[i]).norm() <= 1e-9 * scale);
+  CHECK(rc.residual <= 1e-12);
+  CHECK(ri.residual <= 1e-12);
+  // the colour order's last-update residual is the true one, as the index order's
+  CHECK(std::abs(rc.residual - sys.relative_residual(p.moment)) <= 1e-14);
+  MESSAGE("iterations: index order " << ri.iterations << ", coloured " << rc.iterations << " ("
+                                     << sys.colours() << " colours)");
+  CHECK(rc.iterations <= ri.iterations + ri.iterations / 2 + 1);  // the ordering keeps the convergence
+  // a coloured solver on a system built without its colouring is refused, naming the parameter
+  dipole_system<3> plain;
+  std::vector<double> cp(p.size(), mp.C_p(1.0));
+  plain.build(p.position, cp, box, pairs, 4.0, mp.H0, dipole_solve_kind::parallel);
+  CHECK_THROWS_AS(coloured.solve(plain, std::span<V3>(p.moment)), invalid_parameter);
+}

@@ -1,7 +1,8 @@
 // The particle loops on threads: integrators, the neighbour search and the contact forces give the
 // same state bit for bit with 1, 2 and 3 threads on packings large enough that every loop is split
-// (> 2 chunks of pairs and particles), with each magnetic model beside them (their loops run on
-// the calling thread: docs/performance.md, "Threads").
+// (> 2 chunks of pairs and particles), with each magnetic model beside them: fixed and tabulated
+// forces, and the mutual solvers (Jacobi, CG and the coloured Gauss-Seidel on threads; the index-order
+// Gauss-Seidel on the calling thread).
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -78,6 +79,13 @@ TEST_CASE("threads: a Hertz packing with fixed dipoles, central differences: bit
 TEST_CASE("threads: a Hertz packing with mutual dipoles, velocity Verlet: bit for bit for 1-3 threads") {
   same_for_every_thread_count<velocity_verlet>(
       mutual_dipole<2>({field(), 4.0, 0.0, on_failure::fall_back}, gauss_seidel{{1e-6, 200}}));
+}
+
+TEST_CASE("threads: mutual dipoles by the coloured Gauss-Seidel: bit for bit for 1-3 threads") {
+  gauss_seidel coloured{{1e-6, 200}};
+  coloured.order = sweep_order::coloured;
+  same_for_every_thread_count<velocity_verlet>(
+      mutual_dipole<2>({field(), 4.0, 0.0, on_failure::throw_error}, coloured));
 }
 
 TEST_CASE(
