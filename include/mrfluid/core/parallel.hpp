@@ -137,6 +137,13 @@ inline constexpr std::size_t particles_per_chunk = 2048;
 /// Pairs below which a thread is not worth its start in a pair loop (forces, pair geometry).
 inline constexpr std::size_t pairs_per_chunk = 2048;
 
+/// A value of one chunk of a parallel loop alone on its cache lines: chunks' lists side by side
+/// (each thread pushing into its own) would otherwise share the line of their end pointers.
+template <class T>
+struct alignas(64) chunk_local {
+  T value;
+};
+
 /// to[i] = from[i] for every i of `from` (contiguous ranges, e.g. vectors or spans), on threads.
 template <class From, class To>
 void parallel_copy(const From& from, To&& to) {
@@ -148,6 +155,75 @@ void parallel_copy(const From& from, To&& to) {
                   to.begin() + static_cast<std::ptrdiff_t>(b));
       },
       particles_per_chunk);
+}
+
+namespace detail {
+/// One item's result in an ordered_pair_results loop (evaluated on threads, used in order after).
+template <class T>
+struct pair_result {
+  T value;
+  bool valid;
+};
+/// The calling thread's buffer of item results (grows only: no allocation once warm).
+template <class T>
+std::vector<pair_result<T>>& pair_results() {
+  thread_local std::vector<pair_result<T>> results;
+  return results;
+}
+/// The serial form of the ordered_*_results loops: value then use, item by item.
+template <class T, class Value, class Use>
+void results_in_order(std::size_t n, Value& value, Use& use) {
+  T out{};
+  for (std::size_t k = 0; k < n; ++k)
+    if (value(k, out)) use(k, out);
+}
+}  // namespace detail
+
+/// The one driver of per-pair results that are summed into particles: for k in [0, n),
+/// value(k, out) -> bool computes pair k's result into `out` (false: the pair does not act) and
+/// use(k, out) adds it. With threads (n of at least two chunks of min_chunk) every
+/// value(k, .) runs on a thread into a buffer and use(k, .) afterwards in pair order on the calling
+/// thread; serially they alternate. Either way use sees the same results in the same order: the
+/// same bits for any thread count. `value` must only read shared data.
+template <class T, class Value, class Use>
+void ordered_pair_results(std::size_t n, Value&& value, Use&& use, std::size_t min_chunk = pairs_per_chunk) {
+  const std::size_t chunks = chunk_count(n, min_chunk);
+  if (chunks <= 1) return detail::results_in_order<T>(n, value, use);
+  auto& results = detail::pair_results<T>();
+  if (results.size() < n) results.resize(n);  // grows only
+  parallel_chunks(n, chunks, [&](std::size_t, std::size_t first, std::size_t last) {
+    for (std::size_t k = first; k < last; ++k) results[k].valid = value(k, results[k].value);
+  });
+  for (std::size_t k = 0; k < n; ++k)
+    if (results[k].valid) use(k, results[k].value);
+}
+
+/// For items k in [0, n) of which few act (walls: the particles touching one), value(k, out) ->
+/// bool computes item k's result (false: nothing to add) and use(k, out) adds it, in item order
+/// on the calling thread. With threads (chunks of at least min_chunk items) each chunk keeps its
+/// acting items in a list of its own; the lists are then used in chunk order, which is item
+/// order: the same bits for any thread count. `value` may write item k's own data only.
+template <class T, class Value, class Use>
+void ordered_sparse_results(std::size_t n, Value&& value, Use&& use,
+                            std::size_t min_chunk = particles_per_chunk) {
+  const std::size_t chunks = chunk_count(n, min_chunk);
+  if (chunks <= 1) return detail::results_in_order<T>(n, value, use);
+  struct hit {
+    std::size_t k;
+    T value;
+  };
+  thread_local std::vector<chunk_local<std::vector<hit>>> chunk_hits;  // the caller's (grows only)
+  if (chunk_hits.size() < chunks) chunk_hits.resize(chunks);
+  chunk_local<std::vector<hit>>* const hits = chunk_hits.data();
+  parallel_chunks(n, chunks, [&](std::size_t c, std::size_t first, std::size_t last) {
+    std::vector<hit>& mine = hits[c].value;
+    mine.clear();
+    T out{};
+    for (std::size_t k = first; k < last; ++k)
+      if (value(k, out)) mine.push_back({k, out});
+  });
+  for (std::size_t c = 0; c < chunks; ++c)
+    for (const hit& h : hits[c].value) use(h.k, h.value);
 }
 
 /// Items per block of ordered_sum: a fixed block, so the partial sums and their order do not

@@ -27,6 +27,7 @@
 
 #include "mrfluid/concepts/contact_law.hpp"
 #include "mrfluid/core/errors.hpp"
+#include "mrfluid/core/parallel.hpp"
 
 namespace mrfluid {
 
@@ -63,12 +64,18 @@ class contact_history {
     current_.clear();
   }
   /// The spring the pair at `slot` (key k) had at the last pass into `out`; false (and `out`
-  /// zero) for a contact that was not touching then.
+  /// zero) for a contact that was not touching then. Slots must come in increasing order.
   [[nodiscard]] bool find(std::uint32_t slot, std::uint64_t k, spring& out) noexcept {
+    return find(cursor_, slot, k, out);
+  }
+  /// The same with a cursor of the caller's (a chunk of the list on a thread), which starts at
+  /// cursor_at(the chunk's first slot).
+  [[nodiscard]] bool find(std::size_t& cursor, std::uint32_t slot, std::uint64_t k,
+                          spring& out) const noexcept {
     if (!search_) {
-      while (cursor_ < previous_.size() && previous_[cursor_].slot < slot) ++cursor_;
-      if (cursor_ < previous_.size() && previous_[cursor_].slot == slot)
-        return out = previous_[cursor_].value, true;
+      while (cursor < previous_.size() && previous_[cursor].slot < slot) ++cursor;
+      if (cursor < previous_.size() && previous_[cursor].slot == slot)
+        return out = previous_[cursor].value, true;
       return out = spring{}, false;
     }
     const auto it = std::lower_bound(previous_.begin(), previous_.end(), k,
@@ -76,6 +83,31 @@ class contact_history {
     if (it != previous_.end() && it->key == k) return out = it->value, true;
     return out = spring{}, false;
   }
+  /// Where a cursor for the slots from `slot` on starts (the last pass's records are in slot order
+  /// when the list was not rebuilt; after a rebuild find searches by key and ignores the cursor).
+  [[nodiscard]] std::size_t cursor_at(std::uint32_t slot) const noexcept {
+    if (search_) return 0;
+    return static_cast<std::size_t>(
+        std::lower_bound(previous_.begin(), previous_.end(), slot,
+                         [](const record& a, std::uint32_t b) { return a.slot < b; }) -
+        previous_.begin());
+  }
+  /// Makes room for the records of `chunks` chunks of the list (before they run on threads).
+  void prepare_chunks(std::size_t chunks) {
+    if (chunk_current_.size() < chunks) chunk_current_.resize(chunks);
+  }
+  /// Chunk c's records of this pass (emptied here; c below prepare_chunks' count).
+  [[nodiscard]] std::vector<record>& chunk_records(std::size_t c) noexcept {
+    chunk_current_[c].value.clear();
+    return chunk_current_[c].value;
+  }
+  /// Appends chunks 0 .. chunks-1's records, in chunk order (= list order), to this pass's.
+  void keep_chunks(std::size_t chunks) {
+    for (std::size_t c = 0; c < chunks; ++c)
+      current_.insert(current_.end(), chunk_current_[c].value.begin(), chunk_current_[c].value.end());
+  }
+  /// This pass's records so far (a serial pass appends to them directly, in list order).
+  [[nodiscard]] std::vector<record>& records() noexcept { return current_; }
   /// Records the updated spring of a touching pair (in list order).
   void keep(std::uint32_t slot, std::uint64_t k, const spring& s) { current_.push_back({k, slot, s}); }
   /// Closes the pass: its records become the ones the next pass finds; slip work accumulated.
@@ -198,6 +230,7 @@ class contact_history {
   }
 
   std::vector<record> previous_, current_;
+  std::vector<chunk_local<std::vector<record>>> chunk_current_;
   std::vector<spring> wall_springs_;
   std::vector<std::uint8_t> wall_touching_;
   std::size_t particles_ = 0;

@@ -22,13 +22,17 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "mrfluid/concepts/contact_law.hpp"
+#include "mrfluid/config.hpp"
 #include "mrfluid/core/box.hpp"
 #include "mrfluid/core/index_pair.hpp"
+#include "mrfluid/core/parallel.hpp"
 #include "mrfluid/core/particles.hpp"
 #include "mrfluid/dem/contact/frictional.hpp"
 #include "mrfluid/dem/contact_history.hpp"
+#include "mrfluid/dem/pair_loop.hpp"
 #include "mrfluid/dem/walls.hpp"
 
 namespace mrfluid {
@@ -55,16 +59,22 @@ void accumulate_frictional_contact_forces(std::span<const index_pair> pairs, std
                                           const Law& law, Real dt, contact_history<Dim, Real>& history,
                                           contact_statistics<Real>& stats) {
   using vector = Eigen::Matrix<Real, Dim, 1>;
+  using record = typename contact_history<Dim, Real>::record;
   const detail::image_folder<Dim, Real> fold(box);
   history.begin_pass(list_build);
-  Real slip(0);
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
+  struct touch {
+    contact_response<Dim, Real> response;
+    Real ratio;
+  };
+  // Pair k: false when not touching; else its response and its spring recorded into `kept`.
+  const auto contact = [&](std::size_t k, std::size_t& cursor, std::vector<record>& kept,
+                           touch& out) MRFLUID_LAMBDA_INLINE {
     const std::uint32_t i = pairs[k].i, j = pairs[k].j;
     const vector d = fold.minimum_image(p.position[i], p.position[j]);
     const Real r2 = d.squaredNorm();
     const Real ri = p.radius[i], rj = p.radius[j];
     const Real reach = ri + rj;
-    if (!(r2 < reach * reach) || r2 == Real(0)) continue;
+    if (!(r2 < reach * reach) || r2 == Real(0)) return false;
     const Real r = std::sqrt(r2);
     const Real overlap = reach - r;
     const vector n = d / r;
@@ -81,15 +91,44 @@ void accumulate_frictional_contact_forces(std::span<const index_pair> pairs, std
     const auto slot = static_cast<std::uint32_t>(k);
     const std::uint64_t key = contact_history<Dim, Real>::key(i, j);
     contact_spring<Dim, Real> spring;
-    const bool continuing = history.find(slot, key, spring);
-    const auto response = law.respond(c, spring, continuing ? dt : detail::onset_step(c.normal_problem, dt));
-    history.keep(slot, key, spring);
-    p.force[i] += response.force;
-    p.force[j] -= response.force;
-    p.torque[i] += response.torque_i;
-    p.torque[j] += response.torque_j;
-    slip += response.slip_work;
-    detail::note_contact(stats, overlap / (ri < rj ? ri : rj), i);
+    const bool continuing = history.find(cursor, slot, key, spring);
+    out.response = law.respond(c, spring, continuing ? dt : detail::onset_step(c.normal_problem, dt));
+    out.ratio = overlap / (ri < rj ? ri : rj);
+    kept.push_back({key, slot, spring});
+    return true;
+  };
+  Real slip(0);
+  const auto add = [&](std::size_t k, const touch& t) MRFLUID_LAMBDA_INLINE {
+    const std::uint32_t i = pairs[k].i, j = pairs[k].j;
+    p.force[i] += t.response.force;
+    p.force[j] -= t.response.force;
+    p.torque[i] += t.response.torque_i;
+    p.torque[j] += t.response.torque_j;
+    slip += t.response.slip_work;
+    detail::note_contact(stats, t.ratio, i);
+  };
+  const std::size_t chunks = chunk_count(pairs.size(), pairs_per_chunk);
+  if (chunks <= 1) {
+    std::vector<record>& kept = history.records();
+    std::size_t cursor = history.cursor_at(0);
+    touch t{};
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      if (contact(k, cursor, kept, t)) add(k, t);
+  } else {
+    // each chunk of pairs on a thread with its own cursor and records; the forces, the slip work
+    // and the statistics added in pair order, the records joined in chunk order: the serial bits
+    auto& results = detail::pair_results<touch>();
+    if (results.size() < pairs.size()) results.resize(pairs.size());  // grows only
+    history.prepare_chunks(chunks);
+    parallel_chunks(pairs.size(), chunks, [&](std::size_t c, std::size_t first, std::size_t last) {
+      std::vector<record>& kept = history.chunk_records(c);
+      std::size_t cursor = history.cursor_at(static_cast<std::uint32_t>(first));
+      for (std::size_t k = first; k < last; ++k)
+        results[k].valid = contact(k, cursor, kept, results[k].value);
+    });
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      if (results[k].valid) add(k, results[k].value);
+    history.keep_chunks(chunks);
   }
   history.end_pass(slip);
 }
@@ -103,34 +142,46 @@ void accumulate_frictional_wall_forces_of(std::span<flat_wall<Dim, Real>> walls,
                                           contact_statistics<Real>& stats, std::size_t count, Index&& index) {
   using vector = Eigen::Matrix<Real, Dim, 1>;
   history.prepare_walls(walls.size(), p.size());
+  struct touch {
+    contact_response<Dim, Real> response;
+    Real ratio;
+  };
   Real slip(0);
   for (std::size_t w = 0; w < walls.size(); ++w) {
     auto& wall = walls[w];
     vector total = vector::Zero();
-    for (std::size_t k = 0; k < count; ++k) {
-      const std::size_t i = index(k);
-      auto& spring = history.wall_spring(w, i);
-      auto& touching = history.wall_touching(w, i);
-      const Real overlap = p.radius[i] - wall.distance(p.position[i]);
-      if (!(overlap > Real(0))) {
-        spring = {}, touching = 0;
-        continue;
-      }
-      const vector n = -wall.normal;
-      const Real li = p.radius[i] - overlap;
-      const vector dv = p.velocity[i] - wall.velocity;
-      const contact_state<Dim, Real> c{
-          {overlap, dv.dot(n), p.radius[i], p.mass[i]},      n,         li, Real(0),
-          dv + detail::cross<Real, Dim>(p.omega[i], li * n), p.omega[i]};
-      const auto response =
-          law.respond(c, spring, touching != 0 ? dt : detail::onset_step(c.normal_problem, dt));
-      touching = 1;
-      p.force[i] += response.force;
-      p.torque[i] += response.torque_i;
-      total -= response.force;
-      slip += response.slip_work;
-      detail::note_contact(stats, overlap / p.radius[i], i);
-    }
+    // the particles on threads (each its own springs), the touching ones added in particle order
+    ordered_sparse_results<touch>(
+        count,
+        [&](std::size_t k, touch& out) {
+          const std::size_t i = index(k);
+          auto& spring = history.wall_spring(w, i);
+          auto& touching = history.wall_touching(w, i);
+          const Real overlap = p.radius[i] - wall.distance(p.position[i]);
+          if (!(overlap > Real(0))) {
+            spring = {}, touching = 0;
+            return false;
+          }
+          const vector n = -wall.normal;
+          const Real li = p.radius[i] - overlap;
+          const vector dv = p.velocity[i] - wall.velocity;
+          const contact_state<Dim, Real> c{
+              {overlap, dv.dot(n), p.radius[i], p.mass[i]},      n,         li, Real(0),
+              dv + detail::cross<Real, Dim>(p.omega[i], li * n), p.omega[i]};
+          out.response =
+              law.respond(c, spring, touching != 0 ? dt : detail::onset_step(c.normal_problem, dt));
+          out.ratio = overlap / p.radius[i];
+          touching = 1;
+          return true;
+        },
+        [&](std::size_t k, const touch& t) {
+          const std::size_t i = index(k);
+          p.force[i] += t.response.force;
+          p.torque[i] += t.response.torque_i;
+          total -= t.response.force;
+          slip += t.response.slip_work;
+          detail::note_contact(stats, t.ratio, i);
+        });
     wall.force = total;
   }
   history.add_slip_work(slip);

@@ -54,45 +54,6 @@ struct is_pair_force : std::false_type {};
 template <int Dim, class Real>
 struct is_pair_force<pair_force<Dim, Real>> : std::true_type {};
 
-/// One pair's result in a threaded pair loop: evaluated on threads, added in pair order afterwards.
-template <class T>
-struct pair_result {
-  T value;
-  bool valid;
-};
-/// The calling thread's buffer of pair results (grows only: no allocation once warm).
-template <class T>
-std::vector<pair_result<T>>& pair_results() {
-  thread_local std::vector<pair_result<T>> results;
-  return results;
-}
-}  // namespace detail
-
-/// The one driver of per-pair results that are summed into particles: for k in [0, n),
-/// value(k, out) -> bool computes pair k's result into `out` (false: the pair does not act) and
-/// use(k, out) adds it. With threads (n of at least two chunks of min_chunk) every
-/// value(k, .) runs on a thread into a buffer and use(k, .) afterwards in pair order on the calling
-/// thread; serially they alternate. Either way use sees the same results in the same order: the
-/// same bits for any thread count. `value` must only read shared data.
-template <class T, class Value, class Use>
-void ordered_pair_results(std::size_t n, Value&& value, Use&& use, std::size_t min_chunk = pairs_per_chunk) {
-  const std::size_t chunks = chunk_count(n, min_chunk);
-  if (chunks <= 1) {
-    T out{};
-    for (std::size_t k = 0; k < n; ++k)
-      if (value(k, out)) use(k, out);
-    return;
-  }
-  auto& results = detail::pair_results<T>();
-  if (results.size() < n) results.resize(n);  // grows only
-  parallel_chunks(n, chunks, [&](std::size_t, std::size_t first, std::size_t last) {
-    for (std::size_t k = first; k < last; ++k) results[k].valid = value(k, results[k].value);
-  });
-  for (std::size_t k = 0; k < n; ++k)
-    if (results[k].valid) use(k, results[k].value);
-}
-
-namespace detail {
 /// pair_loop's threaded path (out of line: kept apart, the serial loop compiles as it did alone).
 template <class T, class Particles, class Fold, class Real, class Evaluator, class Add>
 [[gnu::noinline]] void threaded_pair_loop(std::span<const index_pair> pairs, Particles& particles,

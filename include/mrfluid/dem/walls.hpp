@@ -20,6 +20,7 @@
 
 #include "mrfluid/concepts/contact_law.hpp"
 #include "mrfluid/core/errors.hpp"
+#include "mrfluid/core/parallel.hpp"
 #include "mrfluid/core/particles.hpp"
 
 namespace mrfluid {
@@ -60,22 +61,32 @@ template <ContactLaw Law, int Dim, class Real, class Index>
 void accumulate_wall_forces_of(std::span<flat_wall<Dim, Real>> walls, particle_set<Dim, Real>& p,
                                const Law& law, contact_statistics<Real>& stats, std::size_t count,
                                Index&& index) {
+  using vector = Eigen::Matrix<Real, Dim, 1>;
+  struct touch {
+    vector force;
+    Real ratio;
+  };
   for (auto& w : walls) {
-    using vector = Eigen::Matrix<Real, Dim, 1>;
     vector total = vector::Zero();
-    for (std::size_t k = 0; k < count; ++k) {
-      const std::size_t i = index(k);
-      const Real overlap = p.radius[i] - w.distance(p.position[i]);
-      if (!(overlap > Real(0))) continue;
-      const contact_geometry<Real> g{overlap, -(p.velocity[i] - w.velocity).dot(w.normal), p.radius[i],
-                                     p.mass[i]};
-      const vector f = law.normal_force(g) * w.normal;
-      p.force[i] += f;
-      total -= f;
-      ++stats.contacts;
-      const Real ratio = overlap / p.radius[i];
-      if (ratio > stats.max_overlap_ratio) stats.max_overlap_ratio = ratio, stats.worst_particle = i;
-    }
+    // the particles on threads, the touching ones added in particle order (ordered_sparse_results)
+    ordered_sparse_results<touch>(
+        count,
+        [&](std::size_t k, touch& out) {
+          const std::size_t i = index(k);
+          const Real overlap = p.radius[i] - w.distance(p.position[i]);
+          if (!(overlap > Real(0))) return false;
+          const contact_geometry<Real> g{overlap, -(p.velocity[i] - w.velocity).dot(w.normal), p.radius[i],
+                                         p.mass[i]};
+          out = {law.normal_force(g) * w.normal, overlap / p.radius[i]};
+          return true;
+        },
+        [&](std::size_t k, const touch& t) {
+          const std::size_t i = index(k);
+          p.force[i] += t.force;
+          total -= t.force;
+          ++stats.contacts;
+          if (t.ratio > stats.max_overlap_ratio) stats.max_overlap_ratio = t.ratio, stats.worst_particle = i;
+        });
     w.force = total;
   }
 }

@@ -274,7 +274,7 @@ class dipole_system {
     const std::size_t chunks = chunk_count(pairs.size(), pairs_per_chunk);
     if (chunk_kept_.size() < chunks) chunk_kept_.resize(chunks);
     parallel_chunks(pairs.size(), chunks, [&](std::size_t c, std::size_t first, std::size_t last) {
-      auto& out = chunk_kept_[c];
+      auto& out = chunk_kept_[c].value;
       out.clear();
       out.reserve(last - first);
       for (std::size_t k = first; k < last; ++k) {
@@ -285,7 +285,7 @@ class dipole_system {
     });
     kept_.clear();
     for (std::size_t c = 0; c < chunks; ++c)
-      kept_.insert(kept_.end(), chunk_kept_[c].begin(), chunk_kept_[c].end());
+      kept_.insert(kept_.end(), chunk_kept_[c].value.begin(), chunk_kept_[c].value.end());
   }
 
   // The CSR table from kept_: every thread scans kept_ and counts, then fills, the rows it owns
@@ -359,7 +359,7 @@ class dipole_system {
   std::vector<std::uint32_t> offset_, fill_, team_rows_;
   std::vector<neighbour> table_;
   std::vector<kept_pair> kept_;
-  std::vector<std::vector<kept_pair>> chunk_kept_;
+  std::vector<chunk_local<std::vector<kept_pair>>> chunk_kept_;
   std::vector<std::uint32_t> colour_, colour_begin_, order_, stamp_;
   std::vector<std::size_t> block_begin_;
 };

@@ -5,9 +5,12 @@
 // Gauss-Seidel on the calling thread).
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <mrfluid/coupling/coupled_stepper.hpp>
+#include <mrfluid/dem/contact/frictional.hpp>
 #include <mrfluid/dem/contact/hertz.hpp>
+#include <mrfluid/dem/contact/tangential.hpp>
 #include <mrfluid/integrate/central_difference.hpp>
 #include <mrfluid/integrate/velocity_verlet.hpp>
 #include <mrfluid/magnetic/conjugate_gradient.hpp>
@@ -70,7 +73,39 @@ void same_for_every_thread_count(const Magnet& magnet) {
   thread_runs::same_for_every_thread_count([&](int t) { return run<Integrator>(t, magnet, 12); });
 }
 
+// A frictional (Hertz-Mindlin) packing with the magnetism, between two walls that touch the first
+// and last rows (every wall spring in use), over enough steps that the pair list is rebuilt
+// (the springs found by cursor and, after a rebuild, by key).
+std::string frictional_run(int threads) {
+  const thread_count_scope scope(threads);
+  using law_t = frictional<hertz<double>, mindlin_tangential<double>>;
+  using dem_t = dem_system<2, law_t, velocity_verlet>;
+  const law_t law(hertz<double>({2e8, 0.29, 0.1}), mindlin_tangential<double>({2e8, 0.29, 0.5, 0.1}));
+  typename dem_t::params dp;
+  dp.allow_above_critical_time_step = true;
+  dp.skin_fraction = 2e-5;  // a thin skin: the list is rebuilt every few steps (~1e-3 m/s, 2 ns steps)
+  const double top = side * 1.99 * R;
+  std::vector<flat_wall<2>> walls{flat_wall<2>::make(V2(0, 0.02 * R), V2(0, 1)),
+                                  flat_wall<2>::make(V2(0, top - 0.02 * R), V2(0, -1), V2(0.02, 0))};
+  const periodic_box<2> box(V2(0, 0), V2(top, top), {true, false});
+  coupled_stepper<no_lattice<2>, no_collision, law_t, fixed_dipole<2>, velocity_verlet, no_hydrodynamics> s(
+      dem_t(jittered_packing(), box, law, law, walls, velocity_verlet{}, dp),
+      fixed_dipole<2>({field(), 4.0, 0.0}), {}, 2e-9);
+  for (int k = 0; k < 40; ++k) s.step();
+  CHECK(s.dem().neighbours().rebuilds() >= 3);  // springs found by cursor and by key after rebuilds
+  double spin = 0;                              // friction turns the spheres (2D: omega is a scalar)
+  for (double w : s.particles().omega) spin = std::max(spin, std::abs(w));
+  CHECK(spin > 0);
+  CHECK(s.dem().walls()[1].force.norm() > 0);  // the walls are touched
+  return thread_runs::checkpoint_bytes(s, "frictional");
+}
+
 }  // namespace
+
+TEST_CASE(
+    "threads: a frictional packing between walls: springs and wall forces bit for bit for 1-3 threads") {
+  thread_runs::same_for_every_thread_count(frictional_run);
+}
 
 TEST_CASE("threads: a Hertz packing with fixed dipoles, central differences: bit for bit for 1-3 threads") {
   same_for_every_thread_count<central_difference>(fixed_dipole<2>({field(), 4.0, 0.0}));
