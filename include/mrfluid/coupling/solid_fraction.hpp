@@ -694,28 +694,41 @@ class solid_coverage {
   /// The bands each particle reaches (checked: positive radius, finite position, fits a periodic
   /// axis), as pairs (particle, band) in particle order, and each band's pairs in particle order.
   void bin_particles(const std::vector<vector>& x, const std::vector<Real>& r) {
-    pair_band_.clear();
-    pair_begin_.assign(1, 0);
-    std::array<std::size_t, 2 * max_corner_lines> bands{};
-    for (std::size_t p = 0; p < x.size(); ++p) {
-      if (!(r[p] > Real(0))) require(false, "radius[" + std::to_string(p) + "]", r[p], "must be positive");
-      std::size_t count = 0;
-      bool sorted = true;
-      for_each_covered_row_range(p, x[p], r[p], [&](std::size_t row0, std::size_t row1) {
-        for (std::size_t b = row0 / rows_per_band_, e = row1 / rows_per_band_; b <= e; ++b) {
-          if (count > 0 && bands[count - 1] >= b) {  // a band seen already (3D slices, wraps)
-            if (std::find(bands.begin(), bands.begin() + std::ptrdiff_t(count), b) !=
-                bands.begin() + std::ptrdiff_t(count))
-              continue;
-            sorted = false;
+    // the bands of each particle on threads (chunks of particles, each into its own list, joined
+    // in chunk order = particle order); a bad radius stops at the first, as a serial loop would
+    const std::size_t chunks = chunk_count(x.size(), particles_per_chunk);
+    if (chunk_bands_.size() < chunks) chunk_bands_.resize(chunks);
+    band_count_.resize(x.size());
+    parallel_chunks(x.size(), chunks, [&](std::size_t c, std::size_t first, std::size_t last) {
+      std::vector<std::uint32_t>& out = chunk_bands_[c].value;
+      out.clear();
+      std::array<std::size_t, 2 * max_corner_lines> bands{};
+      for (std::size_t p = first; p < last; ++p) {
+        if (!(r[p] > Real(0))) require(false, "radius[" + std::to_string(p) + "]", r[p], "must be positive");
+        std::size_t count = 0;
+        bool sorted = true;
+        for_each_covered_row_range(p, x[p], r[p], [&](std::size_t row0, std::size_t row1) {
+          for (std::size_t b = row0 / rows_per_band_, e = row1 / rows_per_band_; b <= e; ++b) {
+            if (count > 0 && bands[count - 1] >= b) {  // a band seen already (3D slices, wraps)
+              if (std::find(bands.begin(), bands.begin() + std::ptrdiff_t(count), b) !=
+                  bands.begin() + std::ptrdiff_t(count))
+                continue;
+              sorted = false;
+            }
+            if (count < bands.size()) bands[count++] = b;
           }
-          if (count < bands.size()) bands[count++] = b;
-        }
-      });
-      if (!sorted) std::sort(bands.begin(), bands.begin() + std::ptrdiff_t(count));
-      for (std::size_t k = 0; k < count; ++k) pair_band_.push_back(static_cast<std::uint32_t>(bands[k]));
-      pair_begin_.push_back(pair_band_.size());
-    }
+        });
+        if (!sorted) std::sort(bands.begin(), bands.begin() + std::ptrdiff_t(count));
+        for (std::size_t k = 0; k < count; ++k) out.push_back(static_cast<std::uint32_t>(bands[k]));
+        band_count_[p] = count;
+      }
+    });
+    pair_band_.clear();
+    for (std::size_t c = 0; c < chunks; ++c)
+      pair_band_.insert(pair_band_.end(), chunk_bands_[c].value.begin(), chunk_bands_[c].value.end());
+    pair_begin_.resize(x.size() + 1);
+    pair_begin_[0] = 0;
+    for (std::size_t p = 0; p < x.size(); ++p) pair_begin_[p + 1] = pair_begin_[p] + band_count_[p];
     band_range_.resize(pair_band_.size());
     pair_slot_.resize(pair_band_.size());
     // counting sort of the pairs by band (stable: particle order within a band)
@@ -943,6 +956,8 @@ class solid_coverage {
   // per band: band_pairs_ the particle, band_range_ its entries there; written by the band's thread).
   std::vector<std::uint32_t> pair_band_;
   std::vector<std::size_t> pair_begin_{0}, pair_slot_;
+  std::vector<chunk_local<std::vector<std::uint32_t>>> chunk_bands_;  ///< bin_particles on threads
+  std::vector<std::size_t> band_count_;                               ///< bands per particle
   std::vector<std::size_t> band_pair_first_, band_fill_;
   std::vector<std::uint32_t> band_pairs_;
   std::vector<std::array<std::size_t, 2>> band_range_;

@@ -774,35 +774,54 @@ class lattice_fluid {
   /// Rows below which a thread is not worth its start (~4096 nodes: a few microseconds of work).
   [[nodiscard]] std::size_t rows_per_chunk() const noexcept { return std::max<std::size_t>(1, 4096 / nx_); }
 
-  /// Momentum exchange over every wall link of the last step (see lbm/boundaries.hpp).
+  /// Momentum exchange over every wall link of the last step (see lbm/boundaries.hpp). A face's
+  /// rows run on threads (3D), every outgoing direction's sum in fixed blocks of rows: the same bits
+  /// for any thread count (2D: one row, the plain sum).
   void measure_wall_forces() {
     wall_force_ = {};
+    // After a local step or a pull step, f_k* sits in the post-collision slot; after an AA
+    // streaming step the bounced value f_k* + delta_o sits in the natural slot A_o.
+    const bool natural = in_place && !swapped_;
+    struct link_sums {  // per direction k: the sum of f over the face's links, and their count
+      std::array<double, Q> sum{};
+      std::array<std::size_t, Q> links{};
+      link_sums& operator+=(const link_sums& o) {
+        for (std::size_t k = 0; k < Q; ++k) sum[k] += o.sum[k], links[k] += o.links[k];
+        return *this;
+      }
+    };
     for (std::size_t a = 1; a < D; ++a) {
       if (!p_.boundary[a].walls) continue;
       for (std::size_t side = 0; side < 2; ++side) {
         const std::size_t face = 2 * a + side;
         const std::size_t fixed = side == 0 ? 0 : (a == 1 ? ny_ : nz_) - 1;
         const std::size_t other = a == 1 ? nz_ : ny_;
+        const auto outgoing = [&](std::size_t k) { return L::c[k][a] == (side == 0 ? -1 : 1); };
+        const link_sums total = ordered_sum<link_sums>(
+            other,
+            [&](std::size_t first, std::size_t last) {
+              link_sums part;
+              for (std::size_t k = 0; k < Q; ++k) {
+                if (!outgoing(k)) continue;
+                const Real* slot = natural ? a_[std::size_t(L::opposite[k])] : post_slot(k);
+                for (std::size_t s = first; s < last; ++s) {
+                  const std::size_t y = a == 1 ? fixed : s, z = a == 1 ? s : fixed;
+                  if (follow(y, z, k, +1).face != int(face)) continue;  // edge link owned by another wall
+                  const Real* row = slot + (y + ny_ * z) * nx_;
+                  for (std::size_t x = 0; x < nx_; ++x) part.sum[k] += double(row[x]);
+                  part.links[k] += nx_;
+                }
+              }
+              return part;
+            },
+            rows_per_chunk());
         std::array<double, D>& force = wall_force_[face];
         for (std::size_t k = 0; k < Q; ++k) {
-          if (L::c[k][a] != (side == 0 ? -1 : 1)) continue;
-          const auto o = std::size_t(L::opposite[k]);
-          // After a local step or a pull step, f_k* sits in the post-collision slot; after an AA
-          // streaming step the bounced value f_k* + delta_o sits in the natural slot A_o.
-          const bool natural = in_place && !swapped_;
-          const Real* slot = natural ? a_[o] : post_slot(k);
-          double sum = 0;
-          std::size_t links = 0;
-          for (std::size_t s = 0; s < other; ++s) {
-            const std::size_t y = a == 1 ? fixed : s, z = a == 1 ? s : fixed;
-            if (follow(y, z, k, +1).face != int(face)) continue;  // edge link owned by another wall
-            const Real* row = slot + (y + ny_ * z) * nx_;
-            for (std::size_t x = 0; x < nx_; ++x) sum += double(row[x]);
-            links += nx_;
-          }
-          const double dlt = double(delta_[face][o]);
-          const double fk2 = natural ? 2.0 * sum - 2.0 * dlt * double(links) : 2.0 * sum;
-          const double momentum = fk2 + dlt * double(links);
+          if (!outgoing(k)) continue;
+          const double dlt = double(delta_[face][std::size_t(L::opposite[k])]);
+          const double links = double(total.links[k]);
+          const double fk2 = natural ? 2.0 * total.sum[k] - 2.0 * dlt * links : 2.0 * total.sum[k];
+          const double momentum = fk2 + dlt * links;
           for (std::size_t b = 0; b < D; ++b) force[b] += double(L::c[k][b]) * momentum;
         }
       }
@@ -811,8 +830,14 @@ class lattice_fluid {
 
   /// Density of every node in range (NaN fails the comparison too); throws instability_error.
   void check_stability() const {
+    // rows on threads; the lowest bad row's error is the one rethrown, as a serial check would
+    parallel_for(
+        ny_ * nz_, [&](std::size_t first, std::size_t last) { check_rows(first, last); }, rows_per_chunk());
+  }
+
+  void check_rows(std::size_t first, std::size_t last) const {
     const Real lo = p_.min_density_ratio * p_.rho0, hi = p_.max_density_ratio * p_.rho0;
-    for (std::size_t r = 0; r < ny_ * nz_; ++r) {
+    for (std::size_t r = first; r < last; ++r) {
       const std::size_t off = r * nx_;
       int bad = 0;
       for (std::size_t x = 0; x < nx_; ++x) {

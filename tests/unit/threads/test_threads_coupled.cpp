@@ -4,6 +4,9 @@
 // for bit with another.
 #include <doctest/doctest.h>
 
+#include <random>
+
+#include <mrfluid/coupling/solid_fraction.hpp>
 #include <mrfluid/magnetic/mutual_dipole.hpp>
 #include <mrfluid/plan/planned_components.hpp>
 #include <mrfluid/plan/planned_magnet.hpp>
@@ -91,4 +94,37 @@ TEST_CASE("threads: a checkpoint written with 2 threads continues bit for bit wi
     }
     std::filesystem::remove(path);
   });
+}
+
+TEST_CASE("threads: a coverage map of 6000 discs (binning, bands, entries) is the same for 1-3 threads") {
+  // 6000 discs of radius 1.6 at random on a periodic 400 x 300 lattice (some overlapping): the
+  // binning runs in 3 chunks of particles, the bands on every thread
+  const lattice_extent<2> lat{{400, 300}, {true, true}};
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> ux(0.0, 400.0), uy(0.0, 300.0), uv(-0.01, 0.01);
+  std::vector<Eigen::Vector2d> x, v;
+  std::vector<double> r, w;
+  for (int k = 0; k < 6000; ++k) {
+    x.emplace_back(ux(rng), uy(rng)), v.emplace_back(uv(rng), uv(rng));
+    r.push_back(1.6), w.push_back(uv(rng));
+  }
+  const auto map_bytes = [&](int threads) {
+    const thread_count_scope scope(threads);
+    solid_coverage<2> cov(lat);
+    cov.build(x, r, v, w);
+    std::string bytes;
+    for (const auto& e : cov.entries()) {
+      bytes.append(reinterpret_cast<const char*>(&e.node), sizeof(e.node));
+      bytes.append(reinterpret_cast<const char*>(&e.particle), sizeof(e.particle));
+      bytes.append(reinterpret_cast<const char*>(&e.gamma), sizeof(e.gamma));
+      bytes.append(reinterpret_cast<const char*>(e.velocity.data()), sizeof(double) * 2);
+    }
+    for (std::size_t node = 0; node < lat.nodes(); node += 7) {
+      const auto h = cov.head(node);
+      bytes.append(reinterpret_cast<const char*>(&h), sizeof(h));
+    }
+    CHECK(cov.entries().size() > 40000);  // every disc covers ~8 cells
+    return bytes;
+  };
+  thread_runs::same_for_every_thread_count(map_bytes);
 }

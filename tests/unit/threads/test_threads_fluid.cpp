@@ -1,6 +1,7 @@
 // The fluid sweeps on threads: both streaming schemes, walls with a moving plate, a body force,
-// D2Q9 and D3Q19, BGK and TRT give the same populations bit for bit with 1, 2 and 3 threads
-// (each node is written by its own row's chunk with the serial arithmetic).
+// D2Q9 and D3Q19, BGK and TRT give the same populations and wall forces bit for bit with 1, 2 and
+// 3 threads (each node is written by its own row's chunk with the serial arithmetic; the momentum
+// exchange sums fixed blocks of a wall's rows).
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -29,7 +30,12 @@ std::string run(int threads, typename Fluid::params p, std::size_t steps) {
     return s;
   });
   for (std::size_t k = 0; k < steps; ++k) f.step();
-  return thread_runs::fluid_bytes(f, "fluid");
+  std::string bytes = thread_runs::fluid_bytes(f, "fluid");
+  for (std::size_t side = 0; side < 2; ++side) {  // the momentum exchange on both walls
+    const auto force = f.wall_force(1, side);
+    bytes.append(reinterpret_cast<const char*>(force.data()), sizeof(force));
+  }
+  return bytes;
 }
 
 template <class Fluid>
@@ -58,4 +64,13 @@ TEST_CASE("threads: D3Q19 TRT, two lattices and AA, walls: bit for bit for 1-3 t
   p.boundary[1].upper_velocity = {0.02, 0.0, 0.01};
   same_for_every_thread_count<lattice_fluid<D3Q19, trt, double>>(p);
   same_for_every_thread_count<lattice_fluid<D3Q19, trt, double, aa_pattern>>(p);
+}
+
+TEST_CASE("threads: D3Q19 walls with 1100 rows in each: the momentum exchange bit for bit for 1-3 threads") {
+  fluid_params<3, double> p;
+  p.extent = {8, 24, 1100};  // a wall face of 1100 rows of 8 nodes: split over the threads (>= 2 x 512 rows)
+  p.tau = 0.9;
+  p.boundary[1].walls = true;
+  p.boundary[1].upper_velocity = {0.02, 0.0, 0.01};
+  same_for_every_thread_count<lattice_fluid<D3Q19, bgk, double, aa_pattern>>(p);
 }
