@@ -54,6 +54,23 @@ void accumulate_contact_forces(std::span<const index_pair> pairs, particle_set<D
     ++contacts;
     if (ratio > worst) worst = ratio, worst_i = i;
   };
+  if (chunk_count(pairs.size(), pairs_per_chunk) <= 1) {
+    // one thread: pair_loop's serial loop (it runs serially for this count too), which compiles
+    // tighter here than the ordered driver's serial form (3D packings: 5-8 % on one thread)
+    pair_loop(
+        pairs, p, box,
+        [&](std::uint32_t i, std::uint32_t j, const vector& d, Real r) MRFLUID_LAMBDA_INLINE -> vector {
+          Real ratio(0);
+          const vector f = contact(i, j, d, r, ratio);
+          if (ratio > Real(0)) note(i, ratio);
+          return f;
+        },
+        Real(2) * max_radius);
+    stats.contacts += contacts;
+    stats.max_overlap_ratio = worst;
+    stats.worst_particle = worst_i;
+    return;
+  }
   struct touch {
     vector force;
     Real ratio;
