@@ -440,7 +440,7 @@ class solid_coverage {
     words_per_row_ = (nx_ + 63) / 64;
     row_first_.assign(head_.size() / nx_ + 1, 0);
     bits_.assign((row_first_.size() - 1) * words_per_row_, 0);
-    shared_.assign((head_.size() + 63) / 64, 0);
+    shared_.assign(bits_.size(), 0);  // by row as bits_: no word spans two rows, so none two bands
     const std::size_t rows = row_first_.size() - 1;
     rows_per_band_ = std::max<std::size_t>(1, nodes_per_band / nx_);
     bands_.resize((rows + rows_per_band_ - 1) / rows_per_band_);
@@ -686,7 +686,7 @@ class solid_coverage {
       std::uint64_t* word = bits_.data() + row * words_per_row_;
       for (std::size_t k = x0 / 64; k <= (x1 - 1) / 64; ++k) word[k] = 0;
     }
-    for (const std::size_t n : b.shared_nodes) shared_[n / 64] = 0;
+    for (const std::size_t n : b.shared_nodes) shared_[shared_bit(n) / 64] = 0;
     b.runs.clear(), b.shared_nodes.clear();
     b.slots = 0, b.count = 0;
   }
@@ -820,8 +820,8 @@ class solid_coverage {
             const std::size_t bit = bit_index(cell);
             bits_[bit / 64] |= std::uint64_t(1) << (bit % 64);
             if (previous != none) {  // a node covered by several particles, listed once
-              std::uint64_t& word = shared_[node / 64];
-              const std::uint64_t mask = std::uint64_t(1) << (node % 64);
+              std::uint64_t& word = shared_[shared_bit(node) / 64];
+              const std::uint64_t mask = std::uint64_t(1) << (shared_bit(node) % 64);
               if ((word & mask) == 0) word |= mask, b.shared_nodes.push_back(node);
             }
             head_[node] = static_cast<index>(n++);
@@ -888,8 +888,11 @@ class solid_coverage {
     return row * words_per_row_ * 64 + static_cast<std::size_t>(cell[0]);
   }
 
-  [[nodiscard]] bool shared(std::size_t node) const noexcept {
-    return (shared_[node / 64] >> (node % 64)) & 1U;
+  // A node's bit in shared_: laid out by row as bits_, so that the bands (whole rows), mapped on
+  // different threads, never write the same word.
+  [[nodiscard]] std::size_t shared_bit(std::size_t node) const noexcept {
+    const std::size_t row = node / nx_;
+    return row * words_per_row_ * 64 + (node - row * nx_);
   }
 
   /// The runs of row r (0/1 transitions of each word of its bits) appended to the band's.
@@ -917,18 +920,21 @@ class solid_coverage {
   }
 
   /// Whether a covered node gets a run cell: one covering particle, not at either end of its row.
-  [[nodiscard]] bool one_particle(std::size_t node, std::size_t row_offset) const noexcept {
-    const std::size_t x = node - row_offset;
-    return x != 0 && x + 1 != nx_ && !shared(node);
+  /// row_bit: the row's first bit in shared_ (shared_bit of its first node).
+  [[nodiscard]] bool one_particle(std::size_t node, std::size_t row_offset,
+                                  std::size_t row_bit) const noexcept {
+    const std::size_t x = node - row_offset, bit = row_bit + x;
+    return x != 0 && x + 1 != nx_ && ((shared_[bit / 64] >> (bit % 64)) & 1U) == 0;
   }
 
   /// The covered run [lo, hi) of the row at row_offset, split into uniform runs (one particle per
   /// node; their run cells are counted here and filled by place_band) and the others.
   void add_run(std::size_t row_offset, std::size_t lo, std::size_t hi, band_state& b) const {
+    const std::size_t row_bit = shared_bit(row_offset);
     for (std::size_t s = lo; s < hi;) {
-      const bool one = one_particle(s, row_offset);
+      const bool one = one_particle(s, row_offset, row_bit);
       std::size_t e = s + 1;
-      while (e < hi && one_particle(e, row_offset) == one) ++e;
+      while (e < hi && one_particle(e, row_offset, row_bit) == one) ++e;
       node_run run{s, e};
       if (one) {
         run.uniform = true;
@@ -947,7 +953,7 @@ class solid_coverage {
   std::size_t count_ = 0;
   std::size_t words_per_row_ = 1;
   std::vector<std::uint64_t> bits_;     ///< bit x % 64 of word x / 64 of a row: a particle covers node x
-  std::vector<std::uint64_t> shared_;   ///< bit n % 64 of word n / 64: several particles cover node n
+  std::vector<std::uint64_t> shared_;   ///< by row as bits_ (shared_bit): several particles cover the node
   std::vector<node_run> runs_;          ///< covered nodes as runs along x, sorted
   std::vector<std::size_t> row_first_;  ///< per row: its first run in runs_ (rows + 1 entries)
   std::vector<band_state> bands_;

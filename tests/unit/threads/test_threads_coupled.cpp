@@ -97,11 +97,13 @@ TEST_CASE("threads: a checkpoint written with 2 threads continues bit for bit wi
 }
 
 TEST_CASE("threads: a coverage map of 6000 discs (binning, bands, entries) is the same for 1-3 threads") {
-  // 6000 discs of radius 1.6 at random on a periodic 400 x 300 lattice (some overlapping): the
-  // binning runs in 3 chunks of particles, the bands on every thread
-  const lattice_extent<2> lat{{400, 300}, {true, true}};
+  // 6000 discs of radius 1.6 at random on a periodic 401 x 300 lattice (some overlapping): the
+  // binning runs in 3 chunks of particles, the bands on every thread; 401 nodes a row put the
+  // band boundaries (40 rows) off a multiple of 64 nodes, where a by-node bit word would span two
+  // bands mapped on two threads
+  const lattice_extent<2> lat{{401, 300}, {true, true}};
   std::mt19937 rng(7);
-  std::uniform_real_distribution<double> ux(0.0, 400.0), uy(0.0, 300.0), uv(-0.01, 0.01);
+  std::uniform_real_distribution<double> ux(0.0, 401.0), uy(0.0, 300.0), uv(-0.01, 0.01);
   std::vector<Eigen::Vector2d> x, v;
   std::vector<double> r, w;
   for (int k = 0; k < 6000; ++k) {
