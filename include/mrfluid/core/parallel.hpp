@@ -137,11 +137,38 @@ inline constexpr std::size_t particles_per_chunk = 2048;
 /// Pairs below which a thread is not worth its start in a pair loop (forces, pair geometry).
 inline constexpr std::size_t pairs_per_chunk = 2048;
 
-/// A value of one chunk of a parallel loop alone on its cache lines: chunks' lists side by side
-/// (each thread pushing into its own) would otherwise share the line of their end pointers.
+/// One list per chunk of a parallel loop, for chunks that collect a varying number of items: each
+/// chunk fills its own list (start), and the lists are joined in chunk order, which is item order
+/// for any thread count. Each list sits on its own cache lines: side by side, the threads pushing
+/// into them would share the line of their end pointers. Grows only.
 template <class T>
-struct alignas(64) chunk_local {
-  T value;
+class chunk_lists {
+ public:
+  /// Makes room for `chunks` lists (before the parallel loop).
+  void prepare(std::size_t chunks) {
+    if (lists_.size() < chunks) lists_.resize(chunks);
+    chunks_ = chunks;
+  }
+  /// Chunk c's list, emptied (on chunk c's thread).
+  [[nodiscard]] std::vector<T>& start(std::size_t c) noexcept {
+    lists_[c].list.clear();
+    return lists_[c].list;
+  }
+  [[nodiscard]] const std::vector<T>& operator[](std::size_t c) const noexcept { return lists_[c].list; }
+  /// The number of chunks of the last prepare.
+  [[nodiscard]] std::size_t chunks() const noexcept { return chunks_; }
+  /// Appends the lists to `out`, in chunk order.
+  void append_to(std::vector<T>& out) const {
+    for (std::size_t c = 0; c < chunks_; ++c)
+      out.insert(out.end(), lists_[c].list.begin(), lists_[c].list.end());
+  }
+
+ private:
+  struct alignas(64) padded {
+    std::vector<T> list;
+  };
+  std::vector<padded> lists_;
+  std::size_t chunks_ = 0;
 };
 
 /// to[i] = from[i] for every i of `from` (contiguous ranges, e.g. vectors or spans), on threads.
@@ -212,18 +239,17 @@ void ordered_sparse_results(std::size_t n, Value&& value, Use&& use,
     std::size_t k;
     T value;
   };
-  thread_local std::vector<chunk_local<std::vector<hit>>> chunk_hits;  // the caller's (grows only)
-  if (chunk_hits.size() < chunks) chunk_hits.resize(chunks);
-  chunk_local<std::vector<hit>>* const hits = chunk_hits.data();
+  thread_local chunk_lists<hit> chunk_hits;  // the caller's (grows only)
+  chunk_lists<hit>& hits = chunk_hits;       // the team's threads have their own thread_local
+  hits.prepare(chunks);
   parallel_chunks(n, chunks, [&](std::size_t c, std::size_t first, std::size_t last) {
-    std::vector<hit>& mine = hits[c].value;
-    mine.clear();
+    std::vector<hit>& mine = hits.start(c);
     T out{};
     for (std::size_t k = first; k < last; ++k)
       if (value(k, out)) mine.push_back({k, out});
   });
   for (std::size_t c = 0; c < chunks; ++c)
-    for (const hit& h : hits[c].value) use(h.k, h.value);
+    for (const hit& h : hits[c]) use(h.k, h.value);
 }
 
 /// Items per block of ordered_sum: a fixed block, so the partial sums and their order do not

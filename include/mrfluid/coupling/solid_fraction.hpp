@@ -697,11 +697,10 @@ class solid_coverage {
     // the bands of each particle on threads (chunks of particles, each into its own list, joined
     // in chunk order = particle order); a bad radius stops at the first, as a serial loop would
     const std::size_t chunks = chunk_count(x.size(), particles_per_chunk);
-    if (chunk_bands_.size() < chunks) chunk_bands_.resize(chunks);
+    chunk_bands_.prepare(chunks);
     band_count_.resize(x.size());
     parallel_chunks(x.size(), chunks, [&](std::size_t c, std::size_t first, std::size_t last) {
-      std::vector<std::uint32_t>& out = chunk_bands_[c].value;
-      out.clear();
+      std::vector<std::uint32_t>& out = chunk_bands_.start(c);
       std::array<std::size_t, 2 * max_corner_lines> bands{};
       for (std::size_t p = first; p < last; ++p) {
         if (!(r[p] > Real(0))) require(false, "radius[" + std::to_string(p) + "]", r[p], "must be positive");
@@ -724,8 +723,7 @@ class solid_coverage {
       }
     });
     pair_band_.clear();
-    for (std::size_t c = 0; c < chunks; ++c)
-      pair_band_.insert(pair_band_.end(), chunk_bands_[c].value.begin(), chunk_bands_[c].value.end());
+    chunk_bands_.append_to(pair_band_);
     pair_begin_.resize(x.size() + 1);
     pair_begin_[0] = 0;
     for (std::size_t p = 0; p < x.size(); ++p) pair_begin_[p + 1] = pair_begin_[p] + band_count_[p];
@@ -962,8 +960,8 @@ class solid_coverage {
   // per band: band_pairs_ the particle, band_range_ its entries there; written by the band's thread).
   std::vector<std::uint32_t> pair_band_;
   std::vector<std::size_t> pair_begin_{0}, pair_slot_;
-  std::vector<chunk_local<std::vector<std::uint32_t>>> chunk_bands_;  ///< bin_particles on threads
-  std::vector<std::size_t> band_count_;                               ///< bands per particle
+  chunk_lists<std::uint32_t> chunk_bands_;  ///< bin_particles on threads
+  std::vector<std::size_t> band_count_;     ///< bands per particle
   std::vector<std::size_t> band_pair_first_, band_fill_;
   std::vector<std::uint32_t> band_pairs_;
   std::vector<std::array<std::size_t, 2>> band_range_;

@@ -93,19 +93,18 @@ class cell_list {
       collect(0, ncell, pairs);
       return;
     }
-    if (chunk_pairs_.size() < chunks) chunk_pairs_.resize(chunks);
+    chunk_pairs_.prepare(chunks);
     parallel_chunks(static_cast<std::size_t>(ncell), chunks,
                     [&](std::size_t c, std::size_t first, std::size_t last) {
-                      collect(static_cast<int>(first), static_cast<int>(last), chunk_pairs_[c].value);
+                      collect(static_cast<int>(first), static_cast<int>(last), chunk_pairs_.start(c));
                     });
     std::size_t total = 0;
-    for (std::size_t c = 0; c < chunks; ++c) total += chunk_pairs_[c].value.size();
+    for (std::size_t c = 0; c < chunks; ++c) total += chunk_pairs_[c].size();
     pairs.resize(total);
     parallel_chunks(chunks, chunks, [&](std::size_t c, std::size_t, std::size_t) {
       std::size_t at = 0;
-      for (std::size_t k = 0; k < c; ++k) at += chunk_pairs_[k].value.size();
-      std::copy(chunk_pairs_[c].value.begin(), chunk_pairs_[c].value.end(),
-                pairs.begin() + std::ptrdiff_t(at));
+      for (std::size_t k = 0; k < c; ++k) at += chunk_pairs_[k].size();
+      std::copy(chunk_pairs_[c].begin(), chunk_pairs_[c].end(), pairs.begin() + std::ptrdiff_t(at));
     });
   }
 
@@ -272,8 +271,7 @@ class cell_list {
   std::array<Real, Dim> inv_w_{};
   std::array<std::vector<axis_neighbours>, Dim> axis_nbr_;
   std::vector<std::uint32_t> start_, fill_, order_;
-  std::vector<chunk_local<std::vector<index_pair>>>
-      chunk_pairs_;  ///< find_pairs() with threads: each chunk's pairs
+  chunk_lists<index_pair> chunk_pairs_;  ///< find_pairs() with threads: each chunk's pairs
   std::vector<int> cell_of_;
 };
 

@@ -60,16 +60,12 @@ class contact_history {
                 [](const record& a, const record& b) { return a.key < b.key; });
     }
     list_build_ = list_build;
-    cursor_ = 0;
     current_.clear();
   }
   /// The spring the pair at `slot` (key k) had at the last pass into `out`; false (and `out`
-  /// zero) for a contact that was not touching then. Slots must come in increasing order.
-  [[nodiscard]] bool find(std::uint32_t slot, std::uint64_t k, spring& out) noexcept {
-    return find(cursor_, slot, k, out);
-  }
-  /// The same with a cursor of the caller's (a chunk of the list on a thread), which starts at
-  /// cursor_at(the chunk's first slot).
+  /// zero) for a contact that was not touching then. `cursor` is the caller's (one per chunk of
+  /// the list on threads): it starts at cursor_at(the first slot), and slots come in increasing
+  /// order.
   [[nodiscard]] bool find(std::size_t& cursor, std::uint32_t slot, std::uint64_t k,
                           spring& out) const noexcept {
     if (!search_) {
@@ -92,24 +88,14 @@ class contact_history {
                          [](const record& a, std::uint32_t b) { return a.slot < b; }) -
         previous_.begin());
   }
-  /// Makes room for the records of `chunks` chunks of the list (before they run on threads).
-  void prepare_chunks(std::size_t chunks) {
-    if (chunk_current_.size() < chunks) chunk_current_.resize(chunks);
-  }
-  /// Chunk c's records of this pass (emptied here; c below prepare_chunks' count).
-  [[nodiscard]] std::vector<record>& chunk_records(std::size_t c) noexcept {
-    chunk_current_[c].value.clear();
-    return chunk_current_[c].value;
-  }
-  /// Appends chunks 0 .. chunks-1's records, in chunk order (= list order), to this pass's.
-  void keep_chunks(std::size_t chunks) {
-    for (std::size_t c = 0; c < chunks; ++c)
-      current_.insert(current_.end(), chunk_current_[c].value.begin(), chunk_current_[c].value.end());
-  }
-  /// This pass's records so far (a serial pass appends to them directly, in list order).
+  /// The records of a pass split over chunks of the list on threads: prepare, each chunk
+  /// start(c)s its own and appends its touching pairs in list order, then keep_chunks().
+  [[nodiscard]] chunk_lists<record>& chunk_records() noexcept { return chunk_current_; }
+  /// Appends the chunks' records, in chunk order (= list order), to this pass's.
+  void keep_chunks() { chunk_current_.append_to(current_); }
+  /// This pass's records so far: a serial pass appends the touching pairs' updated springs
+  /// (key, slot, spring) to them directly, in list order.
   [[nodiscard]] std::vector<record>& records() noexcept { return current_; }
-  /// Records the updated spring of a touching pair (in list order).
-  void keep(std::uint32_t slot, std::uint64_t k, const spring& s) { current_.push_back({k, slot, s}); }
   /// Closes the pass: its records become the ones the next pass finds; slip work accumulated.
   void end_pass(Real slip_work) {
     std::swap(previous_, current_);
@@ -230,12 +216,11 @@ class contact_history {
   }
 
   std::vector<record> previous_, current_;
-  std::vector<chunk_local<std::vector<record>>> chunk_current_;
+  chunk_lists<record> chunk_current_;
   std::vector<spring> wall_springs_;
   std::vector<std::uint8_t> wall_touching_;
   std::size_t particles_ = 0;
   std::size_t list_build_ = no_build;
-  std::size_t cursor_ = 0;
   bool search_ = true;
   Real slip_work_ = 0;
 };

@@ -119,16 +119,17 @@ void accumulate_frictional_contact_forces(std::span<const index_pair> pairs, std
     // and the statistics added in pair order, the records joined in chunk order: the serial bits
     auto& results = detail::pair_results<touch>();
     if (results.size() < pairs.size()) results.resize(pairs.size());  // grows only
-    history.prepare_chunks(chunks);
+    auto& chunk_records = history.chunk_records();
+    chunk_records.prepare(chunks);
     parallel_chunks(pairs.size(), chunks, [&](std::size_t c, std::size_t first, std::size_t last) {
-      std::vector<record>& kept = history.chunk_records(c);
+      std::vector<record>& kept = chunk_records.start(c);
       std::size_t cursor = history.cursor_at(static_cast<std::uint32_t>(first));
       for (std::size_t k = first; k < last; ++k)
         results[k].valid = contact(k, cursor, kept, results[k].value);
     });
     for (std::size_t k = 0; k < pairs.size(); ++k)
       if (results[k].valid) add(k, results[k].value);
-    history.keep_chunks(chunks);
+    history.keep_chunks();
   }
   history.end_pass(slip);
 }

@@ -54,10 +54,10 @@ struct is_pair_force : std::false_type {};
 template <int Dim, class Real>
 struct is_pair_force<pair_force<Dim, Real>> : std::true_type {};
 
-/// pair_loop's threaded path (out of line: kept apart, the serial loop compiles as it did alone).
+/// pair_loop's threaded path: the evaluator on pair chunks, `add` in pair order.
 template <class T, class Particles, class Fold, class Real, class Evaluator, class Add>
-[[gnu::noinline]] void threaded_pair_loop(std::span<const index_pair> pairs, Particles& particles,
-                                          const Fold& fold, Real cut2, Evaluator& eval, const Add& add) {
+void threaded_pair_loop(std::span<const index_pair> pairs, Particles& particles, const Fold& fold, Real cut2,
+                        Evaluator& eval, const Add& add) {
   const auto& x = particles.position;
   ordered_pair_results<T>(
       pairs.size(),
@@ -117,19 +117,10 @@ void pair_loop(std::span<const index_pair> pairs, Particles& particles,
       const vector d = fold.minimum_image(x[pr.i], x[pr.j]);
       const Real r2 = d.squaredNorm();
       if (!(r2 < cut2) || r2 == Real(0)) continue;
-      const Real r = std::sqrt(r2);
       if constexpr (returns_void) {
-        eval(pr.i, pr.j, d, r);
-      } else if constexpr (returns_force) {
-        const vector f = eval(pr.i, pr.j, d, r);
-        particles.force[pr.i] += f;
-        particles.force[pr.j] -= f;
+        eval(pr.i, pr.j, d, std::sqrt(r2));
       } else {
-        const auto pf = eval(pr.i, pr.j, d, r);
-        particles.force[pr.i] += pf.force;
-        particles.force[pr.j] -= pf.force;
-        particles.torque[pr.i] += pf.torque_i;
-        particles.torque[pr.j] += pf.torque_j;
+        add(pr, eval(pr.i, pr.j, d, std::sqrt(r2)));
       }
     }
     return;

@@ -117,8 +117,7 @@ class dipole_system {
       fill_table(n);
     }
     kind_ = kind;
-    coloured_ = kind == dipole_solve_kind::coloured;
-    if (coloured_) colour();
+    if (coloured()) colour();
   }
 
   /// A pair kept within the cutoff, with its geometry: e = (x_j - x_i) / r (minimum image).
@@ -167,7 +166,7 @@ class dipole_system {
   /// How build() was told the system will be solved.
   [[nodiscard]] dipole_solve_kind kind() const noexcept { return kind_; }
   /// Whether build() coloured the system (a coloured Gauss-Seidel asks for it).
-  [[nodiscard]] bool coloured() const noexcept { return coloured_; }
+  [[nodiscard]] bool coloured() const noexcept { return kind_ == dipole_solve_kind::coloured; }
   /// The colours of the Gauss-Seidel ordering: no two neighbours share one, so the rows of a colour
   /// can be updated at once (on threads) and in any order with the same result. A sweep visits
   /// colour 0, 1, ... in turn (a multicolour Gauss-Seidel; the colouring is greedy in index order).
@@ -189,7 +188,7 @@ class dipole_system {
   /// coloured (rows on threads).
   [[nodiscard]] Real gauss_seidel_residual(std::span<const vector> dm, std::span<vector> r) const {
     Real sum = 0;
-    if (coloured_) {
+    if (coloured()) {
       sum = ordered_sum<Real>(size(), [&](std::size_t b, std::size_t e) {
         Real s = 0;
         for (std::size_t i = b; i < e; ++i) {
@@ -236,8 +235,9 @@ class dipole_system {
     for (std::size_t i = b; i < e; ++i) y[i] = inv_cp_[i] * m[i] - secondary_field(i, m);
   }
 
-  [[nodiscard]] kept_pair kept(const vector& d, index_pair pr) const noexcept {
-    const Real inv_r = Real(1) / std::sqrt(d.squaredNorm());
+  // d = x_j - x_i, r2 = |d|^2 (> 0)
+  [[nodiscard]] static kept_pair kept(index_pair pr, const vector& d, Real r2) noexcept {
+    const Real inv_r = Real(1) / std::sqrt(r2);
     return {pr, d * inv_r, inv_four_pi * inv_r * inv_r * inv_r, inv_r};
   }
 
@@ -253,7 +253,7 @@ class dipole_system {
       const vector d = fold.minimum_image(x[pr.i], x[pr.j]);
       const Real r2 = d.squaredNorm();
       if (!(r2 < cut2) || r2 == Real(0)) continue;
-      kept_.push_back(kept(d, pr));
+      kept_.push_back(kept(pr, d, r2));
       ++offset_[pr.i + 1];
       ++offset_[pr.j + 1];
     }
@@ -272,20 +272,18 @@ class dipole_system {
     const Real cut2 = cutoff * cutoff;
     const detail::image_folder<Dim, Real> fold(box);
     const std::size_t chunks = chunk_count(pairs.size(), pairs_per_chunk);
-    if (chunk_kept_.size() < chunks) chunk_kept_.resize(chunks);
+    chunk_kept_.prepare(chunks);
     parallel_chunks(pairs.size(), chunks, [&](std::size_t c, std::size_t first, std::size_t last) {
-      auto& out = chunk_kept_[c].value;
-      out.clear();
+      auto& out = chunk_kept_.start(c);
       out.reserve(last - first);
       for (std::size_t k = first; k < last; ++k) {
         const vector d = fold.minimum_image(x[pairs[k].i], x[pairs[k].j]);
         const Real r2 = d.squaredNorm();
-        if (r2 < cut2 && r2 != Real(0)) out.push_back(kept(d, pairs[k]));
+        if (r2 < cut2 && r2 != Real(0)) out.push_back(kept(pairs[k], d, r2));
       }
     });
     kept_.clear();
-    for (std::size_t c = 0; c < chunks; ++c)
-      kept_.insert(kept_.end(), chunk_kept_[c].value.begin(), chunk_kept_[c].value.end());
+    chunk_kept_.append_to(kept_);
   }
 
   // The CSR table from kept_: every thread scans kept_ and counts, then fills, the rows it owns
@@ -354,12 +352,12 @@ class dipole_system {
 
   vector H0_ = vector::Zero();
   std::vector<Real> inv_cp_, cp_;
-  bool inert_ = false, coloured_ = false;
+  bool inert_ = false;
   dipole_solve_kind kind_ = dipole_solve_kind::parallel;
   std::vector<std::uint32_t> offset_, fill_, team_rows_;
   std::vector<neighbour> table_;
   std::vector<kept_pair> kept_;
-  std::vector<chunk_local<std::vector<kept_pair>>> chunk_kept_;
+  chunk_lists<kept_pair> chunk_kept_;
   std::vector<std::uint32_t> colour_, colour_begin_, order_, stamp_;
   std::vector<std::size_t> block_begin_;
 };

@@ -3,7 +3,9 @@
 // One sweep replaces every m_i by C_p,i [H0 + sum_j T_ij m_j] using the moments already updated
 // in this sweep and the old ones for the rest, in one of two orders (`order`):
 //   sweep_order::index     the particles in index order, the seed's Eq. 2.24 (default). The sweep
-//                          is serial by nature; the rest of the solve runs on threads.
+//                          is serial by nature, so the whole solve (the system's build, the residual,
+//                          mutual_dipole's force pass) stays on the calling thread, whose cache holds
+//                          the table (dipole_solve_kind::serial_sweep).
 //   sweep_order::coloured  multicolour: colour 0's particles, then colour 1's, ... (dipole_system's
 //                          greedy colouring). No two neighbours share a colour, so a colour's
 //                          particles are updated at once on threads, with the result of the serial

@@ -144,24 +144,29 @@ TEST_CASE(
   mrfluid::contact_spring<2, double> s;
   const std::uint64_t a = h.key(0, 1), b = h.key(2, 5), c = h.key(3, 4);
   h.begin_pass(7);
-  s.tangential = v2(1, 0), h.keep(2, a, s);
-  s.tangential = v2(2, 0), h.keep(5, b, s);
-  s.tangential = v2(3, 0), h.keep(9, c, s);
+  s.tangential = v2(1, 0), h.records().push_back({a, 2, s});
+  s.tangential = v2(2, 0), h.records().push_back({b, 5, s});
+  s.tangential = v2(3, 0), h.records().push_back({c, 9, s});
   h.end_pass(0);
   // same list (build 7): slots 2, 5 (not 9: it opened), and a new slot 6
   h.begin_pass(7);
-  CHECK((h.find(2, a, s) && s.tangential.x() == 1));
-  CHECK((h.find(5, b, s) && s.tangential.x() == 2));
-  CHECK(!h.find(6, h.key(1, 2), s));
+  std::size_t cursor = h.cursor_at(2);
+  CHECK((h.find(cursor, 2, a, s) && s.tangential.x() == 1));
+  CHECK((h.find(cursor, 5, b, s) && s.tangential.x() == 2));
+  CHECK(!h.find(cursor, 6, h.key(1, 2), s));
   CHECK(s.tangential.isZero());
-  h.keep(2, a, mrfluid::contact_spring<2, double>{v2(10, 0)});
-  h.keep(5, b, mrfluid::contact_spring<2, double>{v2(20, 0)});
+  // a second chunk's cursor, started at its own first slot, finds the same spring
+  std::size_t chunk_cursor = h.cursor_at(5);
+  CHECK((h.find(chunk_cursor, 5, b, s) && s.tangential.x() == 2));
+  h.records().push_back({a, 2, mrfluid::contact_spring<2, double>{v2(10, 0)}});
+  h.records().push_back({b, 5, mrfluid::contact_spring<2, double>{v2(20, 0)}});
   h.end_pass(0);
   // rebuilt list (build 8): other slots, found by key
   h.begin_pass(8);
-  CHECK((h.find(0, b, s) && s.tangential.x() == 20));
-  CHECK((h.find(1, a, s) && s.tangential.x() == 10));
-  CHECK(!h.find(3, c, s));
+  cursor = h.cursor_at(0);
+  CHECK((h.find(cursor, 0, b, s) && s.tangential.x() == 20));
+  CHECK((h.find(cursor, 1, a, s) && s.tangential.x() == 10));
+  CHECK(!h.find(cursor, 3, c, s));
 }
 
 namespace {

@@ -33,6 +33,7 @@ std::string run(int threads, typename Fluid::params p, std::size_t steps) {
   std::string bytes = thread_runs::fluid_bytes(f, "fluid");
   for (std::size_t side = 0; side < 2; ++side) {  // the momentum exchange on both walls
     const auto force = f.wall_force(1, side);
+    CHECK(force[0] != 0.0);  // the moving wall drags: a force to compare, not zeros
     bytes.append(reinterpret_cast<const char*>(force.data()), sizeof(force));
   }
   return bytes;
