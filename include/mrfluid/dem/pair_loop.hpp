@@ -54,10 +54,11 @@ struct is_pair_force : std::false_type {};
 template <int Dim, class Real>
 struct is_pair_force<pair_force<Dim, Real>> : std::true_type {};
 
-/// pair_loop's threaded path: the evaluator on pair chunks, `add` in pair order.
+/// pair_loop's threaded path: the evaluator on pair chunks, `add` in pair order. Out of line, so
+/// that the serial loop compiles as it does alone (inlined, it made the 2D packing ~3 % slower).
 template <class T, class Particles, class Fold, class Real, class Evaluator, class Add>
-void threaded_pair_loop(std::span<const index_pair> pairs, Particles& particles, const Fold& fold, Real cut2,
-                        Evaluator& eval, const Add& add) {
+[[gnu::noinline]] void threaded_pair_loop(std::span<const index_pair> pairs, Particles& particles,
+                                          const Fold& fold, Real cut2, Evaluator& eval, const Add& add) {
   const auto& x = particles.position;
   ordered_pair_results<T>(
       pairs.size(),
