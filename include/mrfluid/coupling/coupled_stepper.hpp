@@ -16,6 +16,10 @@
 //     dem.advance           integrator, first half: positions to t + dt (respa: sub-stepped contacts)
 //     dem.evaluate_contacts forces cleared; pair and wall contact forces
 //     magnetism.update      moments, then magnetic forces
+//       (where the magnetic Verlet list can serve the contacts, i.e. without collision
+//       sub-stepping and unless the magnetism's box is less periodic than the particles': its
+//       list is updated first and the contact pairs are filtered from it on its rebuilds,
+//       dem.evaluate_contacts_from; one displacement check and one search serve both lists)
 //     on the first sub-step, the fluid:
 //       exchange.map_particles   particles -> coverage map (lattice units)
 //       fluid.step               PSM collide + stream
@@ -90,6 +94,11 @@ template <int Dim, class Law, class Integ>
 struct dem_slot<true, Dim, Law, Integ> {
   using type = dem_system<Dim, Law, Integ>;
 };
+// Whether a DEM component evaluates its contacts over a list it may take from a driver.
+template <bool Has, class Dem>
+inline constexpr bool own_contact_list_v = false;
+template <class Dem>
+inline constexpr bool own_contact_list_v<true, Dem> = !Dem::substeps_contacts;
 template <bool Has, class M>
 struct magnetic_slot {
   using type = absent<2>;
@@ -158,6 +167,11 @@ class coupled_stepper {
   using exchange_type = std::conditional_t<resolved, psm_exchange<dimension, Real>, detail::absent<4>>;
   using particles_type = particle_set<dimension, Real>;
   using vector = Eigen::Matrix<Real, dimension, 1>;
+  /// Whether the contact list may follow the magnetic list (not with collision sub-stepping, whose
+  /// lookahead needs the contacts' own list); at run time the lists must also fit
+  /// (contacts_and_magnetism).
+  static constexpr bool shares_pairs_at_compile_time =
+      has_magnetism && detail::own_contact_list_v<has_particles, dem_type>;
 
   /// A pure fluid: equals lattice_fluid step for step.
   explicit coupled_stepper(fluid_type fluid) requires(has_fluid && !has_particles)
@@ -211,8 +225,7 @@ class coupled_stepper {
       auto& p = dem_.particles();
       for (int s = 0; s < substeps_; ++s) {
         dem_.advance(dem_dt_);
-        dem_.evaluate_contacts();
-        if constexpr (has_magnetism) magnetism_.update(p, magnetic_box());
+        contacts_and_magnetism(p, false);
         if constexpr (resolved) {
           if (s == 0) fluid_step();
           exchange_.add_loads(p);
@@ -299,6 +312,7 @@ class coupled_stepper {
     if constexpr (has_fluid) fluid_.load(r, "fluid.");
     if constexpr (has_particles) dem_ = std::move(*dem);
     if constexpr (has_magnetism) magnetism_ = std::move(*magnetism);
+    if constexpr (shares_pairs_at_compile_time) dem_.mark_pairs_following(magnetism_.pairs());
     steps_ = steps;
   }
 
@@ -365,13 +379,33 @@ class coupled_stepper {
   // last fluid step if there was one, free-draining drag.
   void initial_forces() {
     auto& p = dem_.particles();
-    dem_.evaluate_initial_contacts();
-    if constexpr (has_magnetism) magnetism_.update(p, magnetic_box());
+    contacts_and_magnetism(p, true);
     if constexpr (resolved) {
       if (steps_ > 0) exchange_.add_loads(p);
     }
     if constexpr (free_draining && !overdamped_motion) hydro_.add_forces(p);
     dem_.complete_initial_forces();
+  }
+
+  // Contacts, then magnetism. Where the magnetic list can serve the contacts (it spans the contact
+  // distance in a box at least as periodic: dem_system::can_share_pairs), the contact pairs are
+  // filtered from it on its rebuilds: one displacement check and one cell-list search serve both
+  // lists. The magnetic list is updated first; the positions do not change in between.
+  void contacts_and_magnetism(particles_type& p, bool initial) {
+    if constexpr (shares_pairs_at_compile_time) {
+      if (dem_.can_share_pairs(magnetism_.pairs())) {
+        magnetism_.update_pairs(p);
+        dem_.evaluate_contacts_from(magnetism_.pairs());
+        magnetism_.update_forces(p, magnetic_box());
+        return;
+      }
+    }
+    if (initial) {
+      dem_.evaluate_initial_contacts();
+    } else {
+      dem_.evaluate_contacts();
+    }
+    if constexpr (has_magnetism) magnetism_.update(p, magnetic_box());
   }
 
   // One fluid step at the particles' current state: map, PSM collide + stream, momentum exchange.

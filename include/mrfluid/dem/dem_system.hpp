@@ -10,6 +10,8 @@
 //                          contacts instead.
 //     evaluate_contacts()  neighbour list updated (rebuilt only past half the skin); forces cleared;
 //                          pair and wall contact forces (respa: the forces cleared, contacts held).
+//                          Or evaluate_contacts_from(wider): the same with the pairs filtered from
+//                          a driver's wider Verlet list (coupled_stepper's magnetic one).
 //     ...the driver adds its forces to particles.force / torque (never clears them)...
 //     finish_step(dt)      integrator.post_force; the clock; instability checks.
 // Before the first step (forces_ready() false) the forces at the initial state are evaluated
@@ -190,6 +192,7 @@ class dem_system {
 
   /// The contact forces at the current state, into cleared forces (respa: held apart, forces cleared).
   void evaluate_initial_contacts() {
+    neighbours_.update(p_.position);
     compute_contacts();
     if constexpr (substeps_contacts) {
       integrator_.hold_contacts(p_, frictional_contacts);
@@ -238,8 +241,29 @@ class dem_system {
     if constexpr (substeps_contacts) {
       p_.clear_forces();
     } else {
+      neighbours_.update(p_.position);
       compute_contacts();
     }
+  }
+
+  /// Whether the contact pairs can come from `wider` (shares_pairs_with: verlet_list::can_follow):
+  /// not with collision sub-stepping, whose lookahead needs the system's own list.
+  [[nodiscard]] bool can_share_pairs(const verlet_list<Dim, real>& wider) const noexcept {
+    return !substeps_contacts && neighbours_.can_follow(wider);
+  }
+  /// Phase 2, also at the initial state (in place of evaluate_initial_contacts), with the contact
+  /// pairs taken from a wider, up-to-date Verlet list instead of the system's own search
+  /// (verlet_list::follow: re-filtered only when `wider` was rebuilt). coupled_stepper passes its
+  /// magnetic list: one displacement check and one cell-list search per rebuild serve both.
+  /// Requires can_share_pairs(wider).
+  void evaluate_contacts_from(const verlet_list<Dim, real>& wider) {
+    static_assert(!substeps_contacts, "collision sub-stepping keeps its own contact list");
+    neighbours_.follow(wider);
+    compute_contacts();
+  }
+  /// After a checkpoint restart of a system whose contacts followed `wider` (verlet_list::mark_following).
+  void mark_pairs_following(const verlet_list<Dim, real>& wider) noexcept {
+    neighbours_.mark_following(wider);
   }
 
   /// Phase 3, after the driver's forces: the integrator's second half, the clock, the checks.
@@ -465,8 +489,8 @@ class dem_system {
   }
 
   // neighbour list, cleared forces, pair and wall contact forces, statistics
+  // The contact forces over the current neighbour list (updated by the caller).
   void compute_contacts() {
-    neighbours_.update(p_.position);
     p_.clear_forces();
     stats_ = {};
     if constexpr (frictional_contacts) {

@@ -53,6 +53,47 @@ class verlet_list {
     reference_.assign(x.begin(), x.end());
     ++rebuilds_;
     valid_ = true;
+    source_rebuild_ = own_search;
+  }
+
+  /// Whether `wider` can stand in for this list's own search: it spans at least this cutoff, and
+  /// its box has this box's extent and is periodic wherever this one is (a more periodic box
+  /// finds every pair this one would: its minimum image is never longer).
+  [[nodiscard]] bool can_follow(const verlet_list& wider) const noexcept {
+    if (!(wider.cutoff_ >= cutoff_)) return false;
+    for (int a = 0; a < Dim; ++a) {
+      if (box().lower()[a] != wider.box().lower()[a] || box().upper()[a] != wider.box().upper()[a])
+        return false;
+      if (box().periodic(a) && !wider.box().periodic(a)) return false;
+    }
+    return true;
+  }
+
+  /// Takes this list from a wider one (the magnetic list: coupled_stepper) instead of a search of
+  /// its own, re-filtered only when `wider` has been rebuilt since: its pairs closer than
+  /// cutoff + wider.skin() at wider's reference positions, in wider's order. That list stays
+  /// complete exactly as long as `wider` does (no particle has moved wider.skin() / 2), so the
+  /// caller keeps `wider` up to date and this list needs no displacement check of its own; a
+  /// rebuild of wider's costs one pass over its pairs instead of a cell-list search. Requires
+  /// can_follow(wider) (invalid_parameter otherwise). Returns whether it re-filtered.
+  bool follow(const verlet_list& wider) {
+    if (valid_ && source_rebuild_ == wider.rebuilds_ && reference_.size() == wider.reference_.size())
+      return false;
+    require(can_follow(wider), "verlet_list.follow (the wider list's cutoff and box)", wider.cutoff_,
+            "must span this list's cutoff " + std::to_string(cutoff_) +
+                " in a box of the same extent, periodic wherever this one is");
+    require(wider.valid_, "verlet_list.follow (the wider list)", "not built", "update the wider list first");
+    const Real range = cutoff_ + wider.skin_, range2 = range * range;
+    const detail::image_folder<Dim, Real> fold(box());
+    const std::vector<vector>& x = wider.reference_;
+    pairs_.clear();
+    for (const index_pair& pr : wider.pairs_)
+      if (fold.minimum_image(x[pr.i], x[pr.j]).squaredNorm() < range2) pairs_.push_back(pr);
+    reference_ = x;
+    ++rebuilds_;
+    valid_ = true;
+    source_rebuild_ = wider.rebuilds_;
+    return true;
   }
 
   [[nodiscard]] bool needs_rebuild(std::span<const vector> x, Real lookahead = Real(0)) const {
@@ -84,8 +125,15 @@ class verlet_list {
     return moved.load(std::memory_order_relaxed);
   }
 
-  /// Forces a rebuild at the next update (e.g. after particles were moved by hand).
+  /// Forces a rebuild at the next update or follow (e.g. after particles were moved by hand).
   void invalidate() noexcept { valid_ = false; }
+
+  /// After a checkpoint restart of a list that followed `wider` (coupled_stepper): marks the
+  /// restored pairs as taken from wider's current build, so that the next follow re-filters only
+  /// after wider's next rebuild, as the uninterrupted run does.
+  void mark_following(const verlet_list& wider) noexcept {
+    if (valid_ && wider.valid_ && reference_ == wider.reference_) source_rebuild_ = wider.rebuilds_;
+  }
 
   /// Checkpoint hooks: the pair list and the reference positions, so that a restarted run
   /// rebuilds exactly when the uninterrupted one would (same pairs, same summation order).
@@ -133,6 +181,7 @@ class verlet_list {
     reference_ = std::move(reference);
     valid_ = valid != 0;
     rebuilds_ = static_cast<std::size_t>(rebuilds);
+    source_rebuild_ = own_search;
   }
 
   [[nodiscard]] const std::vector<index_pair>& pairs() const noexcept { return pairs_; }
@@ -140,6 +189,8 @@ class verlet_list {
   [[nodiscard]] Real skin() const noexcept { return skin_; }
   [[nodiscard]] Real range() const noexcept { return cells_.range(); }
   [[nodiscard]] std::size_t rebuilds() const noexcept { return rebuilds_; }
+  /// Whether the list is built and not invalidated (it may still need an update for motion).
+  [[nodiscard]] bool valid() const noexcept { return valid_; }
   [[nodiscard]] const box_type& box() const noexcept { return cells_.box(); }
 
  private:
@@ -156,6 +207,8 @@ class verlet_list {
   std::vector<index_pair> pairs_;
   std::vector<vector> reference_;
   std::size_t rebuilds_ = 0;
+  static constexpr std::size_t own_search = std::numeric_limits<std::size_t>::max();
+  std::size_t source_rebuild_ = own_search;  ///< follow(): the wider list's rebuild it was filtered from
   bool valid_ = false;
 };
 

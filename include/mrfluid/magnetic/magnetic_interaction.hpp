@@ -48,7 +48,14 @@ class magnetic_interaction {
 
   /// Moments at the current positions, then the magnetic forces added to particles.force.
   void update(particles_type& p, const box_type& box) {
-    pairs_.update(p.position);
+    update_pairs(p);
+    update_forces(p, box);
+  }
+  /// update() in two halves, for a driver that lets another list follow this one between them
+  /// (coupled_stepper: the contact list, dem_system::evaluate_contacts_from): the neighbour list
+  /// (returns whether it was rebuilt), then the moments and forces over it.
+  bool update_pairs(const particles_type& p) { return pairs_.update(p.position); }
+  void update_forces(particles_type& p, const box_type& box) {
     report_ = model_.update_moments(p, box, pairs_.pairs());
     iterations_ += report_.iterations;
     model_.accumulate_forces(p, box, pairs_.pairs());

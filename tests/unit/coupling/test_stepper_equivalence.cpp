@@ -74,9 +74,9 @@ TEST_CASE("stepper without particles equals lattice_fluid bit for bit") {
   CHECK(stepper.steps() == 300);
 }
 
-// Drives dem_system's phases by hand with `magnet` and its own neighbour list (as a hand-written
-// loop would, tests/support/dem_phases.hpp), and the stepper without a lattice, and requires
-// bit-identical states.
+// Drives dem_system's phases by hand with `magnet` and its own neighbour list, the contact pairs
+// filtered from it (as a hand-written loop following the stepper's schedule would), and the
+// stepper without a lattice, and requires bit-identical states.
 template <class Magnet, class Integ = central_difference>
 coupled_stepper<no_lattice<2>, no_collision, hertz<double>, Magnet, Integ, no_hydrodynamics>
 compare_with_hand_driven(const Magnet& magnet, const particle_set<2>& particles, const periodic_box<2>& box,
@@ -92,13 +92,36 @@ compare_with_hand_driven(const Magnet& magnet, const particle_set<2>& particles,
   coupled_stepper<no_lattice<2>, no_collision, hertz<double>, Magnet, Integ, no_hydrodynamics> stepper(
       dem_t(particles, box, law, integrator, dp), magnet, {}, dt);
   auto magnetic = [&](particle_set<2>& q) {
-    pairs.update(q.position);
     (void)model.update_moments(q, reference.box(), pairs.pairs());
     model.accumulate_forces(q, reference.box(), pairs.pairs());
   };
   for (int s = 0; s < steps; ++s) {
-    test::step_with(reference, dt, magnetic);
+    if constexpr (dem_t::substeps_contacts) {  // the contacts keep their own list (lookahead)
+      test::step_with(reference, dt, [&](particle_set<2>& q) {
+        pairs.update(q.position);
+        magnetic(q);
+      });
+    } else {  // the contact pairs filtered from the magnetic list, updated first
+      auto& q = reference.particles();
+      const auto contacts_and_magnetism = [&] {
+        pairs.update(q.position);
+        reference.evaluate_contacts_from(pairs);
+        magnetic(q);
+      };
+      if (!reference.forces_ready()) {
+        contacts_and_magnetism();
+        reference.complete_initial_forces();
+      }
+      reference.advance(dt);
+      contacts_and_magnetism();
+      reference.finish_step(dt);
+    }
     stepper.step();
+  }
+  if constexpr (!dem_t::substeps_contacts) {
+    // the contact list followed the magnetic one: rebuilt with it, never searched on its own
+    CHECK(stepper.dem().neighbours().rebuilds() == stepper.magnetism().pairs().rebuilds());
+    CHECK(stepper.magnetism().pairs().rebuilds() >= 1);
   }
   for (std::size_t i = 0; i < particles.size(); ++i) {
     REQUIRE(reference.particles().position[i] == stepper.particles().position[i]);

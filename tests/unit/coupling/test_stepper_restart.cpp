@@ -38,16 +38,18 @@ stepper_t make_scene() {
   const V2 centres[] = {{5.1 * h, 8.0 * h},   {5.2 * h, 14.05 * h}, {17.0 * h, 15.0 * h},
                         {23.1 * h, 15.2 * h}, {30.0 * h, 22.0 * h}, {36.5 * h, 7.5 * h}};
   for (const V2& x : centres) p.add(x, R, 7000.0);
-  // ~10 m/s (lattice velocity 0.004): each particle crosses half the skin within the run, so the
-  // neighbour lists rebuild on both sides of the checkpoint.
-  for (std::size_t i = 0; i < p.size(); ++i) p.velocity[i] = V2(i % 2 ? 12.0 : -10.0, i % 3 ? 8.0 : -7.0);
+  // ~50 m/s (lattice velocity 0.02): each particle crosses half the skin of the magnetic list
+  // (R/4; the contact list follows it) within the run, so the neighbour lists rebuild on both
+  // sides of the checkpoint.
+  for (std::size_t i = 0; i < p.size(); ++i)
+    p.velocity[i] = 5.0 * V2(i % 2 ? 12.0 : -10.0, i % 3 ? 8.0 : -7.0);
   const double u_wall = 0.01 * units.lattice_speed();
   std::vector<flat_wall<2>> walls{flat_wall<2>::make(V2(0, 0), V2(0, 1)),
                                   flat_wall<2>::make(V2(0, H), V2(0, -1), V2(u_wall, 0))};
   const hertz<double> law({2e8, 0.29});
   dem_t::params dp;
   dp.allow_above_critical_time_step = true;
-  dp.skin_fraction = 0.05;  // small skin: the neighbour list rebuilds during the run
+  dp.skin_fraction = 0.05;  // (the contact list follows the magnetic one: its skin is not used)
   const auto mp = magnetic_properties<2>::seed();
   return stepper_t(fluid_t(fp), units, dem_t(p, box, law, law, walls, central_difference{}, dp),
                    magnet_t({mp, 4.0, 0.0, on_failure::fall_back}, gauss_seidel{{1e-6, 100}}),

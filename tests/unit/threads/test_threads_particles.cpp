@@ -83,14 +83,17 @@ std::string frictional_run(int threads) {
   const law_t law(hertz<double>({2e8, 0.29, 0.1}), mindlin_tangential<double>({2e8, 0.29, 0.5, 0.1}));
   typename dem_t::params dp;
   dp.allow_above_critical_time_step = true;
-  dp.skin_fraction = 2e-5;  // a thin skin: the list is rebuilt every few steps (~1e-3 m/s, 2 ns steps)
+  dp.skin_fraction = 2e-5;  // unused: the contact list follows the magnetic one
   const double top = side * 1.99 * R;
   std::vector<flat_wall<2>> walls{flat_wall<2>::make(V2(0, 0.02 * R), V2(0, 1)),
                                   flat_wall<2>::make(V2(0, top - 0.02 * R), V2(0, -1), V2(0.02, 0))};
   const periodic_box<2> box(V2(0, 0), V2(top, top), {true, false});
+  // the magnetic list with a thin skin, which the contact list follows: rebuilt every few steps
+  // (~1e-3 m/s, 2 ns steps)
+  magnetic_interaction<fixed_dipole<2>> magnetism(fixed_dipole<2>({field(), 4.0, 0.0}), box,
+                                                  jittered_packing(), 2e-5 * R);
   coupled_stepper<no_lattice<2>, no_collision, law_t, fixed_dipole<2>, velocity_verlet, no_hydrodynamics> s(
-      dem_t(jittered_packing(), box, law, law, walls, velocity_verlet{}, dp),
-      fixed_dipole<2>({field(), 4.0, 0.0}), {}, 2e-9);
+      dem_t(jittered_packing(), box, law, law, walls, velocity_verlet{}, dp), std::move(magnetism), {}, 2e-9);
   for (int k = 0; k < 40; ++k) s.step();
   CHECK(s.dem().neighbours().rebuilds() >= 3);  // springs found by cursor and by key after rebuilds
   double spin = 0;                              // friction turns the spheres (2D: omega is a scalar)
