@@ -4,8 +4,9 @@
 // lie in its own cell or one of the adjacent ones (3^Dim cells, with the images across periodic
 // edges and corners: 8 neighbours in 2D, 26 in 3D). Points are binned by a counting sort
 // (cell-sorted order, no linked pointers), then each unordered pair of adjacent cells is visited
-// once. Distances use periodic_box::minimum_image, so the result equals the O(N^2) search
-// `brute_force_pairs` exactly (tests/unit/dem/test_cell_list.cpp).
+// once. Distances are minimum images (across a periodic edge: the cell's shift by a box length,
+// see visit_cells), so the result equals the O(N^2) search `brute_force_pairs`
+// (tests/unit/dem/test_cell_list.cpp).
 //
 // Contract
 //  - range > 0 and, along every periodic axis, range <= L/2 (checked; beyond it the minimum
@@ -84,10 +85,9 @@ class cell_list {
     const int ncell = total_cells();
     const std::size_t chunks = chunk_count(static_cast<std::size_t>(ncell), cells_per_chunk);
     const auto collect = [&x, this](int first, int last, std::vector<index_pair>& out) {
-      out.clear();
-      visit_cells(first, last, x, [&out](std::uint32_t i, std::uint32_t j, const vector&, Real) {
-        out.push_back({i, j});
-      });
+      pair_writer writer{out};
+      visit_cells(first, last, x, writer);
+      writer.finish();
     };
     if (chunks <= 1) {
       collect(0, ncell, pairs);
@@ -120,8 +120,65 @@ class cell_list {
 
   /// The pairs of the cells first .. last - 1 with their neighbours (each unordered pair of cells
   /// once), as f(i, j, d, r2), in cell order.
+  ///
+  /// With at least three cells along every periodic axis, a neighbour cell across a periodic edge
+  /// is one whole box length away, so the image of a partner there is its sorted position plus
+  /// that length (the cell's shift): no minimum image per candidate, and the candidates' positions
+  /// are read in cell order (bin() keeps them sorted). Within the range that image is the minimum
+  /// image (range <= L/2). With fewer cells a neighbour can be reached both ways, and the minimum
+  /// image decides.
   template <class F>
   void visit_cells(int first, int last, std::span<const vector> x, F&& f) const {
+    if constexpr (std::is_same_v<std::remove_cvref_t<F>, pair_writer>) {
+      if (shifted_images_) {
+        visit_cells_as<true>(first, last, x, f);
+      } else {
+        visit_cells_as<false>(first, last, x, f);
+      }
+    } else {
+      pair_caller<std::remove_reference_t<F>> call{f};
+      if (shifted_images_) {
+        visit_cells_as<true>(first, last, x, call);
+      } else {
+        visit_cells_as<false>(first, last, x, call);
+      }
+    }
+  }
+
+  // The two sinks of visit_cells_as: it offers every candidate pair with whether it lies within
+  // range, after reserve(the candidates of the next pair of cells).
+  template <class F>
+  struct pair_caller {  // f(i, j, d, r2) for the pairs within range
+    F& f;
+    void reserve(std::size_t) noexcept {}
+    MRFLUID_ALWAYS_INLINE void offer(std::uint32_t i, std::uint32_t j, const vector& d, Real r2,
+                                     bool within) {
+      if (within) f(i, j, d, r2);
+    }
+  };
+  // find_pairs: every candidate is written and the count advances only for those within range,
+  // with no branch to mispredict (about one candidate in eight is kept) and no capacity check
+  // per pair.
+  struct pair_writer {
+    std::vector<index_pair>& out;
+    std::size_t n = 0;
+    index_pair* at = nullptr;
+    void reserve(std::size_t candidates) {
+      // grown to what is needed only (the vector's own growth is geometric): once the capacity has
+      // reached the largest need, no rebuild allocates
+      if (out.size() < n + candidates) out.resize(n + candidates);
+      at = out.data();
+    }
+    MRFLUID_ALWAYS_INLINE void offer(std::uint32_t i, std::uint32_t j, const vector&, Real,
+                                     bool within) noexcept {
+      at[n] = index_pair{i, j};
+      n += within ? 1 : 0;
+    }
+    void finish() { out.resize(n); }
+  };
+
+  template <bool Shifted, class Sink>
+  void visit_cells_as(int first, int last, std::span<const vector> x, Sink& sink) const {
     const Real r2max = range_ * range_;
     const detail::image_folder<Dim, Real> fold(box_);
     std::array<int, Dim> c{};
@@ -131,17 +188,25 @@ class cell_list {
       for (int a = 0; a < Dim; ++a) c[a] = rest % n_[a], rest /= n_[a];
       const std::uint32_t b0 = start_[lin], e0 = start_[lin + 1];
       if (b0 == e0) continue;
-      visit_neighbours(c, [&](int other) {
+      visit_neighbours(c, [&](int other, const vector& shift) {
         if (other < lin) return;  // each unordered pair of cells once
         const std::uint32_t b1 = start_[other], e1 = start_[other + 1];
+        sink.reserve(std::size_t(e0 - b0) * std::size_t(e1 - b1));
         for (std::uint32_t s = b0; s < e0; ++s) {
           const std::uint32_t p = order_[s];
+          const vector xp = Shifted ? vector(sorted_[s] - shift) : vector::Zero();  // d = sorted_[t] - xp
           for (std::uint32_t t = (other == lin ? s + 1 : b1); t < e1; ++t) {
             const std::uint32_t q = order_[t];
             const std::uint32_t i = p < q ? p : q, j = p < q ? q : p;
-            const vector d = fold.minimum_image(x[i], x[j]);
-            const Real r2 = d.squaredNorm();
-            if (r2 < r2max) f(i, j, d, r2);
+            if constexpr (Shifted) {
+              const vector d = sorted_[t] - xp;  // x_q + shift - x_p
+              const Real r2 = d.squaredNorm();
+              sink.offer(i, j, p < q ? d : vector(-d), r2, r2 < r2max);
+            } else {
+              const vector d = fold.minimum_image(x[i], x[j]);
+              const Real r2 = d.squaredNorm();
+              sink.offer(i, j, d, r2, r2 < r2max);
+            }
           }
         }
       });
@@ -202,6 +267,14 @@ class cell_list {
     for (int lin = 0; lin < ncell; ++lin) start_[lin + 1] += start_[lin];
     fill_.assign(start_.begin(), start_.end() - 1);
     for (std::size_t k = 0; k < np; ++k) order_[fill_[cell_of_[k]]++] = static_cast<std::uint32_t>(k);
+    shifted_images_ = true;
+    for (int a = 0; a < Dim; ++a) shifted_images_ = shifted_images_ && (!box_.periodic(a) || n_[a] >= 3);
+    sorted_.resize(np);
+    if (shifted_images_) {
+      for (std::size_t s = 0; s < np; ++s) sorted_[s] = box_.wrap(x[order_[s]]);
+    } else {
+      std::fill(sorted_.begin(), sorted_.end(), vector::Zero());  // the minimum image decides
+    }
   }
 
   [[nodiscard]] int cell_index(const vector& xin) const {
@@ -233,35 +306,46 @@ class cell_list {
       e.count = 0;
       for (int off = -1; off <= 1; ++off) {
         int m = k + off;
+        Real shift = Real(0);  // the partner's image: its position plus shift along a
         if (box_.periodic(a)) {
+          if (m < 0 || m >= n_[a]) shift = (m < 0 ? Real(-1) : Real(1)) * box_.length()[a];
           m = (m % n_[a] + n_[a]) % n_[a];
         } else if (m < 0 || m >= n_[a]) {
           continue;
         }
         bool seen = false;
         for (int u = 0; u < e.count; ++u) seen = seen || e.idx[u] == m;
-        if (!seen) e.idx[e.count++] = m;
+        if (!seen) e.shift[e.count] = shift, e.idx[e.count++] = m;
       }
     }
   }
 
+  // g(neighbour cell, the shift of its images) for the neighbours of cell c.
   template <class G>
   void visit_neighbours(const std::array<int, Dim>& c, G&& g) const {
     const auto& e0 = axis_nbr_[0][static_cast<std::size_t>(c[0])];
     const auto& e1 = axis_nbr_[1][static_cast<std::size_t>(c[1])];
+    vector shift;
     if constexpr (Dim == 2) {
       for (int v = 0; v < e1.count; ++v)
-        for (int u = 0; u < e0.count; ++u) g(e0.idx[u] + n_[0] * e1.idx[v]);
+        for (int u = 0; u < e0.count; ++u) {
+          shift << e0.shift[u], e1.shift[v];
+          g(e0.idx[u] + n_[0] * e1.idx[v], shift);
+        }
     } else {
       const auto& e2 = axis_nbr_[Dim - 1][static_cast<std::size_t>(c[Dim - 1])];  // Dim - 1 == 2 here
       for (int w = 0; w < e2.count; ++w)
         for (int v = 0; v < e1.count; ++v)
-          for (int u = 0; u < e0.count; ++u) g(e0.idx[u] + n_[0] * (e1.idx[v] + n_[1] * e2.idx[w]));
+          for (int u = 0; u < e0.count; ++u) {
+            shift << e0.shift[u], e1.shift[v], e2.shift[w];
+            g(e0.idx[u] + n_[0] * (e1.idx[v] + n_[1] * e2.idx[w]), shift);
+          }
     }
   }
 
   struct axis_neighbours {
     std::array<int, 3> idx{};
+    std::array<Real, 3> shift{};  ///< the box length (-L, 0, +L) a periodic wrap adds to the image
     int count = 0;
   };
 
@@ -273,6 +357,8 @@ class cell_list {
   std::vector<std::uint32_t> start_, fill_, order_;
   chunk_lists<index_pair> chunk_pairs_;  ///< find_pairs() with threads: each chunk's pairs
   std::vector<int> cell_of_;
+  std::vector<vector> sorted_;   ///< wrapped positions in cell order (shifted images)
+  bool shifted_images_ = false;  ///< >= 3 cells along every periodic axis (visit_cells)
 };
 
 /// The O(N^2) reference: every pair with |minimum_image(x_i, x_j)| < range, i < j, sorted.

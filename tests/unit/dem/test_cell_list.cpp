@@ -5,11 +5,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <vector>
 
 #include <mrfluid/dem/cell_list.hpp>
+#include <mrfluid/dem/verlet_list.hpp>
 
 namespace {
 
@@ -154,4 +156,75 @@ TEST_CASE("cell_list: a range above half a periodic length is rejected, naming t
   CHECK_THROWS_AS(mrfluid::cell_list<2>(box, std::nan("")), mrfluid::invalid_parameter);
   const mrfluid::periodic_box<2> walled(vec<2>(0, 0), vec<2>(10.0, 3.0), {true, false});
   CHECK_NOTHROW(mrfluid::cell_list<2>(walled, 2.5));  // a walled axis has no images: any range
+}
+
+TEST_CASE("verlet_list::follow: the pairs a search of its own would keep, as long as the wider list is valid") {
+  // A contact list (cutoff 2, skin 0.2) following a magnetic one (cutoff 4, skin 0.25) in a box
+  // walled along y, the magnetic box fully periodic (the shear cell's case). Particles move in
+  // small random steps; at every step, whatever the wider list decided, the followed list must
+  // hold every pair closer than the contact cutoff (completeness), and right after each rebuild
+  // exactly the pairs closer than 2 + 0.25 at the rebuild positions, in the wider list's order.
+  const double L = 24.0;
+  const mrfluid::periodic_box<2> walls(vec<2>(0, 0), vec<2>(L, L), {true, false});
+  const mrfluid::periodic_box<2> periodic(vec<2>(0, 0), vec<2>(L, L), {true, true});
+  std::mt19937 rng(5);
+  auto x = random_points<2>(walls, 150, rng);
+  mrfluid::verlet_list<2> wide(periodic, 4.0, 0.25), contacts(walls, 2.0, 0.2);
+  REQUIRE(contacts.can_follow(wide));
+  std::normal_distribution<double> step(0.0, 0.01);
+  std::size_t refiltered = 0;
+  for (int s = 0; s < 300; ++s) {
+    for (auto& p : x) {
+      p += vec<2>(step(rng), step(rng));
+      p = walls.wrap(p);
+      p[1] = std::clamp(p[1], 0.0, std::nextafter(L, 0.0));
+    }
+    const bool rebuilt = wide.update(x);
+    const bool followed = contacts.follow(wide);
+    CHECK(followed == (rebuilt || s == 0));  // re-filtered exactly on the wider list's rebuilds
+    if (followed) {
+      ++refiltered;
+      std::vector<mrfluid::index_pair> expected;
+      for (const auto& pr : wide.pairs())
+        if (walls.minimum_image(x[pr.i], x[pr.j]).norm() < 2.25) expected.push_back(pr);
+      REQUIRE(contacts.pairs() == expected);
+    }
+    auto have = contacts.pairs();
+    std::sort(have.begin(), have.end());
+    for (const auto& pr : mrfluid::brute_force_pairs<2, double>(walls, x, 2.0))
+      REQUIRE(std::binary_search(have.begin(), have.end(), pr));
+  }
+  CHECK(refiltered >= 3);  // the motion forced several rebuilds
+  CHECK(contacts.rebuilds() == refiltered);
+
+  // a list cannot follow a narrower one, nor one in a less periodic box
+  mrfluid::verlet_list<2> narrow(periodic, 1.5, 0.25), walled_wide(walls, 4.0, 0.25),
+      periodic_contacts(periodic, 2.0, 0.2);
+  CHECK_FALSE(contacts.can_follow(narrow));
+  CHECK_FALSE(periodic_contacts.can_follow(walled_wide));
+  CHECK(periodic_contacts.can_follow(wide));
+  (void)narrow.update(x);
+  CHECK_THROWS_AS(contacts.follow(narrow), mrfluid::invalid_parameter);
+}
+
+TEST_CASE("cell_list::for_each_pair: d = minimum_image(x_i, x_j) and r2 = |d|^2, across every periodic edge") {
+  // The shifted-image path (>= 3 cells on every periodic axis) and the minimum-image path (2
+  // cells) give the displacement the pair functions use; it may differ from periodic_box's by the
+  // rounding of one subtraction of a box length (a few ulp of L), never by an image.
+  for (const double range : {2.5, 4.0}) {  // 4 and 2 cells per axis of the 10-long box
+    const mrfluid::periodic_box<3> box(vec<3>(-5, 0, 0), vec<3>(5, 10, 10), {true, true, false});
+    std::mt19937 rng(9);
+    const auto x = random_points<3>(box, 300, rng);
+    mrfluid::cell_list<3> cells(box, range);
+    std::size_t visited = 0;
+    const double tol = 8 * std::numeric_limits<double>::epsilon() * 10.0;
+    cells.for_each_pair(x, [&](std::uint32_t i, std::uint32_t j, const vec<3>& d, double r2) {
+      ++visited;
+      REQUIRE(i < j);
+      const vec<3> ref = box.minimum_image(x[i], x[j]);
+      REQUIRE((d - ref).cwiseAbs().maxCoeff() <= tol);
+      REQUIRE(r2 == d.squaredNorm());
+    });
+    CHECK(visited == mrfluid::brute_force_pairs<3, double>(box, x, range).size());
+  }
 }
