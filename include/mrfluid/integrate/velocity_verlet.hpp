@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstddef>
+#include <type_traits>
 
 #include "mrfluid/concepts/integrator.hpp"
 #include "mrfluid/core/parallel.hpp"
@@ -64,9 +65,12 @@ class velocity_verlet {
         [&p, h](std::size_t first, std::size_t last) {
           for (std::size_t i = first; i < last; ++i) {
             const Real a = h / p.mass[i];
-            p.velocity[i] = (p.velocity[i] + a * p.force[i]) / (Real(1) + a * p.damping[i]);
+            p.velocity[i] = divided<typename particle_set<Dim, Real>::vector>(p.velocity[i] + a * p.force[i],
+                                                                              Real(1) + a * p.damping[i]);
+            if (!spins(p, i)) continue;
             const Real b = h / p.inertia[i];
-            p.omega[i] = (p.omega[i] + b * p.torque[i]) / (Real(1) + b * p.angular_damping[i]);
+            p.omega[i] = divided<typename particle_set<Dim, Real>::angular_vector>(
+                p.omega[i] + b * p.torque[i], Real(1) + b * p.angular_damping[i]);
           }
         },
         particles_per_chunk);
@@ -75,11 +79,34 @@ class velocity_verlet {
   void reset() noexcept {}
 
  private:
+  // v / s: none when s == 1 (undamped: the same bits), a vector by one division and a product per
+  // component, a scalar by the division itself
+  template <class T, class E, class Real>
+  static T divided(const E& v, Real s) noexcept {
+    if (s == Real(1)) return T(v);
+    if constexpr (std::is_arithmetic_v<T>) {
+      return v / s;
+    } else {
+      return T(v * (Real(1) / s));
+    }
+  }
+
+  // Whether ω or the torque is non-zero: without either the angular update leaves ω at 0 (a
+  // frictionless scene), and its division is skipped.
+  template <int Dim, class Real>
+  static bool spins(const particle_set<Dim, Real>& p, std::size_t i) noexcept {
+    if constexpr (Dim == 2) {
+      return p.omega[i] != Real(0) || p.torque[i] != Real(0);
+    } else {
+      return !(p.omega[i].array() == Real(0)).all() || !(p.torque[i].array() == Real(0)).all();
+    }
+  }
+
   // v += h (F - c v) / m, ω likewise: the opening half kick (h = dt / 2)
   template <int Dim, class Real>
   static void open(particle_set<Dim, Real>& p, std::size_t i, Real h) noexcept {
     p.velocity[i] += (p.force[i] - p.damping[i] * p.velocity[i]) * (h / p.mass[i]);
-    p.omega[i] += (p.torque[i] - p.angular_damping[i] * p.omega[i]) * (h / p.inertia[i]);
+    if (spins(p, i)) p.omega[i] += (p.torque[i] - p.angular_damping[i] * p.omega[i]) * (h / p.inertia[i]);
   }
 };
 
