@@ -79,6 +79,7 @@ scene<Dim> make_scene(std::size_t n_target, double fraction) {
   }
   cell_list<Dim> cl(s.box, 4.3 * R);
   cl.find_pairs(s.p.position, s.pairs);
+  s.pairs.shrink_to_fit();  // a tight array: where a spare capacity puts it moved 3D 10^4 by 5 %
   for (const auto& pr : s.pairs)
     if (s.box.minimum_image(s.p.position[pr.i], s.p.position[pr.j]).norm() < 4 * R) ++s.pairs_in_cutoff;
   return s;

@@ -35,9 +35,7 @@ class fixed_dipole {
   /// m_i = C_p,i H0.
   magnetic_report update_moments(particles_type& p, const box_type& box, std::span<const index_pair>) {
     detail::require_cutoff_fits(box, cutoff(p));
-    const Real chi_e = prm_.magnetic.chi_e();  // primary_moment(R), its divisions out of the loop
-    for (std::size_t i = 0; i < p.size(); ++i)
-      p.moment[i] = magnetic_properties<Dim, Real>::C_p(p.radius[i], chi_e) * prm_.magnetic.H0;
+    for (std::size_t i = 0; i < p.size(); ++i) p.moment[i] = prm_.magnetic.primary_moment(p.radius[i]);
     return {};
   }
 

@@ -57,10 +57,8 @@ struct magnetic_properties {
     return (permeability_ratio() - Real(1)) / (permeability_ratio() + Real(2));
   }
   /// C_p = V_p chi_e [m^3] of a sphere of radius R (Eq. 2.15).
-  [[nodiscard]] Real C_p(Real R) const noexcept { return C_p(R, chi_e()); }
-  /// The same with chi_e() given (a loop over many particles computes it once; the same bits).
-  [[nodiscard]] static Real C_p(Real R, Real chi_e) noexcept {
-    return Real(4) / Real(3) * std::numbers::pi_v<Real> * R * R * R * chi_e;
+  [[nodiscard]] Real C_p(Real R) const noexcept {
+    return Real(4) / Real(3) * std::numbers::pi_v<Real> * R * R * R * chi_e();
   }
   /// The isolated (primary) moment C_p H0 [A m^2] of a sphere of radius R.
   [[nodiscard]] vector primary_moment(Real R) const { return C_p(R) * H0; }
