@@ -37,6 +37,9 @@ itself from a start one ulp away (the yardstick of round-off growth), and an unt
 once): magnetic pairs within r_c at the start and at the end of mrfluid's run, contacts averaged over
 the timed steps. LAMMPS' own breakdown of its timed run is printed too.
 
+Beside it, alternating with the two: mrfluid's mutual model (Gauss-Seidel) on the same scene and
+step, and the cost of its full step against the fixed model's (LAMMPS has no mutual dipoles).
+
   bench/lammps_dipole.py [--peer build/bench/mrfluid_peer_dipole_packing] [--repetitions 3] [--steps 4000]
                          [--check-steps 1000]
 """
@@ -205,7 +208,7 @@ def main():
         rows, L = scene_state()
         csv, data = os.path.join(work, "state.csv"), os.path.join(work, "state.data")
         write_csv(rows, csv)
-        ours, theirs, p = [], [], None
+        ours, theirs, mutual, p = [], [], [], None
         for _ in range(a.repetitions):
             vals, mine = mrfluid_run(a.peer, csv, L, 0.0, WARMUP, a.steps, work)
             ours.append(vals["particle_steps_per_s"])
@@ -213,7 +216,10 @@ def main():
                 p = write_data(rows, L, vals["moment"], data)
             rate, peer_rows, builds, shares = lammps_run(data, vals["dt"], WARMUP, a.steps, p, work)
             theirs.append(rate)
+            # mrfluid's mutual model on the same scene and step (no LAMMPS counterpart)
+            mutual.append(mrfluid_run(a.peer, csv, L, vals["dt"], WARMUP, a.steps, work, "--mutual")[0])
         m, l = statistics.median(ours), statistics.median(theirs)
+        mu = statistics.median(v["particle_steps_per_s"] for v in mutual)
         v_scale = max(math.sqrt(sum(c * c for c in r[3:])) for r in mine)
         dx, dv = difference(mine, peer_rows, L, v_scale)
         # The yardstick of round-off growth: mrfluid against itself from a start one ulp away.
@@ -239,6 +245,10 @@ def main():
         start, end = vals["magnetic_pairs_per_particle"]
         print(f"| {len(rows)} | {start:.2f}, {end:.2f} | {vals['contacts_per_particle']:.3f} "
               f"| {m / 1e6:.2f} | {l / 1e6:.2f} | {m / l:.2f} | {dx:.2g}, {dv:.2g} | {sx:.2g}, {sv:.2g} |")
+        print(f"mutual dipoles (Gauss-Seidel, warm start, tolerance 1e-6), the same scene and step: "
+              f"{mu / 1e6:.2f} M particle-steps/s (runs {min(v['particle_steps_per_s'] for v in mutual) / 1e6:.2f}-"
+              f"{max(v['particle_steps_per_s'] for v in mutual) / 1e6:.2f}); the mutual full step costs "
+              f"{m / mu:.2f} x the fixed one")
 
 
 if __name__ == "__main__":

@@ -5,7 +5,7 @@
 // full step a user pays for: coupled_stepper without a fluid lattice (contacts, magnetism, velocity
 // Verlet, both neighbour lists: contacts skin 0.2 R, magnetism R / 4), one thread.
 //
-//   mrfluid_peer_dipole_packing STATE.csv BOX_LENGTH DT WARMUP STEPS FINAL.csv [--no-magnetism]
+//   mrfluid_peer_dipole_packing STATE.csv BOX_LENGTH DT WARMUP STEPS FINAL.csv [--no-magnetism | --mutual]
 //
 // STATE.csv: one particle per line, "x,y,z,vx,vy,vz" [m, m/s] (no header). DT <= 0: the recommended
 // step (0.1 of the critical one at the characteristic overlap 0.01 R). Runs WARMUP steps, then times
@@ -15,6 +15,9 @@
 // in the timed steps and "moment <A m^2>" (|m|, for the peer's input). --no-magnetism: the same
 // run with the magnetic slot empty (contacts and integration alone), to split the step's cost; the
 // spheres then drift instead of forming chains, so it has fewer contacts and list rebuilds.
+// --mutual: the same scene with mutual dipoles (mutual_dipole<3>, Gauss-Seidel warm-started to the
+// relative residual 1e-6, as bench/magnetic.cpp): the cost of the mutual model's full step against
+// the fixed one's (LAMMPS has no mutual dipoles to compare with).
 //
 // E is iron's 200 GPa softened as the scene planner softens it for fixed dipoles (six times the
 // touching attraction presses a contact by 0.01 R: E = 1.217e7 Pa, rounded), so that the step
@@ -27,6 +30,7 @@
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <mrfluid/core/parallel.hpp>
@@ -36,6 +40,8 @@
 #include <mrfluid/dem/dem_system.hpp>
 #include <mrfluid/integrate/velocity_verlet.hpp>
 #include <mrfluid/magnetic/fixed_dipole.hpp>
+#include <mrfluid/magnetic/gauss_seidel.hpp>
+#include <mrfluid/magnetic/mutual_dipole.hpp>
 
 namespace {
 
@@ -102,7 +108,13 @@ int run(char** argv) {
   mp.mu_p = 2000 * mp.mu_f;                           // as bench/magnetic.cpp
   const double moment = mp.primary_moment(R).norm();
   typename stepper_t::magnetic_type magnet{};
-  if constexpr (stepper_t::has_magnetism) magnet = mrfluid::fixed_dipole<3>({mp, rc / R, 0.0});
+  if constexpr (std::is_same_v<Magnetic, mrfluid::fixed_dipole<3>>) {
+    magnet = mrfluid::fixed_dipole<3>({mp, rc / R, 0.0});
+  } else if constexpr (stepper_t::has_magnetism) {
+    mrfluid::gauss_seidel solver;
+    solver.prm.tolerance = 1e-6;
+    magnet = Magnetic({mp, rc / R, 0.0, mrfluid::on_failure::throw_error}, solver);
+  }
   stepper_t sys(std::move(dem), std::move(magnet), {}, h);
 
   const auto magnetic_rebuilds = [&sys] {
@@ -144,15 +156,18 @@ int run(char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const bool magnetism = !(argc == 8 && std::string(argv[7]) == "--no-magnetism");
-  if (argc != 7 && magnetism) {
-    std::fprintf(stderr, "usage: %s STATE.csv BOX_LENGTH DT WARMUP STEPS FINAL.csv [--no-magnetism]\n",
+  const std::string option = argc == 8 ? argv[7] : "";
+  if (!(argc == 7 || (argc == 8 && (option == "--no-magnetism" || option == "--mutual")))) {
+    std::fprintf(stderr,
+                 "usage: %s STATE.csv BOX_LENGTH DT WARMUP STEPS FINAL.csv [--no-magnetism | --mutual]\n",
                  argv[0]);
     return 2;
   }
   try {
     const mrfluid::thread_count_scope one(1);  // the peer runs on one core
-    return magnetism ? run<mrfluid::fixed_dipole<3>>(argv) : run<mrfluid::no_magnetism>(argv);
+    if (option == "--no-magnetism") return run<mrfluid::no_magnetism>(argv);
+    if (option == "--mutual") return run<mrfluid::mutual_dipole<3>>(argv);
+    return run<mrfluid::fixed_dipole<3>>(argv);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "mrfluid_peer_dipole_packing: %s\n", e.what());
     return 1;
