@@ -2,11 +2,17 @@
 // time) and hand-written single-threaded reference kernels, against the memory-bandwidth roofline
 // (bench/roofline.hpp, one core).
 //
-// Counters: MLUPS        million lattice-node updates per second;
-//           roofline_pct MLUPS as a percentage of B / (2 Q sizeof(Real)), B the best of a STREAM
-//                        copy and an in-place update measured in this process at start-up.
+// Counters: MLUPS         million lattice-node updates per second;
+//           roofline_pct  MLUPS as a percentage of B_Q / (2 Q sizeof(Real)), B_Q the bandwidth of
+//                         the kernel's own traffic without its arithmetic (Q arrays, the case's
+//                         footprint, in place or two-lattice: bench/roofline.hpp), measured in
+//                         this process before the case allocates its lattice;
+//           roofline1_pct the same against the single-array STREAM bandwidth (best of a copy and
+//                         an in-place update, measured at start-up): the older, lower ceiling;
+//           stream_GBps   B_Q itself.
 // Grids: 475x201 (the seed's shear lattice), 2048x2048 (D2Q9), 128^3 (D3Q19); periodic, BGK, and
-// the library with TRT (mrfluid::trt, Lambda = 3/16: the *_trt cases) beside each BGK library case.
+// the library with TRT (mrfluid::trt, Lambda = 3/16: the *_trt cases) beside each BGK library case;
+// the AA cases also far beyond the last-level cache, D2Q9 8192x8192 and D3Q19 256^3 (2.3-4.5 GiB).
 //
 // Reproduce (docs/performance.md):
 //   cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DMRFLUID_NATIVE=ON
@@ -42,11 +48,23 @@ using mrfluid::bench::process_bandwidth;
 
 constexpr double tau = 0.8;
 
-/// Sets MLUPS and roofline_pct from `updates` node updates done over the timed loop.
-void set_counters(benchmark::State& state, double updates, double bytes_per_node) {
-  state.counters["MLUPS"] = benchmark::Counter(updates * 1e-6, benchmark::Counter::kIsRate);
-  state.counters["roofline_pct"] = benchmark::Counter(
-      updates * 100.0 / process_bandwidth().limit(bytes_per_node), benchmark::Counter::kIsRate);
+using mrfluid::bench::lattice_traffic;
+
+/// The Q-stream bandwidth of a case's footprint (call before allocating the case's lattice).
+template <int Q, class Real>
+double stream_of(lattice_traffic traffic, std::size_t nodes) {
+  return mrfluid::bench::lattice_stream_bandwidth<Q, Real>(traffic, nodes);
+}
+
+/// Sets MLUPS, roofline_pct (against the Q-stream bandwidth `stream`), roofline1_pct (against the
+/// single-array bandwidth) and stream_GBps from `updates` node updates done over the timed loop.
+void set_counters(benchmark::State& state, double updates, double bytes_per_node, double stream) {
+  using benchmark::Counter;
+  state.counters["MLUPS"] = Counter(updates * 1e-6, Counter::kIsRate);
+  state.counters["roofline_pct"] = Counter(updates * 100.0 * bytes_per_node / stream, Counter::kIsRate);
+  state.counters["roofline1_pct"] =
+      Counter(updates * 100.0 / process_bandwidth().limit(bytes_per_node), Counter::kIsRate);
+  state.counters["stream_GBps"] = stream * 1e-9;
 }
 
 template <class Real>
@@ -78,6 +96,7 @@ void BM_bandwidth_update(benchmark::State& state) {
 template <class Real>
 void BM_reference_D2Q9_pull(benchmark::State& state) {
   const auto nx = static_cast<std::size_t>(state.range(0)), ny = static_cast<std::size_t>(state.range(1));
+  const double stream = stream_of<9, Real>(lattice_traffic::two_lattice, nx * ny);
   auto a = reference_initial<Real>(nx, ny);
   auto b = a;
   const Real omega = Real(1) / Real(tau);
@@ -86,13 +105,14 @@ void BM_reference_D2Q9_pull(benchmark::State& state) {
     std::swap(a, b);
     benchmark::ClobberMemory();
   }
-  set_counters(state, double(state.iterations()) * double(nx * ny), lbm_bytes_per_node<Real>(9));
+  set_counters(state, double(state.iterations()) * double(nx * ny), lbm_bytes_per_node<Real>(9), stream);
 }
 
 // ---- hand-written reference: D2Q9 BGK periodic, AA pattern (one iteration = an even and an odd step)
 template <class Real>
 void BM_reference_D2Q9_aa(benchmark::State& state) {
   const auto nx = static_cast<std::size_t>(state.range(0)), ny = static_cast<std::size_t>(state.range(1));
+  const double stream = stream_of<9, Real>(lattice_traffic::in_place, nx * ny);
   auto a = reference_initial<Real>(nx, ny);
   const Real omega = Real(1) / Real(tau);
   for (auto _ : state) {
@@ -100,7 +120,7 @@ void BM_reference_D2Q9_aa(benchmark::State& state) {
     ref::d2q9_bgk_aa_odd(a, omega);
     benchmark::ClobberMemory();
   }
-  set_counters(state, 2.0 * double(state.iterations()) * double(nx * ny), lbm_bytes_per_node<Real>(9));
+  set_counters(state, 2.0 * double(state.iterations()) * double(nx * ny), lbm_bytes_per_node<Real>(9), stream);
 }
 
 // ---- hand-written reference: D3Q19 BGK periodic, both schemes (AA: an even and an odd step per iteration)
@@ -108,6 +128,8 @@ template <class Real, bool AA>
 void BM_reference_D3Q19(benchmark::State& state) {
   const auto nx = static_cast<std::size_t>(state.range(0)), ny = static_cast<std::size_t>(state.range(1)),
              nz = static_cast<std::size_t>(state.range(2));
+  const double stream =
+      stream_of<19, Real>(AA ? lattice_traffic::in_place : lattice_traffic::two_lattice, nx * ny * nz);
   ref::d3q19_populations<Real> a(nx, ny, nz);
   const double kx = 6.283185307179586 / double(nx), ky = 6.283185307179586 / double(ny);
   for (std::size_t z = 0; z < nz; ++z)
@@ -117,8 +139,8 @@ void BM_reference_D3Q19(benchmark::State& state) {
           a(i, x, y, z) =
               ref::d3q19_populations<Real>::equilibrium(i, Real(1), Real(0.05 * std::sin(ky * double(y))),
                                                         Real(0.05 * std::sin(kx * double(x))), Real(0));
-  auto b = a;
-  if constexpr (AA) b = ref::d3q19_populations<Real>(1, 1, 1);  // one lattice only
+  // one lattice only for AA
+  auto b = AA ? ref::d3q19_populations<Real>(1, 1, 1) : a;
   const Real omega = Real(1) / Real(tau);
   for (auto _ : state) {
     if constexpr (AA) {
@@ -130,7 +152,8 @@ void BM_reference_D3Q19(benchmark::State& state) {
     }
     benchmark::ClobberMemory();
   }
-  set_counters(state, 2.0 * double(state.iterations()) * double(nx * ny * nz), lbm_bytes_per_node<Real>(19));
+  set_counters(state, 2.0 * double(state.iterations()) * double(nx * ny * nz), lbm_bytes_per_node<Real>(19),
+               stream);
 }
 
 // ---- the library: mrfluid::lattice_fluid<L, Collision, Real, Streaming>, periodic, no body force.
@@ -146,6 +169,8 @@ void BM_library(benchmark::State& state) {
     p.extent[a] = static_cast<std::size_t>(state.range(static_cast<int>(a)));
     nodes *= p.extent[a];
   }
+  const double stream = stream_of<int(L::q), Real>(
+      fluid_t::in_place ? lattice_traffic::in_place : lattice_traffic::two_lattice, nodes);
   p.tau = Real(tau);
   p.check_interval = 0;
   fluid_t fluid(p);
@@ -161,7 +186,7 @@ void BM_library(benchmark::State& state) {
     fluid.step();
     benchmark::ClobberMemory();
   }
-  set_counters(state, 2.0 * double(state.iterations()) * double(nodes), lbm_bytes_per_node<Real>(L::q));
+  set_counters(state, 2.0 * double(state.iterations()) * double(nodes), lbm_bytes_per_node<Real>(L::q), stream);
 }
 
 /// Registers every case, library and reference side by side so that each ratio is taken from
@@ -196,6 +221,12 @@ void register_cases(const char* real) {
   add("D3Q19_aa_library", BM_library<mrfluid::D3Q19, Real, mrfluid::aa_pattern>, {128, 128, 128});
   add("D3Q19_aa_library_trt", BM_library<mrfluid::D3Q19, Real, mrfluid::aa_pattern, mrfluid::trt>,
       {128, 128, 128});
+  // far beyond the last-level cache: the AA pattern only (one lattice; a second would double the
+  // 2.3-4.5 GiB footprints), the case and its Q-stream probe one after the other
+  add("D2Q9_aa_reference", BM_reference_D2Q9_aa<Real>, {8192, 8192});
+  add("D2Q9_aa_library", BM_library<mrfluid::D2Q9, Real, mrfluid::aa_pattern>, {8192, 8192});
+  add("D3Q19_aa_reference", BM_reference_D3Q19<Real, true>, {256, 256, 256});
+  add("D3Q19_aa_library", BM_library<mrfluid::D3Q19, Real, mrfluid::aa_pattern>, {256, 256, 256});
 }
 
 }  // namespace

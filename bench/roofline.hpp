@@ -1,14 +1,24 @@
-// The memory-bandwidth roofline used by mrfluid's benchmarks.
+// The memory-bandwidth rooflines used by mrfluid's benchmarks (docs/performance.md).
 //
-// Definition (docs/performance.md): the sustainable bandwidth B of one core is the best of
+// Bytes counted are bytes read plus bytes written, timed in thread CPU time like Google
+// Benchmark's rate counters, best of several passes, measured in the same process as the kernels.
+//
+// The lattice roofline (measure_lattice_stream, the one lattice kernels' roofline_pct uses): exactly
+// a kernel's population traffic without its arithmetic. Q arrays, the kernel's own footprint, every
+// node's Q populations read and written in one loop (Q read and Q write streams at once), in place
+// for the AA pattern or into a second lattice for two-lattice streaming. A single-array STREAM
+// understates what the memory system gives Q concurrent streams (on the development machine ~21
+// against ~28 GB/s), so a kernel measured against it could read "above 100 %" out of cache.
+//
+// The single-array roofline (measure_bandwidth, kept as a second counter and for the non-lattice
+// benchmarks): the best of
 //   - a STREAM copy,          b[i] = a[i]       (counts 8 bytes read + 8 bytes written per double)
 //   - an in-place update,     a[i] = s * a[i]   (counts 8 bytes read + 8 bytes written per double)
-// measured in the same process as the kernels, on arrays far larger than the last-level cache,
-// best (shortest) of several passes, timed in thread CPU time like Google Benchmark's counters. Bytes counted
-// are bytes read plus bytes written: the write-allocate read a copy pays for its destination is NOT counted,
-// which is why the in-place update (which has none) usually gives the higher figure. A kernel that moves
-// `bytes_per_item` per item then has the limit B / bytes_per_item items per second; for a lattice Boltzmann
-// node update, bytes_per_item = 2 Q sizeof(Real) (each population read once and written once).
+// on arrays far larger than the last-level cache. The write-allocate read a copy pays for its
+// destination is NOT counted, which is why the in-place update (which has none) usually gives the
+// higher figure; the two-lattice Q-stream does not count it either, like the kernel's
+// 2 Q sizeof(Real) bytes per node. A kernel that moves `bytes_per_item` per item then has the
+// limit B / bytes_per_item items per second.
 //
 // The copy loop is kept a plain loop (not turned into memcpy, whose non-temporal stores are a
 // different and, on some processors, slower kind of kernel). Array size: MRFLUID_BENCH_STREAM_MIB
@@ -18,11 +28,17 @@
 #include <time.h>
 #include <unistd.h>
 #include <algorithm>
+#include <array>
 #include <cstddef>
 #include <cstdlib>
+#include <map>
 #include <memory>
 #include <new>
 #include <string>
+#include <utility>
+#include <vector>
+
+#include <mrfluid/lbm/populations.hpp>
 
 namespace mrfluid::bench {
 
@@ -156,6 +172,71 @@ inline std::size_t default_stream_bytes() { return detail::stream_array_bytes();
 inline const bandwidth& process_bandwidth() {
   static const bandwidth b = measure_bandwidth();
   return b;
+}
+
+/// How a lattice kernel moves its populations: every population of a node read once and written
+/// once, either back into the same array (the AA pattern) or into a second lattice (two-lattice).
+enum class lattice_traffic { in_place, two_lattice };
+
+namespace detail {
+
+/// One pass of the Q-array stream: for each node i, all Q arrays at i read and written (scaled by
+/// s), the arrays traversed together as a lattice kernel does, so the hardware sees Q read and Q
+/// write streams at once (a single-array STREAM sees one). src == dst is the in-place pattern.
+template <int Q, class Real>
+__attribute__((noinline)) void q_stream_pass(Real* const* src, Real* const* dst, Real s, std::size_t n) {
+  [&]<std::size_t... K>(std::index_sequence<K...>) {
+    const std::array<const Real*, Q> a{src[K]...};
+    const std::array<Real*, Q> b{dst[K]...};
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC ivdep
+#endif
+    for (std::size_t i = 0; i < n; ++i) ((b[K][i] = s * a[K][i]), ...);
+  }(std::make_index_sequence<std::size_t(Q)>{});
+}
+
+}  // namespace detail
+
+/// The bandwidth (bytes read + written per second) of exactly a lattice kernel's population
+/// traffic without its arithmetic: Q arrays of `nodes` Real each in mrfluid::population_storage (one
+/// lattice, or two for two_lattice, swapped after each pass as the kernel swaps them), best of
+/// `passes` in thread CPU time. The limit of a Q-population
+/// kernel on that footprint is this / (2 Q sizeof(Real)) node updates per second.
+template <int Q, class Real>
+double measure_lattice_stream(lattice_traffic traffic, std::size_t nodes, int passes) {
+  // mrfluid's own population storage (fills with zeros; its padding keeps the Q streams off the
+  // same cache sets): the kernel's layout, byte for byte
+  std::vector<population_storage<Real>> lattices;
+  lattices.emplace_back(std::size_t(Q), nodes);
+  if (traffic == lattice_traffic::two_lattice) lattices.emplace_back(std::size_t(Q), nodes);
+  std::array<Real*, Q> a, b;
+  for (std::size_t k = 0; k < std::size_t(Q); ++k) {
+    a[k] = lattices.front()[k];
+    b[k] = lattices.back()[k];
+    std::fill(a[k], a[k] + nodes, Real(1));
+  }
+  int pass = 0;
+  const double seconds = detail::best_seconds(passes, [&] {
+    // s alternates 2 and 1/2 so the values stay bounded (exact powers of two)
+    detail::q_stream_pass<Q, Real>(a.data(), b.data(), (pass++ & 1) ? Real(0.5) : Real(2), nodes);
+    std::swap(a, b);
+  });
+  const double bytes = 2.0 * double(Q) * double(nodes) * double(sizeof(Real));
+  return a[0][nodes / 2] > Real(0) ? bytes / seconds : 0.0;
+}
+
+/// The Q-stream bandwidth for one footprint, measured once per process per (Q, Real, traffic,
+/// nodes) and then reused (a benchmark calls it before allocating its own lattice, so the probe's
+/// memory is freed before the kernel's is taken).
+template <int Q, class Real>
+double lattice_stream_bandwidth(lattice_traffic traffic, std::size_t nodes) {
+  static std::map<std::pair<int, std::size_t>, double> measured;
+  const auto key = std::pair{int(traffic), nodes};
+  if (const auto it = measured.find(key); it != measured.end()) return it->second;
+  // fewer passes on the largest footprints (a pass over 4 GiB takes ~0.3 s); the best of several
+  const double bytes = 2.0 * double(Q) * double(nodes) * double(sizeof(Real));
+  const int passes = bytes > 2e9 ? 4 : 8;
+  return measured[key] = measure_lattice_stream<Q, Real>(traffic, nodes, passes);
 }
 
 /// A kernel's items per second as a percentage of its bandwidth limit.
