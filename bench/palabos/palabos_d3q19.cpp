@@ -26,13 +26,13 @@
 #include <multiBlock/headers3D.hh>
 #include <parallelism/headers3D.hh>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <stdexcept>
+
 #include <string>
+#include "palabos_run.hpp"
 
 using namespace plb;
 
@@ -40,16 +40,6 @@ typedef double T;
 #define DESCRIPTOR descriptors::D3Q19Descriptor
 
 namespace {
-
-/// A non-negative integer argument, or an error naming it and its value.
-long parse_count(const char* name, const char* text, long min) {
-  char* end = 0;
-  const long v = std::strtol(text, &end, 10);
-  if (end == text || *end != '\0' || v < min)
-    throw std::invalid_argument(std::string(name) + " = '" + text +
-                                "': must be an integer >= " + std::to_string(min));
-  return v;
-}
 
 /// The initial state: rho = 1 and the crossed shear waves of bench/lbm.cpp, no flow along z.
 struct shear_waves {
@@ -72,22 +62,13 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const plint n = parse_count("N", argv[1], 3);  // Palabos' periodic envelope needs 3 nodes
-    const long warmup = parse_count("WARMUP", argv[2], 0), steps = parse_count("STEPS", argv[3], 1);
+    const plint n = palabos_run::parse_count("N", argv[1], 3);  // Palabos' periodic envelope needs 3 nodes
+    const long warmup = palabos_run::parse_count("WARMUP", argv[2], 0),
+               steps = palabos_run::parse_count("STEPS", argv[3], 1);
     const T tau = 0.8, omega = 1.0 / tau;  // mrfluid's omega: 1 / tau in double
 
     MultiBlockLattice3D<T, DESCRIPTOR> lattice(n, n, n, new BGKdynamics<T, DESCRIPTOR>(0.0));
-    lattice.periodicity().toggleAll(true);
-    lattice.toggleInternalStatistics(false);
-    initializeAtEquilibrium(lattice, lattice.getBoundingBox(), shear_waves{n});
-    lattice.initialize();
-    lattice.collideAndStream();  // omega = 0: streams the equilibrium once (time convention above)
-    setOmega(lattice, lattice.getBoundingBox(), omega);
-
-    for (long s = 0; s < warmup; ++s) lattice.collideAndStream();
-    const auto t0 = std::chrono::steady_clock::now();
-    for (long s = 0; s < steps; ++s) lattice.collideAndStream();
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double seconds = palabos_run::run(lattice, shear_waves{n}, omega, warmup, steps);
 
     std::ofstream out(argv[4]);
     if (!out) throw std::runtime_error(std::string("cannot write ") + argv[4]);
