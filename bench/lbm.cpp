@@ -120,7 +120,8 @@ void BM_reference_D2Q9_aa(benchmark::State& state) {
     ref::d2q9_bgk_aa_odd(a, omega);
     benchmark::ClobberMemory();
   }
-  set_counters(state, 2.0 * double(state.iterations()) * double(nx * ny), lbm_bytes_per_node<Real>(9), stream);
+  set_counters(state, 2.0 * double(state.iterations()) * double(nx * ny), lbm_bytes_per_node<Real>(9),
+               stream);
 }
 
 // ---- hand-written reference: D3Q19 BGK periodic, both schemes (AA: an even and an odd step per iteration)
@@ -186,7 +187,8 @@ void BM_library(benchmark::State& state) {
     fluid.step();
     benchmark::ClobberMemory();
   }
-  set_counters(state, 2.0 * double(state.iterations()) * double(nodes), lbm_bytes_per_node<Real>(L::q), stream);
+  set_counters(state, 2.0 * double(state.iterations()) * double(nodes), lbm_bytes_per_node<Real>(L::q),
+               stream);
 }
 
 /// Registers every case, library and reference side by side so that each ratio is taken from

@@ -192,7 +192,8 @@ __attribute__((noinline)) void q_stream_pass(Real* const* src, Real* const* dst,
 #pragma GCC ivdep
 #endif
     for (std::size_t i = 0; i < n; ++i) ((b[K][i] = s * a[K][i]), ...);
-  }(std::make_index_sequence<std::size_t(Q)>{});
+  }
+  (std::make_index_sequence<std::size_t(Q)>{});
 }
 
 }  // namespace detail

@@ -158,7 +158,8 @@ TEST_CASE("cell_list: a range above half a periodic length is rejected, naming t
   CHECK_NOTHROW(mrfluid::cell_list<2>(walled, 2.5));  // a walled axis has no images: any range
 }
 
-TEST_CASE("verlet_list::follow: the pairs a search of its own would keep, as long as the wider list is valid") {
+TEST_CASE(
+    "verlet_list::follow: the pairs a search of its own would keep, as long as the wider list is valid") {
   // A contact list (cutoff 2, skin 0.2) following a magnetic one (cutoff 4, skin 0.25) in a box
   // walled along y, the magnetic box fully periodic (the shear cell's case). Particles move in
   // small random steps; at every step, whatever the wider list decided, the followed list must
@@ -207,7 +208,8 @@ TEST_CASE("verlet_list::follow: the pairs a search of its own would keep, as lon
   CHECK_THROWS_AS(contacts.follow(narrow), mrfluid::invalid_parameter);
 }
 
-TEST_CASE("cell_list::for_each_pair: d = minimum_image(x_i, x_j) and r2 = |d|^2, across every periodic edge") {
+TEST_CASE(
+    "cell_list::for_each_pair: d = minimum_image(x_i, x_j) and r2 = |d|^2, across every periodic edge") {
   // The shifted-image path (>= 3 cells on every periodic axis) and the minimum-image path (2
   // cells) give the displacement the pair functions use; it may differ from periodic_box's by the
   // rounding of one subtraction of a box length (a few ulp of L), never by an image.
