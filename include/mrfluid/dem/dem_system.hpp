@@ -120,7 +120,9 @@ void check_initial_configuration(const particle_set<Dim, Real>& p, const periodi
 /// Parameters of a dem_system (the same for every integrator).
 template <class Real>
 struct dem_params {
-  Real skin_fraction = Real(0.2);  ///< Verlet skin / R_max (0: search every step)
+  /// Verlet skin / R_max (0: search every step). Not used where the contact list follows a wider
+  /// one (evaluate_contacts_from: coupled_stepper with magnetism), whose skin then decides.
+  Real skin_fraction = Real(0.2);
   Real max_initial_overlap = Real(default_max_initial_overlap);  ///< δ / min(R_i, R_j) allowed at start
   Real max_overlap = Real(0.5);  ///< δ / min(R_i, R_j) treated as a blow-up during the run
   /// δ / R_max at which the Hertz stiffness sets the critical step (ignored by linear laws).
