@@ -155,8 +155,6 @@ class chunk_lists {
     return lists_[c].list;
   }
   [[nodiscard]] const std::vector<T>& operator[](std::size_t c) const noexcept { return lists_[c].list; }
-  /// The number of chunks of the last prepare.
-  [[nodiscard]] std::size_t chunks() const noexcept { return chunks_; }
   /// Appends the lists to `out`, in chunk order.
   void append_to(std::vector<T>& out) const {
     for (std::size_t c = 0; c < chunks_; ++c)

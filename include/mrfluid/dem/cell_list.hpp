@@ -269,11 +269,9 @@ class cell_list {
     for (std::size_t k = 0; k < np; ++k) order_[fill_[cell_of_[k]]++] = static_cast<std::uint32_t>(k);
     shifted_images_ = true;
     for (int a = 0; a < Dim; ++a) shifted_images_ = shifted_images_ && (!box_.periodic(a) || n_[a] >= 3);
-    sorted_.resize(np);
-    if (shifted_images_) {
+    if (shifted_images_) {  // else the minimum image of the positions themselves decides
+      sorted_.resize(np);
       for (std::size_t s = 0; s < np; ++s) sorted_[s] = box_.wrap(x[order_[s]]);
-    } else {
-      std::fill(sorted_.begin(), sorted_.end(), vector::Zero());  // the minimum image decides
     }
   }
 

@@ -248,8 +248,8 @@ class dem_system {
     }
   }
 
-  /// Whether the contact pairs can come from `wider` (shares_pairs_with: verlet_list::can_follow):
-  /// not with collision sub-stepping, whose lookahead needs the system's own list.
+  /// Whether the contact pairs can come from `wider` (verlet_list::can_follow): not with collision
+  /// sub-stepping, whose lookahead needs the system's own list.
   [[nodiscard]] bool can_share_pairs(const verlet_list<Dim, real>& wider) const noexcept {
     return !substeps_contacts && neighbours_.can_follow(wider);
   }
@@ -490,8 +490,8 @@ class dem_system {
     return *std::max_element(p_.radius.begin(), p_.radius.end());
   }
 
-  // neighbour list, cleared forces, pair and wall contact forces, statistics
-  // The contact forces over the current neighbour list (updated by the caller).
+  // Cleared forces, pair and wall contact forces and statistics over the current neighbour list
+  // (updated by the caller: evaluate_contacts, evaluate_initial_contacts, evaluate_contacts_from).
   void compute_contacts() {
     p_.clear_forces();
     stats_ = {};

@@ -189,8 +189,6 @@ class verlet_list {
   [[nodiscard]] Real skin() const noexcept { return skin_; }
   [[nodiscard]] Real range() const noexcept { return cells_.range(); }
   [[nodiscard]] std::size_t rebuilds() const noexcept { return rebuilds_; }
-  /// Whether the list is built and not invalidated (it may still need an update for motion).
-  [[nodiscard]] bool valid() const noexcept { return valid_; }
   [[nodiscard]] const box_type& box() const noexcept { return cells_.box(); }
 
  private:
