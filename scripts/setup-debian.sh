@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(cmake g++ make libeigen3-dev doctest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev
-  python3-matplotlib python3-vtk9)
+  python3-matplotlib python3-vtk9 libopenmpi-dev openmpi-bin)
 # The static checks (scripts/lint.sh, run by CI) need these too.
 if [ "${MRFLUID_LINT:-0}" = 1 ]; then packages+=(clang-format clang-tidy cppcheck); fi
 # The libFuzzer targets (scripts/run-fuzzers.sh, run by CI) need clang and its fuzzer runtime.

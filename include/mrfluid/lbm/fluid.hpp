@@ -194,6 +194,9 @@ class lattice_fluid {
   }
 
   // ---- queries ------------------------------------------------------------------------------
+  /// The parameters checked as the constructor checks them (invalid_parameter naming the first bad
+  /// one), for a solver built from the same params elsewhere (mpi/distributed_fluid.hpp).
+  [[nodiscard]] static params checked(const params& p) { return validated(p); }
   [[nodiscard]] std::size_t node_count() const noexcept { return n_; }
   [[nodiscard]] const coordinates& extent() const noexcept { return p_.extent; }
   [[nodiscard]] std::size_t steps_done() const noexcept { return t_; }

@@ -1,0 +1,532 @@
+// mrfluid::distributed_fluid: the lattice Boltzmann fluid of lbm/fluid.hpp split into blocks over
+// MPI ranks (Open MPI; issue 19, first part: the fluid). Needs <mpi.h>: link mrfluid::mpi.
+//
+//   MPI_Init(&argc, &argv);
+//   mrfluid::distributed_fluid<mrfluid::D2Q9> fluid(MPI_COMM_WORLD, params);  // lattice_fluid's params
+//   fluid.initialize([](const auto& x) { return mrfluid::node_state<2, double>{1.0, {0.0, 0.0}}; });
+//   fluid.run(1000);
+//   std::vector<double> f = fluid.gather_populations();  // on rank 0: the whole lattice
+//
+// The global lattice, its walls, body force, tau and collision are those of lattice_fluid's params;
+// every rank builds the fluid with the same params (a collective constructor). block_split picks
+// the rank grid (the smallest halo) unless one is given. Each rank holds its block with one layer
+// of ghost nodes around it and steps it with the two-lattice pull scheme: before every step the
+// post-collision populations of each block face are sent to the neighbour block that will pull
+// them (only the directions that cross the face: 3 of 9 for D2Q9, 5 of 19 for D3Q19), one axis
+// after the other, each later axis's faces including the ghosts the earlier axes filled, so that
+// edge and corner ghosts arrive too. Periodic axes wrap through the Cartesian communicator (a rank
+// alone along an axis sends to itself); walls are on the blocks at the ends of their axis,
+// half-way bounce-back with lattice_fluid's moving-wall correction.
+//
+// Same bits as lattice_fluid: every node is collided by the same code (moments, Guo velocity, the
+// policy's collide) from the same incoming populations, so after any number of steps the
+// populations equal a serial lattice_fluid's (either streaming scheme) bit for bit for any rank
+// count; the tests compare them on 1-4 ranks. What is summed over ranks is not (MPI_Allreduce's
+// order): the wall forces and the total mass agree with the serial sums to round-off.
+//
+// Stability: every params::check_interval steps each rank checks its nodes' densities; the ranks
+// agree on the first bad node of the whole lattice (lowest global index, the serial check's) and
+// every rank throws the same instability_error, so no rank is left waiting in a halo exchange.
+//
+// Not yet: particles, magnetism and the PSM node field across ranks, the overlap of the halo
+// exchange with the interior sweep (the exchange is blocking, before the sweep), threads inside a
+// rank, parallel checkpoints (issue 19; docs/parallel.md).
+#pragma once
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "mrfluid/concepts/collision.hpp"
+#include "mrfluid/core/errors.hpp"
+#include "mrfluid/lattice/unroll.hpp"
+#include "mrfluid/lbm/bgk.hpp"
+#include "mrfluid/lbm/boundaries.hpp"
+#include "mrfluid/lbm/equilibrium.hpp"
+#include "mrfluid/lbm/fluid.hpp"
+#include "mrfluid/lbm/macroscopic.hpp"
+#include "mrfluid/lbm/populations.hpp"
+#include "mrfluid/mpi/block_split.hpp"
+
+namespace mrfluid {
+
+namespace detail {
+template <class Real>
+MPI_Datatype mpi_real() noexcept {
+  static_assert(std::is_same_v<Real, double> || std::is_same_v<Real, float>, "mrfluid::mpi: double or float");
+  return std::is_same_v<Real, double> ? MPI_DOUBLE : MPI_FLOAT;
+}
+/// An MPI call that failed: invalid_parameter is not the right error, a runtime_error names it.
+inline void mpi_check(int rc, const char* what) {
+  if (rc != MPI_SUCCESS) throw std::runtime_error(std::string("mrfluid: MPI call failed: ") + what);
+}
+}  // namespace detail
+
+template <class L, class Collision = bgk, class Real = double>
+class distributed_fluid {
+  static_assert(CollisionModel<Collision, L, Real>,
+                "mrfluid::distributed_fluid: the collision type does not satisfy mrfluid::CollisionModel");
+
+ public:
+  static constexpr std::size_t D = static_cast<std::size_t>(L::d);
+  static constexpr std::size_t Q = static_cast<std::size_t>(L::q);
+  using params = fluid_params<L::d, Real>;
+  using vector = std::array<Real, D>;
+  using coordinates = std::array<std::size_t, D>;
+  using state = node_state<L::d, Real>;
+
+  /// Collective over `comm`. ranks: the rank grid, or all zero for block_split::best.
+  distributed_fluid(MPI_Comm comm, const params& p, Collision collision = Collision{}, coordinates ranks = {})
+      : p_(lattice_fluid<L, Collision, Real>::checked(p)),
+        omega_(Real(1) / p.tau),
+        collision_(std::move(collision)) {
+    int size = 0;
+    detail::mpi_check(MPI_Comm_size(comm, &size), "MPI_Comm_size");
+    const bool given = std::any_of(ranks.begin(), ranks.end(), [](std::size_t r) { return r != 0; });
+    split_ = given ? block_split<L::d>::with_ranks(p_.extent, ranks)
+                   : block_split<L::d>::best(p_.extent, std::size_t(size));
+    require(split_.rank_count() == std::size_t(size), "ranks", split_.rank_count(),
+            "the rank grid must hold exactly the communicator's " + std::to_string(size) + " ranks");
+    std::array<int, D> dims{}, periods{};
+    for (std::size_t a = 0; a < D; ++a)
+      dims[a] = int(split_.ranks[a]), periods[a] = p_.boundary[a].walls ? 0 : 1;
+    detail::mpi_check(MPI_Cart_create(comm, int(D), dims.data(), periods.data(), 0, &comm_),
+                      "MPI_Cart_create");
+    detail::mpi_check(MPI_Comm_rank(comm_, &rank_), "MPI_Comm_rank");
+    std::array<int, D> c{};
+    detail::mpi_check(MPI_Cart_coords(comm_, rank_, int(D), c.data()), "MPI_Cart_coords");
+    for (std::size_t a = 0; a < D; ++a) {
+      coord_[a] = std::size_t(c[a]);
+      n_[a] = split_.extent(a, coord_[a]);
+      off_[a] = split_.offset(a, coord_[a]);
+      detail::mpi_check(MPI_Cart_shift(comm_, int(a), 1, &neighbour_[a][0], &neighbour_[a][1]),
+                        "MPI_Cart_shift");
+    }
+    padded_ = {n_[0] + 2, n_[1] + 2, D == 3 ? n_[D - 1] + 2 : 1};
+    const std::size_t nodes = padded_[0] * padded_[1] * padded_[2];
+    a_ = population_storage<Real>(Q, nodes);
+    b_ = population_storage<Real>(Q, nodes);
+    for (std::size_t a = 1; a < D; ++a) {
+      if (!p_.boundary[a].walls) continue;
+      has_walls_ = true;
+      for (std::size_t i = 0; i < Q; ++i) {
+        delta_[2 * a][i] = bounce_back_correction<L>(i, p_.rho0, p_.boundary[a].lower_velocity);
+        delta_[2 * a + 1][i] = bounce_back_correction<L>(i, p_.rho0, p_.boundary[a].upper_velocity);
+      }
+    }
+    force_on_ = std::any_of(p_.body_force.begin(), p_.body_force.end(), [](Real v) { return v != Real(0); });
+    if constexpr (requires { collision_.prepare(omega_); }) collision_.prepare(omega_);
+    std::size_t largest_face = 0;
+    for (std::size_t a = 0; a < D; ++a) largest_face = std::max(largest_face, face_nodes(a));
+    send_.resize(largest_face * Q);
+    recv_.resize(largest_face * Q);
+    initialize_uniform(p_.rho0, vector{});
+  }
+  distributed_fluid(const distributed_fluid&) = delete;
+  distributed_fluid& operator=(const distributed_fluid&) = delete;
+  ~distributed_fluid() {
+    if (comm_ != MPI_COMM_NULL) MPI_Comm_free(&comm_);
+  }
+
+  // ---- set-up -------------------------------------------------------------------------------
+  /// Every node of this rank's block to equilibrium at fn(global coordinates); resets the clock.
+  template <class Fn>
+  void initialize(Fn&& fn) {
+    for_each_node([&](std::size_t x, std::size_t y, std::size_t z) {
+      coordinates g{};
+      g[0] = off_[0] + x, g[1] = off_[1] + y;
+      if constexpr (D == 3) g[2] = off_[2] + z;
+      const state s = fn(g);
+      require(s.rho > Real(0) && std::isfinite(s.rho), "initial density", s.rho,
+              "must be positive and finite");
+      const auto feq = equilibria<L>(s.rho, s.u);
+      const std::size_t n = padded(x, y, z);
+      for (std::size_t i = 0; i < Q; ++i) a_[i][n] = feq[i];
+    });
+    t_ = 0;
+    wall_force_ = {};
+  }
+  void initialize_uniform(Real rho, const vector& u) {
+    initialize([&](const coordinates&) { return state{rho, u}; });
+  }
+
+  // ---- time stepping (collective) -----------------------------------------------------------
+  void step() {
+    exchange_halos();
+    sweep();
+    std::swap(a_, b_);
+    ++t_;
+    if (has_walls_) measure_wall_forces();
+    if (p_.check_interval != 0 && t_ % p_.check_interval == 0) check_stability();
+  }
+  void run(std::size_t steps) {
+    for (std::size_t s = 0; s < steps; ++s) step();
+  }
+
+  // ---- queries ------------------------------------------------------------------------------
+  [[nodiscard]] MPI_Comm communicator() const noexcept { return comm_; }
+  [[nodiscard]] int rank() const noexcept { return rank_; }
+  [[nodiscard]] const block_split<L::d>& split() const noexcept { return split_; }
+  /// This rank's block: its nodes along each axis and its first global node.
+  [[nodiscard]] const coordinates& local_extent() const noexcept { return n_; }
+  [[nodiscard]] const coordinates& local_offset() const noexcept { return off_; }
+  [[nodiscard]] std::size_t steps_done() const noexcept { return t_; }
+  [[nodiscard]] const params& parameters() const noexcept { return p_; }
+
+  /// Collective: the post-collision populations of the whole lattice on `root`, direction-major,
+  /// node x + nx (y + ny z) (lattice_fluid::save's "populations" layout with two_lattice); empty on
+  /// the other ranks.
+  [[nodiscard]] std::vector<Real> gather_populations(int root = 0) const {
+    const std::size_t local = local_nodes();
+    std::vector<Real> mine(Q * local);
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < Q; ++i)
+      for_each_node([&](std::size_t x, std::size_t y, std::size_t z) { mine[k++] = a_[i][padded(x, y, z)]; });
+    int size = 0;
+    MPI_Comm_size(comm_, &size);
+    std::vector<int> counts, displs;
+    std::vector<Real> all;
+    if (rank_ == root) {
+      counts.resize(std::size_t(size));
+      displs.resize(std::size_t(size));
+      int total = 0;
+      for (int r = 0; r < size; ++r) {
+        counts[std::size_t(r)] = int(Q * block_nodes(r));
+        displs[std::size_t(r)] = total;
+        total += counts[std::size_t(r)];
+      }
+      all.resize(std::size_t(total));
+    }
+    detail::mpi_check(MPI_Gatherv(mine.data(), int(mine.size()), detail::mpi_real<Real>(), all.data(),
+                                  counts.data(), displs.data(), detail::mpi_real<Real>(), root, comm_),
+                      "MPI_Gatherv");
+    if (rank_ != root) return {};
+    std::size_t global = 1;
+    for (std::size_t a = 0; a < D; ++a) global *= p_.extent[a];
+    std::vector<Real> out(Q * global);
+    for (int r = 0; r < size; ++r) {
+      coordinates ext{}, off{};
+      block_of(r, ext, off);
+      const std::size_t nz = D == 3 ? ext[D - 1] : 1, block = ext[0] * ext[1] * nz;
+      std::size_t m = std::size_t(displs[std::size_t(r)]);
+      for (std::size_t i = 0; i < Q; ++i)
+        for (std::size_t z = 0; z < nz; ++z)
+          for (std::size_t y = 0; y < ext[1]; ++y)
+            for (std::size_t x = 0; x < ext[0]; ++x) {
+              const std::size_t gz = D == 3 ? off[D - 1] + z : 0;
+              const std::size_t n = off[0] + x + p_.extent[0] * (off[1] + y + p_.extent[1] * gz);
+              out[i * global + n] = all[m++];
+            }
+      (void)block;
+    }
+    return out;
+  }
+
+  /// Collective: the total mass sum_x sum_i f_i of the whole lattice (each rank's sum in double,
+  /// then MPI_Allreduce: equal to lattice_fluid::total_mass to round-off).
+  [[nodiscard]] double total_mass() const {
+    double m = 0;
+    for (std::size_t i = 0; i < Q; ++i) {
+      double s = 0;
+      for_each_node(
+          [&](std::size_t x, std::size_t y, std::size_t z) { s += double(a_[i][padded(x, y, z)]); });
+      m += s;
+    }
+    double total = 0;
+    detail::mpi_check(MPI_Allreduce(&m, &total, 1, MPI_DOUBLE, MPI_SUM, comm_), "MPI_Allreduce");
+    return total;
+  }
+
+  /// The force the fluid exerted on the wall at the low (side 0) or high (side 1) end of `axis`
+  /// in the last step, momentum exchange over the whole wall (the same on every rank).
+  [[nodiscard]] std::array<double, D> wall_force(std::size_t axis, std::size_t side) const {
+    require(axis >= 1 && axis < D && p_.boundary[axis].walls, "axis", axis, "this axis has no walls");
+    require(side <= 1, "side", side, "0 (lower wall) or 1 (upper wall)");
+    return wall_force_[2 * axis + side];
+  }
+
+ private:
+  [[nodiscard]] std::size_t padded(std::ptrdiff_t x, std::ptrdiff_t y, std::ptrdiff_t z) const noexcept {
+    const std::ptrdiff_t zz = D == 3 ? z + 1 : 0;
+    return std::size_t((x + 1) + std::ptrdiff_t(padded_[0]) * ((y + 1) + std::ptrdiff_t(padded_[1]) * zz));
+  }
+  [[nodiscard]] std::size_t local_nodes() const noexcept { return n_[0] * n_[1] * (D == 3 ? n_[D - 1] : 1); }
+  template <class F>
+  void for_each_node(F&& f) const {
+    const std::size_t nz = D == 3 ? n_[D - 1] : 1;
+    for (std::size_t z = 0; z < nz; ++z)
+      for (std::size_t y = 0; y < n_[1]; ++y)
+        for (std::size_t x = 0; x < n_[0]; ++x) f(x, y, z);
+  }
+  /// The block (extent, offset) of rank r.
+  void block_of(int r, coordinates& ext, coordinates& off) const {
+    std::array<int, D> c{};
+    detail::mpi_check(MPI_Cart_coords(comm_, r, int(D), c.data()), "MPI_Cart_coords");
+    for (std::size_t a = 0; a < D; ++a) {
+      ext[a] = split_.extent(a, std::size_t(c[a]));
+      off[a] = split_.offset(a, std::size_t(c[a]));
+    }
+  }
+  [[nodiscard]] std::size_t block_nodes(int r) const {
+    coordinates ext{}, off{};
+    block_of(r, ext, off);
+    return ext[0] * ext[1] * (D == 3 ? ext[D - 1] : 1);
+  }
+
+  // ---- halo exchange ------------------------------------------------------------------------
+  /// The range of axis b on a face normal to axis a: ghosts included for the axes exchanged before
+  /// a, the block's own nodes for the later ones.
+  [[nodiscard]] std::array<std::ptrdiff_t, 2> face_range(std::size_t a, std::size_t b) const noexcept {
+    if (b >= D) return {0, 1};
+    if (b < a) return {-1, std::ptrdiff_t(n_[b]) + 1};
+    return {0, std::ptrdiff_t(n_[b])};
+  }
+  [[nodiscard]] std::size_t face_nodes(std::size_t a) const noexcept {
+    std::size_t k = 1;
+    for (std::size_t b = 0; b < D; ++b) {
+      if (b == a) continue;
+      const auto r = face_range(a, b);
+      k *= std::size_t(r[1] - r[0]);
+    }
+    return k;
+  }
+  /// Calls f(node) for the nodes of layer `layer` (coordinate along a) of the face normal to a.
+  template <class F>
+  void for_each_face_node(std::size_t a, std::ptrdiff_t layer, F&& f) const {
+    const auto r0 = a == 0 ? std::array<std::ptrdiff_t, 2>{layer, layer + 1} : face_range(a, 0);
+    const auto r1 = a == 1 ? std::array<std::ptrdiff_t, 2>{layer, layer + 1} : face_range(a, 1);
+    const auto r2 = a == 2 ? std::array<std::ptrdiff_t, 2>{layer, layer + 1} : face_range(a, 2);
+    for (std::ptrdiff_t z = r2[0]; z < r2[1]; ++z)
+      for (std::ptrdiff_t y = r1[0]; y < r1[1]; ++y)
+        for (std::ptrdiff_t x = r0[0]; x < r0[1]; ++x) f(padded(x, y, z));
+  }
+
+  /// The post-collision populations that cross each face, into the neighbours' ghosts.
+  void exchange_halos() {
+    for (std::size_t a = 0; a < D; ++a) {
+      for (int side = 0; side < 2; ++side) {
+        const int sign = side == 0 ? -1 : 1;
+        // sent: the layer next to the face towards `sign`, the directions pointing through it;
+        // received: the same directions from the neighbour on the other side, into our ghost layer
+        const std::ptrdiff_t send_layer = sign > 0 ? std::ptrdiff_t(n_[a]) - 1 : 0;
+        const std::ptrdiff_t ghost_layer = sign > 0 ? -1 : std::ptrdiff_t(n_[a]);
+        std::size_t k = 0;
+        for (std::size_t i = 0; i < Q; ++i) {
+          if (L::c[i][a] != sign) continue;
+          const Real* src = a_[i];
+          for_each_face_node(a, send_layer, [&](std::size_t n) { send_[k++] = src[n]; });
+        }
+        const int dest = neighbour_[a][side], from = neighbour_[a][1 - side];
+        detail::mpi_check(MPI_Sendrecv(send_.data(), int(k), detail::mpi_real<Real>(), dest,
+                                       int(2 * a) + side, recv_.data(), int(k), detail::mpi_real<Real>(),
+                                       from, int(2 * a) + side, comm_, MPI_STATUS_IGNORE),
+                          "MPI_Sendrecv (halo)");
+        if (from == MPI_PROC_NULL) continue;  // a wall: its links bounce back, no ghost is read
+        k = 0;
+        for (std::size_t i = 0; i < Q; ++i) {
+          if (L::c[i][a] != sign) continue;
+          Real* dst = a_[i];
+          for_each_face_node(a, ghost_layer, [&](std::size_t n) { dst[n] = recv_[k++]; });
+        }
+      }
+    }
+  }
+
+  // ---- the sweep ----------------------------------------------------------------------------
+  /// The wall face the link from local row (y, z) along -c_i crosses (2 axis + side), or -1: the
+  /// first walled axis crossed wins, as in lattice_fluid.
+  [[nodiscard]] int incoming_wall(std::size_t y, std::size_t z, std::size_t i) const noexcept {
+    const std::array<std::size_t, 3> local{0, y, z};
+    for (std::size_t a = 1; a < D; ++a) {
+      if (!p_.boundary[a].walls) continue;
+      const std::ptrdiff_t g = std::ptrdiff_t(off_[a] + local[a]) - L::c[i][a];
+      if (g < 0) return int(2 * a);
+      if (g >= std::ptrdiff_t(p_.extent[a])) return int(2 * a + 1);
+    }
+    return -1;
+  }
+
+  void sweep() {
+    const std::size_t nz = D == 3 ? n_[D - 1] : 1;
+    for (std::size_t z = 0; z < nz; ++z)
+      for (std::size_t y = 0; y < n_[1]; ++y) {
+        std::array<const Real*, Q> src{};
+        std::array<Real*, Q> dst{};
+        std::array<Real, Q> radd{};
+        bool wall = false;
+        const auto yy = std::ptrdiff_t(y), zz = std::ptrdiff_t(z);
+        for (std::size_t i = 0; i < Q; ++i) {
+          const int face = incoming_wall(y, z, i);
+          const int cx = L::c[i][0];
+          if (face >= 0) {  // bounced: f_i = f*_opp(i) at the node itself, plus the wall's correction
+            src[i] = a_[std::size_t(L::opposite[i])] + padded(0, yy, zz) + cx;
+            radd[i] = delta_[std::size_t(face)][i];
+            wall = true;
+          } else {
+            const std::ptrdiff_t cz = D == 3 ? L::c[i][D - 1] : 0;
+            src[i] = a_[i] + padded(0, yy - L::c[i][1], zz - cz);
+          }
+          dst[i] = b_[i] + padded(0, yy, zz);
+        }
+        const std::size_t row_global =
+            off_[0] + p_.extent[0] * (off_[1] + y + p_.extent[1] * (D == 3 ? off_[D - 1] + z : 0));
+        if (wall) {
+          force_on_ ? sweep_row<true, true>(src, dst, radd, row_global)
+                    : sweep_row<true, false>(src, dst, radd, row_global);
+        } else {
+          force_on_ ? sweep_row<false, true>(src, dst, radd, row_global)
+                    : sweep_row<false, false>(src, dst, radd, row_global);
+        }
+      }
+  }
+
+  // flatten: moments, the collision policy and the direction lambdas inlined, the x loop vectorised
+  template <bool Wall, bool Force>
+  [[gnu::flatten]] void sweep_row(const std::array<const Real*, Q>& src_in,
+                                  const std::array<Real*, Q>& dst_in, const std::array<Real, Q>& radd,
+                                  std::size_t node0) {
+    const std::array<const Real*, Q> src = src_in;
+    const std::array<Real*, Q> dst = dst_in;
+    const vector force = p_.body_force;
+    const Real omega = omega_;
+    Collision coll = collision_;
+    const auto len = std::ptrdiff_t(n_[0]);
+    for (std::ptrdiff_t x = 0; x < len; ++x) {
+      std::array<Real, Q> f;
+      unroll<Q>([&](auto i) {
+        constexpr int cx = L::c[i][0];
+        f[i] = src[i][x - cx];
+        if constexpr (Wall) f[i] += radd[i];
+      });
+      // lattice_fluid's collide_node for a node without a field, operation for operation
+      Real rho;
+      vector j;
+      moments<L>(f, rho, j);
+      collision_context<L, Real> ctx{node0 + std::size_t(x), rho, {}, {}, omega, {}};
+      const Real inv = Real(1) / rho;
+      if constexpr (Force) {
+        ctx.force = force;
+        unroll<D>([&](auto a) { ctx.u[a] = (j[a] + Real(0.5) * force[a]) * inv; });
+      } else {
+        unroll<D>([&](auto a) { ctx.u[a] = j[a] * inv; });
+      }
+      if constexpr (!Force && requires { coll.collide(ctx, f, std::false_type{}); }) {
+        coll.collide(ctx, f, std::false_type{});
+      } else {
+        coll.collide(ctx, f);
+      }
+      unroll<Q>([&](auto i) { dst[i][x] = f[i]; });
+    }
+  }
+
+  // ---- wall forces and the stability check --------------------------------------------------
+  /// lattice_fluid::measure_wall_forces (pull scheme) over this rank's wall rows; the per-direction
+  /// sums and link counts are then added over the ranks before the force is formed.
+  void measure_wall_forces() {
+    wall_force_ = {};
+    const std::size_t nz = D == 3 ? n_[D - 1] : 1;
+    for (std::size_t a = 1; a < D; ++a) {
+      if (!p_.boundary[a].walls) continue;
+      for (std::size_t side = 0; side < 2; ++side) {
+        const std::size_t face = 2 * a + side;
+        std::array<double, 2 * Q> sums{};  // per direction: the sum over the face's links, their count
+        const bool on_face = side == 0 ? coord_[a] == 0 : coord_[a] + 1 == split_.ranks[a];
+        const auto outgoing = [&](std::size_t k) { return L::c[k][a] == (side == 0 ? -1 : 1); };
+        if (on_face) {
+          const std::size_t fixed = side == 0 ? 0 : n_[a] - 1;
+          for (std::size_t k = 0; k < Q; ++k) {
+            if (!outgoing(k)) continue;
+            const std::size_t o = std::size_t(L::opposite[k]);
+            const std::size_t rows = a == 1 ? nz : n_[1];
+            for (std::size_t s = 0; s < rows; ++s) {
+              const std::size_t y = a == 1 ? fixed : s, z = a == 1 ? s : fixed;
+              // the link along +c_k leaves through this face: the incoming link of direction o
+              if (incoming_wall(y, z, o) != int(face)) continue;
+              const Real* row = a_[k] + padded(0, std::ptrdiff_t(y), std::ptrdiff_t(z));
+              for (std::size_t x = 0; x < n_[0]; ++x) sums[k] += double(row[x]);
+              sums[Q + k] += double(n_[0]);
+            }
+          }
+        }
+        std::array<double, 2 * Q> total{};
+        detail::mpi_check(MPI_Allreduce(sums.data(), total.data(), int(2 * Q), MPI_DOUBLE, MPI_SUM, comm_),
+                          "MPI_Allreduce (wall force)");
+        std::array<double, D>& force = wall_force_[face];
+        for (std::size_t k = 0; k < Q; ++k) {
+          if (!outgoing(k)) continue;
+          const double dlt = double(delta_[face][std::size_t(L::opposite[k])]);
+          const double momentum = 2.0 * total[k] + dlt * total[Q + k];
+          for (std::size_t b = 0; b < D; ++b) force[b] += double(L::c[k][b]) * momentum;
+        }
+      }
+    }
+  }
+
+  /// Every rank throws the same instability_error for the lowest bad global node, or none does.
+  void check_stability() const {
+    const Real lo = p_.min_density_ratio * p_.rho0, hi = p_.max_density_ratio * p_.rho0;
+    constexpr auto none = std::numeric_limits<unsigned long long>::max();
+    unsigned long long first = none;
+    double rho_first = 0;
+    for_each_node([&](std::size_t x, std::size_t y, std::size_t z) {
+      Real rho(0);
+      for (std::size_t i = 0; i < Q; ++i) rho += a_[i][padded(x, y, z)];
+      if (rho >= lo && rho <= hi) return;
+      const std::size_t gz = D == 3 ? off_[D - 1] + z : 0;
+      const auto n =
+          static_cast<unsigned long long>(off_[0] + x + p_.extent[0] * (off_[1] + y + p_.extent[1] * gz));
+      if (n < first) first = n, rho_first = double(rho);
+    });
+    unsigned long long global = none;
+    detail::mpi_check(MPI_Allreduce(&first, &global, 1, MPI_UNSIGNED_LONG_LONG, MPI_MIN, comm_),
+                      "MPI_Allreduce (stability)");
+    if (global == none) return;
+    // the owner of that node tells the others its density
+    std::array<int, D> c{};
+    std::size_t rest = std::size_t(global);
+    coordinates g{};
+    for (std::size_t a = 0; a < D; ++a) {
+      g[a] = a + 1 < D ? rest % p_.extent[a] : rest;
+      rest /= a + 1 < D ? p_.extent[a] : 1;
+      c[a] = int(split_.owner(a, g[a]));
+    }
+    int owner = 0;
+    detail::mpi_check(MPI_Cart_rank(comm_, c.data(), &owner), "MPI_Cart_rank");
+    detail::mpi_check(MPI_Bcast(&rho_first, 1, MPI_DOUBLE, owner, comm_), "MPI_Bcast (stability)");
+    std::ostringstream os;
+    os.precision(10);
+    os << "mrfluid: distributed_fluid: density rho = " << rho_first << " at node (" << g[0] << ", " << g[1];
+    if constexpr (D == 3) os << ", " << g[2];
+    os << ") [index " << global << ", rank " << owner << "] left the allowed range [" << lo << ", " << hi
+       << "] (min/max_density_ratio * rho0) at step " << t_
+       << ": the run is unstable (tau too close to 1/2, or velocity or force too large)";
+    throw instability_error(os.str(), t_);
+  }
+
+  params p_;
+  Real omega_;
+  [[no_unique_address]] Collision collision_;
+  block_split<L::d> split_{};
+  MPI_Comm comm_ = MPI_COMM_NULL;
+  int rank_ = 0;
+  coordinates coord_{}, n_{}, off_{};
+  std::array<std::array<int, 2>, D> neighbour_{};
+  std::array<std::size_t, 3> padded_{};
+  population_storage<Real> a_, b_;
+  std::vector<Real> send_, recv_;
+  std::array<std::array<Real, Q>, 2 * D> delta_{};
+  std::array<std::array<double, D>, 2 * D> wall_force_{};
+  bool has_walls_ = false, force_on_ = false;
+  std::size_t t_ = 0;
+};
+
+}  // namespace mrfluid

@@ -1,0 +1,16 @@
+# distributed_fluid against the serial fluid on 1-4 ranks (mpiexec --oversubscribe: more ranks than
+# the machine's cores is fine for a correctness test). Built when mrfluid::mpi exists (MRFLUID_MPI).
+if(NOT TARGET mrfluid_mpi)
+  return()
+endif()
+add_executable(unit_mpi test_distributed_fluid.cpp)
+target_link_libraries(unit_mpi PRIVATE doctest::doctest mrfluid_dev mrfluid_mpi)
+set_property(GLOBAL APPEND PROPERTY mrfluid_test_programs unit_mpi)
+foreach(ranks 1 2 3 4)
+  add_test(NAME unit_mpi_${ranks}
+    COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe ${MPIEXEC_PREFLAGS}
+            $<TARGET_FILE:unit_mpi> ${MPIEXEC_POSTFLAGS})
+  # Open MPI refuses root without the two variables (CI runs as root); one thread per rank.
+  set_tests_properties(unit_mpi_${ranks} PROPERTIES LABELS "unit;mpi" TIMEOUT 120 PROCESSORS ${ranks}
+    ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+endforeach()
