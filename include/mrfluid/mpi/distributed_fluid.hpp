@@ -10,27 +10,29 @@
 // The global lattice, its walls, body force, tau and collision are those of lattice_fluid's params;
 // every rank builds the fluid with the same params (a collective constructor). block_split picks
 // the rank grid (the smallest halo) unless one is given. Each rank holds its block with one layer
-// of ghost nodes around it and steps it with the two-lattice pull scheme: before every step the
-// post-collision populations of each block face are sent to the neighbour block that will pull
-// them (only the directions that cross the face: 3 of 9 for D2Q9, 5 of 19 for D3Q19), one axis
-// after the other, each later axis's faces including the ghosts the earlier axes filled, so that
-// edge and corner ghosts arrive too. Periodic axes wrap through the Cartesian communicator (a rank
-// alone along an axis sends to itself); walls are on the blocks at the ends of their axis,
-// half-way bounce-back with lattice_fluid's moving-wall correction.
+// of ghost nodes around it and steps it with the two-lattice pull scheme. A step posts, for every
+// neighbour block a lattice direction reaches (D2Q9: 8, faces and corners; D3Q19: 18, faces and
+// edges, its corners carry no direction), the post-collision populations that its next pull takes
+// from this block (only the directions that cross: 3 of 9 for a D2Q9 face, 5 of 19 for a D3Q19
+// face, 1 for an edge), non-blocking; sweeps the interior nodes, which pull no ghost, while they
+// travel; waits, fills the ghosts and sweeps the block's shell. Periodic axes wrap through the
+// Cartesian communicator (a rank alone along an axis sends to itself); walls are on the blocks at
+// the ends of their axis, half-way bounce-back with lattice_fluid's moving-wall correction. Inside a
+// rank the rows go on threads (core/parallel.hpp; MPI is called from the main thread only, so
+// MPI_THREAD_FUNNELED is enough).
 //
 // Same bits as lattice_fluid: every node is collided by the same code (moments, Guo velocity, the
 // policy's collide) from the same incoming populations, so after any number of steps the
-// populations equal a serial lattice_fluid's (either streaming scheme) bit for bit for any rank
-// count; the tests compare them on 1-4 ranks. What is summed over ranks is not (MPI_Allreduce's
-// order): the wall forces and the total mass agree with the serial sums to round-off.
+// populations equal a serial two-lattice lattice_fluid's bit for bit for any rank and thread
+// count; the tests compare them on 1-4 ranks and with threads. What is summed over ranks is not
+// (MPI_Allreduce's order): the wall forces and the total mass agree with the serial sums to round-off.
 //
 // Stability: every params::check_interval steps each rank checks its nodes' densities; the ranks
 // agree on the first bad node of the whole lattice (lowest global index, the serial check's) and
 // every rank throws the same instability_error, so no rank is left waiting in a halo exchange.
 //
-// Not yet: particles, magnetism and the PSM node field across ranks, the overlap of the halo
-// exchange with the interior sweep (the exchange is blocking, before the sweep), threads inside a
-// rank, parallel checkpoints (issue 19; docs/parallel.md).
+// Not yet: particles, magnetism and the PSM node field across ranks, parallel checkpoints (issue
+// 19; docs/parallel.md).
 #pragma once
 
 #include <mpi.h>
@@ -48,6 +50,7 @@
 
 #include "mrfluid/concepts/collision.hpp"
 #include "mrfluid/core/errors.hpp"
+#include "mrfluid/core/parallel.hpp"
 #include "mrfluid/lattice/unroll.hpp"
 #include "mrfluid/lbm/bgk.hpp"
 #include "mrfluid/lbm/boundaries.hpp"
@@ -125,10 +128,7 @@ class distributed_fluid {
     }
     force_on_ = std::any_of(p_.body_force.begin(), p_.body_force.end(), [](Real v) { return v != Real(0); });
     if constexpr (requires { collision_.prepare(omega_); }) collision_.prepare(omega_);
-    std::size_t largest_face = 0;
-    for (std::size_t a = 0; a < D; ++a) largest_face = std::max(largest_face, face_nodes(a));
-    send_.resize(largest_face * Q);
-    recv_.resize(largest_face * Q);
+    make_neighbours();
     initialize_uniform(p_.rho0, vector{});
   }
   distributed_fluid(const distributed_fluid&) = delete;
@@ -161,8 +161,11 @@ class distributed_fluid {
 
   // ---- time stepping (collective) -----------------------------------------------------------
   void step() {
-    exchange_halos();
-    sweep();
+    // the interior needs no ghost: it is swept while the faces travel
+    start_exchange();
+    sweep(false);
+    finish_exchange();
+    sweep(true);
     std::swap(a_, b_);
     ++t_;
     if (has_walls_) measure_wall_forces();
@@ -283,62 +286,125 @@ class distributed_fluid {
   }
 
   // ---- halo exchange ------------------------------------------------------------------------
-  /// The range of axis b on a face normal to axis a: ghosts included for the axes exchanged before
-  /// a, the block's own nodes for the later ones.
-  [[nodiscard]] std::array<std::ptrdiff_t, 2> face_range(std::size_t a, std::size_t b) const noexcept {
-    if (b >= D) return {0, 1};
-    if (b < a) return {-1, std::ptrdiff_t(n_[b]) + 1};
-    return {0, std::ptrdiff_t(n_[b])};
-  }
-  [[nodiscard]] std::size_t face_nodes(std::size_t a) const noexcept {
-    std::size_t k = 1;
-    for (std::size_t b = 0; b < D; ++b) {
-      if (b == a) continue;
-      const auto r = face_range(a, b);
-      k *= std::size_t(r[1] - r[0]);
+  /// A neighbour block at offset o (each component -1, 0, +1, not all 0) and what it is sent: the
+  /// directions i with c_i,a = o_a wherever o_a != 0 (the ones whose next pull crosses into it).
+  struct neighbour {
+    std::array<int, D> offset{};
+    int rank = MPI_PROC_NULL;  ///< MPI_PROC_NULL beyond a wall
+    int tag = 0;
+    std::vector<std::size_t> directions;
+    std::vector<Real> send, recv;  ///< sized once: no allocation in a step
+  };
+
+  /// Every neighbour offset that some direction crosses (D2Q9: 8; D3Q19: 6 faces and 12 edges, its
+  /// corners carry no direction), with its rank and buffers.
+  void make_neighbours() {
+    std::array<int, D> o{};
+    const std::size_t offsets = D == 2 ? 9 : 27;
+    for (std::size_t code = 0; code < offsets; ++code) {
+      std::size_t rest = code;
+      bool zero = true;
+      for (std::size_t a = 0; a < D; ++a) {
+        o[a] = int(rest % 3) - 1;
+        rest /= 3;
+        zero = zero && o[a] == 0;
+      }
+      if (zero) continue;
+      neighbour nb;
+      nb.offset = o;
+      nb.tag = int(code);
+      for (std::size_t i = 0; i < Q; ++i) {
+        bool crosses = true;
+        for (std::size_t a = 0; a < D; ++a) crosses = crosses && (o[a] == 0 || L::c[i][a] == o[a]);
+        if (crosses) nb.directions.push_back(i);
+      }
+      if (nb.directions.empty()) continue;
+      std::array<int, D> c{};
+      bool beyond_wall = false;
+      for (std::size_t a = 0; a < D; ++a) {
+        const int k = int(coord_[a]) + o[a], dims = int(split_.ranks[a]);
+        if (k < 0 || k >= dims) {
+          if (p_.boundary[a].walls) beyond_wall = true;
+          c[a] = (k + dims) % dims;
+        } else {
+          c[a] = k;
+        }
+      }
+      if (!beyond_wall) detail::mpi_check(MPI_Cart_rank(comm_, c.data(), &nb.rank), "MPI_Cart_rank");
+      const std::size_t count = nb.directions.size() * region_nodes(o);
+      nb.send.resize(count);
+      nb.recv.resize(count);
+      neighbours_.push_back(std::move(nb));
     }
+    requests_.resize(2 * neighbours_.size());
+  }
+
+  /// The range along axis a of the layer sent towards offset component oa (ghost: false) or of the
+  /// ghosts filled from the neighbour that sent with it (ghost: true).
+  [[nodiscard]] std::array<std::ptrdiff_t, 2> region_range(std::size_t a, int oa, bool ghost) const noexcept {
+    if (a >= D) return {0, 1};
+    const auto n = std::ptrdiff_t(n_[a]);
+    if (oa == 0) return {0, n};
+    const std::ptrdiff_t layer = ghost ? (oa > 0 ? -1 : n) : (oa > 0 ? n - 1 : 0);
+    return {layer, layer + 1};
+  }
+  [[nodiscard]] std::size_t region_nodes(const std::array<int, D>& o) const noexcept {
+    std::size_t k = 1;
+    for (std::size_t a = 0; a < D; ++a) k *= o[a] == 0 ? n_[a] : 1;
     return k;
   }
-  /// Calls f(node) for the nodes of layer `layer` (coordinate along a) of the face normal to a.
   template <class F>
-  void for_each_face_node(std::size_t a, std::ptrdiff_t layer, F&& f) const {
-    const auto r0 = a == 0 ? std::array<std::ptrdiff_t, 2>{layer, layer + 1} : face_range(a, 0);
-    const auto r1 = a == 1 ? std::array<std::ptrdiff_t, 2>{layer, layer + 1} : face_range(a, 1);
-    const auto r2 = a == 2 ? std::array<std::ptrdiff_t, 2>{layer, layer + 1} : face_range(a, 2);
+  void for_each_region_node(const std::array<int, D>& o, bool ghost, F&& f) const {
+    const auto r0 = region_range(0, o[0], ghost), r1 = region_range(1, o[1], ghost);
+    const auto r2 = region_range(2, D == 3 ? o[D - 1] : 0, ghost);
     for (std::ptrdiff_t z = r2[0]; z < r2[1]; ++z)
       for (std::ptrdiff_t y = r1[0]; y < r1[1]; ++y)
         for (std::ptrdiff_t x = r0[0]; x < r0[1]; ++x) f(padded(x, y, z));
   }
 
-  /// The post-collision populations that cross each face, into the neighbours' ghosts.
-  void exchange_halos() {
-    for (std::size_t a = 0; a < D; ++a) {
-      for (int side = 0; side < 2; ++side) {
-        const int sign = side == 0 ? -1 : 1;
-        // sent: the layer next to the face towards `sign`, the directions pointing through it;
-        // received: the same directions from the neighbour on the other side, into our ghost layer
-        const std::ptrdiff_t send_layer = sign > 0 ? std::ptrdiff_t(n_[a]) - 1 : 0;
-        const std::ptrdiff_t ghost_layer = sign > 0 ? -1 : std::ptrdiff_t(n_[a]);
-        std::size_t k = 0;
-        for (std::size_t i = 0; i < Q; ++i) {
-          if (L::c[i][a] != sign) continue;
-          const Real* src = a_[i];
-          for_each_face_node(a, send_layer, [&](std::size_t n) { send_[k++] = src[n]; });
-        }
-        const int dest = neighbour_[a][side], from = neighbour_[a][1 - side];
-        detail::mpi_check(MPI_Sendrecv(send_.data(), int(k), detail::mpi_real<Real>(), dest,
-                                       int(2 * a) + side, recv_.data(), int(k), detail::mpi_real<Real>(),
-                                       from, int(2 * a) + side, comm_, MPI_STATUS_IGNORE),
-                          "MPI_Sendrecv (halo)");
-        if (from == MPI_PROC_NULL) continue;  // a wall: its links bounce back, no ghost is read
-        k = 0;
-        for (std::size_t i = 0; i < Q; ++i) {
-          if (L::c[i][a] != sign) continue;
-          Real* dst = a_[i];
-          for_each_face_node(a, ghost_layer, [&](std::size_t n) { dst[n] = recv_[k++]; });
-        }
+  /// Posts every receive and send of the post-collision populations the neighbours will pull.
+  void start_exchange() {
+    std::size_t r = 0;
+    for (neighbour& nb : neighbours_) {
+      // from the block at -offset, which sent with this offset's tag
+      std::array<int, D> back{};
+      for (std::size_t a = 0; a < D; ++a) back[a] = -nb.offset[a];
+      const int from = rank_at(back);
+      detail::mpi_check(MPI_Irecv(nb.recv.data(), int(nb.recv.size()), detail::mpi_real<Real>(), from, nb.tag,
+                                  comm_, &requests_[r++]),
+                        "MPI_Irecv (halo)");
+    }
+    for (neighbour& nb : neighbours_) {
+      std::size_t k = 0;
+      for (const std::size_t i : nb.directions) {
+        const Real* src = a_[i];
+        for_each_region_node(nb.offset, false, [&](std::size_t n) { nb.send[k++] = src[n]; });
+      }
+      detail::mpi_check(MPI_Isend(nb.send.data(), int(nb.send.size()), detail::mpi_real<Real>(), nb.rank,
+                                  nb.tag, comm_, &requests_[r++]),
+                        "MPI_Isend (halo)");
+    }
+  }
+  /// Waits for the exchange and fills the ghosts.
+  void finish_exchange() {
+    detail::mpi_check(MPI_Waitall(int(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE),
+                      "MPI_Waitall");
+    for (neighbour& nb : neighbours_) {
+      std::array<int, D> back{};
+      for (std::size_t a = 0; a < D; ++a) back[a] = -nb.offset[a];
+      if (rank_at(back) == MPI_PROC_NULL) continue;  // a wall: its links bounce back, no ghost is read
+      std::size_t k = 0;
+      for (const std::size_t i : nb.directions) {
+        Real* dst = a_[i];
+        for_each_region_node(nb.offset, true, [&](std::size_t n) { dst[n] = nb.recv[k++]; });
       }
     }
+  }
+  /// The rank of the neighbour at offset o (MPI_PROC_NULL beyond a wall).
+  [[nodiscard]] int rank_at(const std::array<int, D>& o) const noexcept {
+    for (const neighbour& nb : neighbours_)
+      if (nb.offset == o) return nb.rank;
+    return MPI_PROC_NULL;  // an offset no direction crosses: nothing is sent either way
   }
 
   // ---- the sweep ----------------------------------------------------------------------------
@@ -355,52 +421,81 @@ class distributed_fluid {
     return -1;
   }
 
-  void sweep() {
-    const std::size_t nz = D == 3 ? n_[D - 1] : 1;
-    for (std::size_t z = 0; z < nz; ++z)
-      for (std::size_t y = 0; y < n_[1]; ++y) {
-        std::array<const Real*, Q> src{};
-        std::array<Real*, Q> dst{};
-        std::array<Real, Q> radd{};
-        bool wall = false;
-        const auto yy = std::ptrdiff_t(y), zz = std::ptrdiff_t(z);
-        for (std::size_t i = 0; i < Q; ++i) {
-          const int face = incoming_wall(y, z, i);
-          const int cx = L::c[i][0];
-          if (face >= 0) {  // bounced: f_i = f*_opp(i) at the node itself, plus the wall's correction
-            src[i] = a_[std::size_t(L::opposite[i])] + padded(0, yy, zz) + cx;
-            radd[i] = delta_[std::size_t(face)][i];
-            wall = true;
-          } else {
-            const std::ptrdiff_t cz = D == 3 ? L::c[i][D - 1] : 0;
-            src[i] = a_[i] + padded(0, yy - L::c[i][1], zz - cz);
+  /// Whether row (y, z) touches a face of the block (its nodes pull ghosts or bounce everywhere).
+  [[nodiscard]] bool shell_row(std::size_t y, std::size_t z) const noexcept {
+    const bool edge_y = y == 0 || y + 1 == n_[1];
+    if constexpr (D == 3) return edge_y || z == 0 || z + 1 == n_[D - 1];
+    return edge_y;
+  }
+
+  /// The interior (shell: false: nodes whose pulls stay inside the block) or the shell (the rest)
+  /// of the block, rows on threads (any split gives the same bits: every node is its own).
+  void sweep(bool shell) {
+    const std::size_t nz = D == 3 ? n_[D - 1] : 1, rows = n_[1] * nz;
+    parallel_for(
+        rows,
+        [&](std::size_t first, std::size_t last) {
+          for (std::size_t r = first; r < last; ++r) {
+            const std::size_t y = r % n_[1], z = r / n_[1];
+            const auto nx = std::ptrdiff_t(n_[0]);
+            if (shell_row(y, z) == shell) {
+              if (shell) {
+                sweep_row(y, z, 0, nx);
+              } else if (nx > 2) {
+                sweep_row(y, z, 1, nx - 1);
+              }
+            } else if (shell) {  // an interior row: its two end nodes are on x faces
+              sweep_row(y, z, 0, 1);
+              if (nx > 1) sweep_row(y, z, nx - 1, nx);
+            }
           }
-          dst[i] = b_[i] + padded(0, yy, zz);
-        }
-        const std::size_t row_global =
-            off_[0] + p_.extent[0] * (off_[1] + y + p_.extent[1] * (D == 3 ? off_[D - 1] + z : 0));
-        if (wall) {
-          force_on_ ? sweep_row<true, true>(src, dst, radd, row_global)
-                    : sweep_row<true, false>(src, dst, radd, row_global);
-        } else {
-          force_on_ ? sweep_row<false, true>(src, dst, radd, row_global)
-                    : sweep_row<false, false>(src, dst, radd, row_global);
-        }
+        },
+        std::max<std::size_t>(1, 4096 / n_[0]));
+  }
+
+  /// Nodes [x0, x1) of row (y, z): the row's addressing (bounced links point at the node's own
+  /// opposite population), then the kernel.
+  void sweep_row(std::size_t y, std::size_t z, std::ptrdiff_t x0, std::ptrdiff_t x1) {
+    std::array<const Real*, Q> src{};
+    std::array<Real*, Q> dst{};
+    std::array<Real, Q> radd{};
+    bool wall = false;
+    const auto yy = std::ptrdiff_t(y), zz = std::ptrdiff_t(z);
+    for (std::size_t i = 0; i < Q; ++i) {
+      const int face = incoming_wall(y, z, i);
+      const int cx = L::c[i][0];
+      if (face >= 0) {  // bounced: f_i = f*_opp(i) at the node itself, plus the wall's correction
+        src[i] = a_[std::size_t(L::opposite[i])] + padded(0, yy, zz) + cx;
+        radd[i] = delta_[std::size_t(face)][i];
+        wall = true;
+      } else {
+        const std::ptrdiff_t cz = D == 3 ? L::c[i][D - 1] : 0;
+        src[i] = a_[i] + padded(0, yy - L::c[i][1], zz - cz);
       }
+      dst[i] = b_[i] + padded(0, yy, zz);
+    }
+    const std::size_t node0 =
+        off_[0] + p_.extent[0] * (off_[1] + y + p_.extent[1] * (D == 3 ? off_[D - 1] + z : 0));
+    if (wall) {
+      force_on_ ? run_row<true, true>(src, dst, radd, node0, x0, x1)
+                : run_row<true, false>(src, dst, radd, node0, x0, x1);
+    } else {
+      force_on_ ? run_row<false, true>(src, dst, radd, node0, x0, x1)
+                : run_row<false, false>(src, dst, radd, node0, x0, x1);
+    }
   }
 
   // flatten: moments, the collision policy and the direction lambdas inlined, the x loop vectorised
   template <bool Wall, bool Force>
-  [[gnu::flatten]] void sweep_row(const std::array<const Real*, Q>& src_in,
-                                  const std::array<Real*, Q>& dst_in, const std::array<Real, Q>& radd,
-                                  std::size_t node0) {
+  [[gnu::flatten]] void run_row(const std::array<const Real*, Q>& src_in, const std::array<Real*, Q>& dst_in,
+                                const std::array<Real, Q>& radd, std::size_t node0, std::ptrdiff_t x0,
+                                std::ptrdiff_t x1) const {
     const std::array<const Real*, Q> src = src_in;
     const std::array<Real*, Q> dst = dst_in;
     const vector force = p_.body_force;
     const Real omega = omega_;
     Collision coll = collision_;
-    const auto len = std::ptrdiff_t(n_[0]);
-    for (std::ptrdiff_t x = 0; x < len; ++x) {
+    for (std::ptrdiff_t x = x0; x < x1; ++x) {
       std::array<Real, Q> f;
       unroll<Q>([&](auto i) {
         constexpr int cx = L::c[i][0];
@@ -522,7 +617,8 @@ class distributed_fluid {
   std::array<std::array<int, 2>, D> neighbour_{};
   std::array<std::size_t, 3> padded_{};
   population_storage<Real> a_, b_;
-  std::vector<Real> send_, recv_;
+  std::vector<neighbour> neighbours_;
+  std::vector<MPI_Request> requests_;
   std::array<std::array<Real, Q>, 2 * D> delta_{};
   std::array<std::array<double, D>, 2 * D> wall_force_{};
   bool has_walls_ = false, force_on_ = false;

@@ -6,11 +6,17 @@ endif()
 add_executable(unit_mpi test_distributed_fluid.cpp)
 target_link_libraries(unit_mpi PRIVATE doctest::doctest mrfluid_dev mrfluid_mpi)
 set_property(GLOBAL APPEND PROPERTY mrfluid_test_programs unit_mpi)
-foreach(ranks 1 2 3 4)
-  add_test(NAME unit_mpi_${ranks}
+# 2t: two ranks of two threads each (hybrid), the same bits as the serial fluid too
+foreach(run 1 2 3 4 2t)
+  string(REPLACE "t" "" ranks ${run})
+  set(threads 1)
+  if(run MATCHES "t$")
+    set(threads 2)
+  endif()
+  add_test(NAME unit_mpi_${run}
     COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe ${MPIEXEC_PREFLAGS}
             $<TARGET_FILE:unit_mpi> ${MPIEXEC_POSTFLAGS})
   # Open MPI refuses root without the two variables (CI runs as root); one thread per rank.
-  set_tests_properties(unit_mpi_${ranks} PROPERTIES LABELS "unit;mpi" TIMEOUT 120 PROCESSORS ${ranks}
-    ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  set_tests_properties(unit_mpi_${run} PROPERTIES LABELS "unit;mpi" TIMEOUT 120 PROCESSORS ${ranks}
+    ENVIRONMENT "OMP_NUM_THREADS=${threads};OMP_WAIT_POLICY=passive;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 endforeach()

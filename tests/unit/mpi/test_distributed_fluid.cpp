@@ -108,9 +108,11 @@ TEST_CASE("distributed_fluid: D2Q9 BGK, moving walls and a body force, equals th
 
 TEST_CASE("distributed_fluid: D2Q9 TRT, periodic, equals the serial fluid bit for bit") {
   mrfluid::lattice_fluid<mrfluid::D2Q9, mrfluid::trt>::params p;
-  p.extent = {19, 14};
+  // large enough for blocks of more than 2 x 4096 nodes on 2 ranks: the rows of a block then go on
+  // two threads when the test runs with OMP_NUM_THREADS=2 (unit_mpi_2t)
+  p.extent = {128, 160};
   p.tau = 0.62;
-  compare_with_serial<mrfluid::D2Q9, mrfluid::trt>(p, 45);
+  compare_with_serial<mrfluid::D2Q9, mrfluid::trt>(p, 30);
 }
 
 TEST_CASE("distributed_fluid: D3Q19 BGK, a moving wall pair on z, equals the serial fluid bit for bit") {
@@ -180,7 +182,8 @@ TEST_CASE("distributed_fluid: a rank grid that does not hold the ranks is refuse
 }
 
 int main(int argc, char** argv) {
-  MPI_Init(&argc, &argv);
+  int provided = 0;  // the library's threads call no MPI: funneled is enough
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
   doctest::Context context(argc, argv);
   if (world_rank() != 0) context.setOption("out", "/dev/null");  // one report, from rank 0
   int failed = context.run();
