@@ -29,6 +29,16 @@ foreach(src ${mrfluid_bench_sources})
   target_include_directories(mrfluid_bench_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()
 
+# Under MPI (bench/mpi/*.cpp, mpiexec -n N): mrfluid_bench_mpi_<name>, when mrfluid::mpi exists.
+if(TARGET mrfluid_mpi OR TARGET mrfluid::mpi)
+  file(GLOB mrfluid_bench_mpi_sources ${CMAKE_CURRENT_SOURCE_DIR}/mpi/*.cpp)
+  foreach(src ${mrfluid_bench_mpi_sources})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(mrfluid_bench_mpi_${name} ${src})
+    target_link_libraries(mrfluid_bench_mpi_${name} PRIVATE mrfluid_native mrfluid::mpi benchmark::benchmark)
+  endforeach()
+endif()
+
 # Peer comparisons (bench/peers/*.cpp): plain programs that run a scene a peer code runs too, from
 # the same start state (bench/lammps_friction.py drives them): mrfluid_peer_<name>.
 file(GLOB mrfluid_peer_sources ${CMAKE_CURRENT_SOURCE_DIR}/peers/*.cpp)

@@ -15,8 +15,11 @@
 // edges, its corners carry no direction), the post-collision populations that its next pull takes
 // from this block (only the directions that cross: 3 of 9 for a D2Q9 face, 5 of 19 for a D3Q19
 // face, 1 for an edge), non-blocking; sweeps the interior nodes, which pull no ghost, while they
-// travel; waits, fills the ghosts and sweeps the block's shell. Periodic axes wrap through the
-// Cartesian communicator (a rank alone along an axis sends to itself); walls are on the blocks at
+// travel; waits, fills the ghosts and sweeps the block's shell. When x is not split (block_split
+// leaves it whole unless its faces are the smallest) the x faces wrap onto the block itself: they
+// are copied in place, and the interior pass takes whole rows (a pass over the rows' two end nodes
+// alone costs ~40 % of a 3D step in cache misses; it is only made when x is split). Periodic axes wrap
+// through the Cartesian communicator (a rank alone along an axis sends to itself); walls are on the blocks at
 // the ends of their axis, half-way bounce-back with lattice_fluid's moving-wall correction. Inside a
 // rank the rows go on threads (core/parallel.hpp; MPI is called from the main thread only, so
 // MPI_THREAD_FUNNELED is enough).
@@ -163,6 +166,7 @@ class distributed_fluid {
   void step() {
     // the interior needs no ghost: it is swept while the faces travel
     start_exchange();
+    if (x_whole()) wrap_x();
     sweep(false);
     finish_exchange();
     sweep(true);
@@ -319,6 +323,10 @@ class distributed_fluid {
         if (crosses) nb.directions.push_back(i);
       }
       if (nb.directions.empty()) continue;
+      // x not split: the x faces wrap onto the block itself, copied in place (wrap_x) instead
+      bool pure_x = o[0] != 0;
+      for (std::size_t a = 1; a < D; ++a) pure_x = pure_x && o[a] == 0;
+      if (pure_x && x_whole()) continue;
       std::array<int, D> c{};
       bool beyond_wall = false;
       for (std::size_t a = 0; a < D; ++a) {
@@ -421,6 +429,30 @@ class distributed_fluid {
     return -1;
   }
 
+  /// Whether the x axis is not split (one block along x): its faces are the block's own.
+  [[nodiscard]] bool x_whole() const noexcept { return split_.ranks[0] == 1; }
+
+  /// x not split: the x ghosts of the block's own rows are the periodic images of its other end
+  /// (the ghosts of the ghost rows, edges and corners, come with the neighbours' messages).
+  void wrap_x() {
+    const auto nx = std::ptrdiff_t(n_[0]);
+    const std::size_t nz = D == 3 ? n_[D - 1] : 1;
+    for (std::size_t i = 0; i < Q; ++i) {
+      const int cx = L::c[i][0];
+      if (cx == 0) continue;
+      Real* f = a_[i];
+      for (std::size_t z = 0; z < nz; ++z)
+        for (std::size_t y = 0; y < n_[1]; ++y) {
+          const std::size_t row = padded(0, std::ptrdiff_t(y), std::ptrdiff_t(z));
+          if (cx > 0) {
+            f[row - 1] = f[row + std::size_t(nx) - 1];  // pulled at x = 0 from x = -1
+          } else {
+            f[row + std::size_t(nx)] = f[row];  // pulled at x = nx - 1 from x = nx
+          }
+        }
+    }
+  }
+
   /// Whether row (y, z) touches a face of the block (its nodes pull ghosts or bounce everywhere).
   [[nodiscard]] bool shell_row(std::size_t y, std::size_t z) const noexcept {
     const bool edge_y = y == 0 || y + 1 == n_[1];
@@ -438,31 +470,33 @@ class distributed_fluid {
           for (std::size_t r = first; r < last; ++r) {
             const std::size_t y = r % n_[1], z = r / n_[1];
             const auto nx = std::ptrdiff_t(n_[0]);
-            if (shell_row(y, z) == shell) {
+            if (x_whole()) {  // whole rows: their x ghosts are filled before the interior pass
+              if (shell_row(y, z) == shell) sweep_row(y, z, {0, nx}, {0, 0});
+            } else if (shell_row(y, z) == shell) {
               if (shell) {
-                sweep_row(y, z, 0, nx);
+                sweep_row(y, z, {0, nx}, {0, 0});
               } else if (nx > 2) {
-                sweep_row(y, z, 1, nx - 1);
+                sweep_row(y, z, {1, nx - 1}, {0, 0});
               }
-            } else if (shell) {  // an interior row: its two end nodes are on x faces
-              sweep_row(y, z, 0, 1);
-              if (nx > 1) sweep_row(y, z, nx - 1, nx);
+            } else if (shell) {  // an interior row: its two end nodes are on x faces (one plan for both)
+              sweep_row(y, z, {0, 1}, {nx > 1 ? nx - 1 : 1, nx});
             }
           }
         },
         std::max<std::size_t>(1, 4096 / n_[0]));
   }
 
-  /// Nodes [x0, x1) of row (y, z): the row's addressing (bounced links point at the node's own
-  /// opposite population), then the kernel.
-  void sweep_row(std::size_t y, std::size_t z, std::ptrdiff_t x0, std::ptrdiff_t x1) {
+  /// Nodes [first[0], first[1]) and [second[0], second[1]) of row (y, z): the row's addressing
+  /// (bounced links point at the node's own opposite population), then the kernel on each range.
+  using x_range = std::array<std::ptrdiff_t, 2>;
+  void sweep_row(std::size_t y, std::size_t z, x_range first, x_range second) {
     std::array<const Real*, Q> src{};
     std::array<Real*, Q> dst{};
     std::array<Real, Q> radd{};
     bool wall = false;
     const auto yy = std::ptrdiff_t(y), zz = std::ptrdiff_t(z);
     for (std::size_t i = 0; i < Q; ++i) {
-      const int face = incoming_wall(y, z, i);
+      const int face = has_walls_ ? incoming_wall(y, z, i) : -1;
       const int cx = L::c[i][0];
       if (face >= 0) {  // bounced: f_i = f*_opp(i) at the node itself, plus the wall's correction
         src[i] = a_[std::size_t(L::opposite[i])] + padded(0, yy, zz) + cx;
@@ -476,12 +510,15 @@ class distributed_fluid {
     }
     const std::size_t node0 =
         off_[0] + p_.extent[0] * (off_[1] + y + p_.extent[1] * (D == 3 ? off_[D - 1] + z : 0));
-    if (wall) {
-      force_on_ ? run_row<true, true>(src, dst, radd, node0, x0, x1)
-                : run_row<true, false>(src, dst, radd, node0, x0, x1);
-    } else {
-      force_on_ ? run_row<false, true>(src, dst, radd, node0, x0, x1)
-                : run_row<false, false>(src, dst, radd, node0, x0, x1);
+    for (const x_range& r : {first, second}) {
+      if (r[0] >= r[1]) continue;
+      if (wall) {
+        force_on_ ? run_row<true, true>(src, dst, radd, node0, r[0], r[1])
+                  : run_row<true, false>(src, dst, radd, node0, r[0], r[1]);
+      } else {
+        force_on_ ? run_row<false, true>(src, dst, radd, node0, r[0], r[1])
+                  : run_row<false, false>(src, dst, radd, node0, r[0], r[1]);
+      }
     }
   }
 
@@ -495,6 +532,10 @@ class distributed_fluid {
     const vector force = p_.body_force;
     const Real omega = omega_;
     Collision coll = collision_;
+    // the two lattices never overlap: tell the vectoriser (as lattice_fluid's kernel does)
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC ivdep
+#endif
     for (std::ptrdiff_t x = x0; x < x1; ++x) {
       std::array<Real, Q> f;
       unroll<Q>([&](auto i) {
