@@ -34,8 +34,10 @@
 // agree on the first bad node of the whole lattice (lowest global index, the serial check's) and
 // every rank throws the same instability_error, so no rank is left waiting in a halo exchange.
 //
-// Not yet: particles, magnetism and the PSM node field across ranks, parallel checkpoints (issue
-// 19; docs/parallel.md).
+// Checkpoints: each rank writes its block, rank 0 an index; a restart reads them with any rank count
+// (save/load below).
+//
+// Not yet: particles, magnetism and the PSM node field across ranks (issue 19; docs/parallel.md).
 #pragma once
 
 #include <mpi.h>
@@ -45,6 +47,8 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <exception>
+#include <filesystem>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -54,6 +58,7 @@
 #include "mrfluid/concepts/collision.hpp"
 #include "mrfluid/core/errors.hpp"
 #include "mrfluid/core/parallel.hpp"
+#include "mrfluid/io/checkpoint.hpp"
 #include "mrfluid/lattice/unroll.hpp"
 #include "mrfluid/lbm/bgk.hpp"
 #include "mrfluid/lbm/boundaries.hpp"
@@ -253,6 +258,124 @@ class distributed_fluid {
     return total;
   }
 
+  // ---- checkpoints (collective) -------------------------------------------------------------
+  /// Writes the state: each rank its block into "<path>.block<rank>" (io/checkpoint.hpp's format:
+  /// "steps", "real_bytes", "block_offset", "block_extent", "populations" (Q x the block's nodes,
+  /// direction-major, x fastest), "wall_force"), all at once; then, once every block is written,
+  /// rank 0 the index <path> ("extent", "steps", "blocks", and every block's "block_offsets" and
+  /// "block_extents"). Each file is written whole or not at all (checkpoint_writer), and a load
+  /// refuses blocks whose step differs from the index's, so an interrupted save never restarts
+  /// from a mix. The parameters are not written: a restart builds the fluid from the same params.
+  void save(const std::filesystem::path& path) const {
+    int size = 0;
+    MPI_Comm_size(comm_, &size);
+    std::exception_ptr error;
+    try {
+      checkpoint_writer w;
+      add_block_sections(w);
+      w.write(block_path(path, rank_));
+    } catch (...) {
+      error = std::current_exception();
+    }
+    agree_or_throw(error, "save");
+    std::vector<std::uint64_t> mine(2 * D), all(2 * D * std::size_t(size));
+    for (std::size_t a = 0; a < D; ++a) mine[a] = off_[a], mine[D + a] = n_[a];
+    detail::mpi_check(
+        MPI_Gather(mine.data(), int(2 * D), MPI_UINT64_T, all.data(), int(2 * D), MPI_UINT64_T, 0, comm_),
+        "MPI_Gather (checkpoint index)");
+    try {
+      if (rank_ == 0) {
+        checkpoint_writer w;
+        std::vector<std::uint64_t> ext(D), offsets, extents;
+        for (std::size_t a = 0; a < D; ++a) ext[a] = p_.extent[a];
+        for (std::size_t r = 0; r < std::size_t(size); ++r)
+          for (std::size_t a = 0; a < D; ++a)
+            offsets.push_back(all[r * 2 * D + a]), extents.push_back(all[r * 2 * D + D + a]);
+        w.add("extent", ext);
+        w.add_scalar("steps", static_cast<std::uint64_t>(t_));
+        w.add_scalar("blocks", static_cast<std::uint64_t>(size));
+        w.add("block_offsets", offsets);
+        w.add("block_extents", extents);
+        w.write(path);
+      }
+    } catch (...) {
+      error = std::current_exception();
+    }
+    agree_or_throw(error, "save");
+  }
+
+  /// Restores a state written by save() with any number of ranks (each rank reads the blocks that
+  /// overlap its own). Everything is read and checked first (extent, floating-point type, every
+  /// block's step, finite populations); a refused load throws on every rank and changes nothing.
+  void load(const std::filesystem::path& path) {
+    std::exception_ptr error;
+    std::vector<Real> pop(Q * local_nodes());
+    std::vector<double> wf(2 * D * D);
+    std::uint64_t steps = 0;
+    try {
+      const checkpoint_reader index(path);
+      std::vector<std::uint64_t> ext(D);
+      index.read("extent", std::span<std::uint64_t>(ext));
+      for (std::size_t a = 0; a < D; ++a)
+        require(ext[a] == p_.extent[a], "checkpoint extent", ext[a],
+                "the checkpoint was written for another extent");
+      steps = index.scalar<std::uint64_t>("steps");
+      const auto blocks = index.scalar<std::uint64_t>("blocks");
+      std::vector<std::uint64_t> offsets(D * blocks), extents(D * blocks);
+      index.read("block_offsets", std::span<std::uint64_t>(offsets));
+      index.read("block_extents", std::span<std::uint64_t>(extents));
+      std::size_t covered = 0;
+      for (std::size_t b = 0; b < blocks; ++b) {
+        std::array<std::size_t, D> lo{}, hi{};  // the overlap with this rank's block, global
+        bool overlaps = true;
+        for (std::size_t a = 0; a < D; ++a) {
+          lo[a] = std::max<std::size_t>(off_[a], offsets[b * D + a]);
+          hi[a] = std::min<std::size_t>(off_[a] + n_[a], offsets[b * D + a] + extents[b * D + a]);
+          overlaps = overlaps && lo[a] < hi[a];
+        }
+        if (!overlaps && b != 0) continue;  // block 0 is read by every rank for the wall forces
+        const checkpoint_reader r(block_path(path, int(b)));
+        const auto bytes = r.scalar<std::uint64_t>("real_bytes");
+        require(bytes == sizeof(Real), "checkpoint real_bytes", bytes,
+                "the checkpoint was written with another floating-point type");
+        const auto block_steps = r.scalar<std::uint64_t>("steps");
+        require(block_steps == steps, "checkpoint block " + std::to_string(b) + " steps", block_steps,
+                "differs from the index's " + std::to_string(steps) + " (an interrupted save)");
+        if (b == 0) r.read("wall_force", std::span<double>(wf));
+        if (!overlaps) continue;
+        std::array<std::size_t, D> boff{}, bext{};
+        for (std::size_t a = 0; a < D; ++a) boff[a] = offsets[b * D + a], bext[a] = extents[b * D + a];
+        const std::size_t bnodes = bext[0] * bext[1] * (D == 3 ? bext[D - 1] : 1);
+        std::vector<Real> theirs(Q * bnodes);
+        r.read("populations", std::span<Real>(theirs));
+        const std::size_t z0 = D == 3 ? lo[D - 1] : 0, z1 = D == 3 ? hi[D - 1] : 1;
+        for (std::size_t i = 0; i < Q; ++i)
+          for (std::size_t z = z0; z < z1; ++z)
+            for (std::size_t y = lo[1]; y < hi[1]; ++y)
+              for (std::size_t x = lo[0]; x < hi[0]; ++x) {
+                const std::size_t bz = D == 3 ? z - boff[D - 1] : 0, mz = D == 3 ? z - off_[D - 1] : 0;
+                const Real v = theirs[i * bnodes + (x - boff[0]) + bext[0] * ((y - boff[1]) + bext[1] * bz)];
+                if (!std::isfinite(v))
+                  throw_invalid("checkpoint block " + std::to_string(b) + " populations", v,
+                                "must be finite");
+                pop[i * local_nodes() + (x - off_[0]) + n_[0] * ((y - off_[1]) + n_[1] * mz)] = v;
+                ++covered;
+              }
+      }
+      require(covered == Q * local_nodes(), "checkpoint blocks", blocks,
+              "do not cover this rank's block (the index's block table is inconsistent)");
+    } catch (...) {
+      error = std::current_exception();
+    }
+    agree_or_throw(error, "load");
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < Q; ++i)
+      for_each_node([&](std::size_t x, std::size_t y, std::size_t z) { a_[i][padded(x, y, z)] = pop[k++]; });
+    for (std::size_t f = 0; f < 2 * D; ++f)
+      for (std::size_t a = 0; a < D; ++a) wall_force_[f][a] = wf[f * D + a];
+    t_ = static_cast<std::size_t>(steps);
+  }
+
   /// The force the fluid exerted on the wall at the low (side 0) or high (side 1) end of `axis`
   /// in the last step, momentum exchange over the whole wall (the same on every rank).
   [[nodiscard]] std::array<double, D> wall_force(std::size_t axis, std::size_t side) const {
@@ -287,6 +410,38 @@ class distributed_fluid {
     coordinates ext{}, off{};
     block_of(r, ext, off);
     return ext[0] * ext[1] * (D == 3 ? ext[D - 1] : 1);
+  }
+
+  [[nodiscard]] static std::filesystem::path block_path(const std::filesystem::path& path, int rank) {
+    return path.string() + ".block" + std::to_string(rank);
+  }
+  template <class Writer>
+  void add_block_sections(Writer& w) const {
+    std::vector<std::uint64_t> off(D), ext(D);
+    for (std::size_t a = 0; a < D; ++a) off[a] = off_[a], ext[a] = n_[a];
+    w.add_scalar("steps", static_cast<std::uint64_t>(t_));
+    w.add_scalar("real_bytes", static_cast<std::uint64_t>(sizeof(Real)));
+    w.add("block_offset", off);
+    w.add("block_extent", ext);
+    std::vector<Real> pop(Q * local_nodes());
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < Q; ++i)
+      for_each_node([&](std::size_t x, std::size_t y, std::size_t z) { pop[k++] = a_[i][padded(x, y, z)]; });
+    w.add("populations", pop);
+    std::vector<double> wf;
+    for (const auto& face : wall_force_) wf.insert(wf.end(), face.begin(), face.end());
+    w.add("wall_force", wf);
+  }
+  /// Every rank learns whether any failed; each throws: its own error, or an io_error naming the
+  /// first rank that failed.
+  void agree_or_throw(const std::exception_ptr& error, const char* what) const {
+    const int mine = error ? rank_ : std::numeric_limits<int>::max();
+    int first = 0;
+    detail::mpi_check(MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm_), "MPI_Allreduce (checkpoint)");
+    if (first == std::numeric_limits<int>::max()) return;
+    if (error) std::rethrow_exception(error);
+    throw io_error(std::string("mrfluid: distributed_fluid checkpoint ") + what + " failed on rank " +
+                   std::to_string(first));
   }
 
   // ---- halo exchange ------------------------------------------------------------------------

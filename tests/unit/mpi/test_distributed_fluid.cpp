@@ -9,7 +9,9 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <map>
+#include <mrfluid/core/parallel.hpp>
 #include <mrfluid/lattice/D2Q9.hpp>
 #include <mrfluid/lattice/D3Q19.hpp>
 #include <mrfluid/lbm/bgk.hpp>
@@ -179,6 +181,64 @@ TEST_CASE("distributed_fluid: a rank grid that does not hold the ranks is refuse
   const std::array<std::size_t, 2> grid{std::size_t(size) + 1, 1};
   CHECK_THROWS_WITH_AS((mrfluid::distributed_fluid<mrfluid::D2Q9>(MPI_COMM_WORLD, p, {}, grid)),
                        doctest::Contains("ranks"), mrfluid::invalid_parameter);
+}
+
+TEST_CASE("distributed_fluid: a checkpoint restarts bit for bit on another rank count and grid") {
+  int size = 0;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  using fluid_t = mrfluid::distributed_fluid<mrfluid::D2Q9, mrfluid::trt>;
+  fluid_t::params p;
+  p.extent = {21, 13};
+  p.tau = 0.7;
+  p.body_force = {1e-5, 0.0};
+  p.boundary[1].walls = true;
+  p.boundary[1].upper_velocity = {0.04, 0.0};
+  // one file set per ctest run (the runs go side by side): the rank and thread counts name it
+  const std::string path = "distributed_fluid_np" + std::to_string(size) + "_t" +
+                           std::to_string(mrfluid::thread_count()) + ".ckpt";
+  fluid_t fluid(MPI_COMM_WORLD, p);
+  fluid.initialize([&](const auto& x) { return start<2>(x, p.extent); });
+  fluid.run(17);
+  fluid.save(path);
+  fluid.run(13);
+  const std::vector<double> reference = fluid.gather_populations();
+  const auto reference_wall = fluid.wall_force(1, 1);
+
+  // the same ranks with the grid turned (all along y), then rank 0 alone
+  {
+    fluid_t again(MPI_COMM_WORLD, p, {}, {1, std::size_t(size)});
+    again.load(path);
+    CHECK(again.steps_done() == 17);
+    again.run(13);
+    const std::vector<double> f = again.gather_populations();
+    if (world_rank() == 0) CHECK(f == reference);
+    // another grid adds the wall's links in another order: round-off only (see compare_with_serial)
+    for (std::size_t b = 0; b < 2; ++b)
+      CHECK(again.wall_force(1, 1)[b] == doctest::Approx(reference_wall[b]).epsilon(1e-10));
+  }
+  MPI_Comm alone = MPI_COMM_NULL;
+  MPI_Comm_split(MPI_COMM_WORLD, world_rank() == 0 ? 0 : MPI_UNDEFINED, 0, &alone);
+  if (alone != MPI_COMM_NULL) {
+    fluid_t single(alone, p);
+    single.load(path);
+    single.run(13);
+    CHECK(single.gather_populations() == reference);
+    MPI_Comm_free(&alone);
+  }
+
+  // a checkpoint of another extent is refused on every rank, and the fluid is left as it was
+  fluid_t::params q = p;
+  q.extent = {22, 13};
+  fluid_t other(MPI_COMM_WORLD, q);
+  const double mass = other.total_mass();
+  CHECK_THROWS_WITH_AS(other.load(path), doctest::Contains("checkpoint extent"), mrfluid::invalid_parameter);
+  CHECK(other.total_mass() == mass);
+  CHECK(other.steps_done() == 0);
+  MPI_Barrier(MPI_COMM_WORLD);
+  if (world_rank() == 0) {
+    std::remove(path.c_str());
+    for (int r = 0; r < size; ++r) std::remove((path + ".block" + std::to_string(r)).c_str());
+  }
 }
 
 int main(int argc, char** argv) {
