@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Static checks: the folder-level include graph has no cycle (scripts/check-layout.sh),
 # clang-format (no diff), cppcheck and clang-tidy over the library headers.
-# The headers are checked through a translation unit that includes the umbrella header, and one
+# The headers are checked through a translation unit that includes the umbrella header, one
 # that includes the scene-file headers (target mrfluid::scene, not in the umbrella: they need
-# nlohmann/json and CLI11).
+# nlohmann/json and CLI11), and one for the MPI headers (target mrfluid::mpi) when Open MPI is there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 status=0
@@ -24,11 +24,22 @@ trap 'rm -f "$tu" "$scene_tu"' EXIT
 echo '#include <mrfluid/plan/scene_command_line.hpp>' > "$scene_tu"
 echo 'int main() { return 0; }' >> "$scene_tu"
 
+mpi_tu=$(mktemp --suffix=.cpp)
+trap 'rm -f "$tu" "$scene_tu" "$mpi_tu"' EXIT
+tus=("$tu" "$scene_tu")
+mpi_flags=()
+if command -v mpicxx > /dev/null; then
+  echo '#include <mrfluid/mpi/distributed_fluid.hpp>' > "$mpi_tu"
+  echo 'int main() { return 0; }' >> "$mpi_tu"
+  tus+=("$mpi_tu")
+  for dir in $(mpicxx --showme:incdirs); do mpi_flags+=(-isystem "$dir"); done
+fi
+
 echo "lint: cppcheck"
 cppcheck --quiet --error-exitcode=1 --std=c++20 --language=c++ --enable=warning,performance,portability \
-  --inline-suppr --suppress=missingIncludeSystem -I include "$tu" "$scene_tu" || status=1
+  --inline-suppr --suppress=missingIncludeSystem -I include "${tus[@]}" || status=1
 
 echo "lint: clang-tidy"
-clang-tidy --quiet "$tu" "$scene_tu" -- -std=c++20 -Iinclude -isystem /usr/include/eigen3 || status=1
+clang-tidy --quiet "${tus[@]}" -- -std=c++20 -Iinclude -isystem /usr/include/eigen3 "${mpi_flags[@]}" || status=1
 
 exit $status
