@@ -11,6 +11,8 @@ per field and the charts.
   scripts/shear_sweep.py compare --out out/shear_sweep_tabulated [--against out/shear_sweep]
                                 [--label tabulated-mutual] [--against-label mutual]
                                 [--markdown docs/shear_sweep_models.md] [--charts docs/images]
+  scripts/shear_sweep.py contacts --out out/shear_sweep_tabulated --against out/shear_sweep
+                                [--gap 0.02] [--start particles.csv]
 
 Fields are multiples of the seed's H0 = 1.33e4 A/m. `run` skips every case with a summary.csv
 (finished cases are kept; an interrupted sweep resumes; with --keep DIR the small records of every
@@ -269,6 +271,41 @@ def compare(args):
     return 0
 
 
+def touching_pairs(path, box_x, gap):
+    """Pairs of spheres closer than gap R (surface to surface; periodic along x) in a particle file."""
+    xs = [(f(r, "x_m"), f(r, "y_m"), f(r, "radius_m")) for r in read_csv(path)]
+    count = 0
+    for i, (xi, yi, ri) in enumerate(xs):
+        for xj, yj, rj in xs[i + 1:]:
+            dx = xi - xj
+            dx -= box_x * round(dx / box_x)
+            count += math.hypot(dx, yi - yj) - ri - rj < gap * min(ri, rj)
+    return count
+
+
+def contacts(args):
+    """Touching pairs at the end of every case both sweeps ran (particles_final.csv of the runs)."""
+    import json
+    rows, box_x = [], None
+    for name in sorted(os.listdir(args.out)):
+        a, b = os.path.join(args.out, name), os.path.join(args.against, name)
+        if not all(os.path.exists(os.path.join(d, "particles_final.csv")) for d in (a, b)):
+            continue
+        with open(os.path.join(a, "scene.json")) as fs:
+            scene = json.load(fs)
+        box_x = scene["box_x"]
+        rows.append((f"{scene['field']:g}", f"{scene['shear_rate']:g}",
+                     touching_pairs(os.path.join(b, "particles_final.csv"), scene["box_x"], args.gap),
+                     touching_pairs(os.path.join(a, "particles_final.csv"), scene["box_x"], args.gap)))
+    print(f"| H₀ [A/m] | γ̇ [1/s] | touching pairs, {args.against_label} | touching pairs, {args.label} |")
+    print("|---|---|---|---|")
+    for row in sorted(rows, key=lambda r: (float(r[0]), float(r[1]))):
+        print("| " + " | ".join(str(v) for v in row) + " |")
+    if args.start and box_x is not None:
+        print(f"\nAt the start ({args.start}): {touching_pairs(args.start, box_x, args.gap)} touching pairs.")
+    return 0
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="command", required=True)
@@ -296,8 +333,15 @@ def main():
     c.add_argument("--markdown", default="docs/shear_sweep_models.md")
     c.add_argument("--charts", default="docs/images")
     c.add_argument("--fit-from", type=float, default=50)
+    t = sub.add_parser("contacts", help="touching pairs at the end of the cases two sweeps share")
+    t.add_argument("--out", required=True, help="a sweep's output folder (its runs, not --keep records)")
+    t.add_argument("--against", required=True)
+    t.add_argument("--label", default="tabulated-mutual")
+    t.add_argument("--against-label", default="mutual")
+    t.add_argument("--gap", type=float, default=0.02, help="touching: surface gap below gap x R")
+    t.add_argument("--start", help="the start's particle file, counted too")
     args = ap.parse_args()
-    return {"run": run, "report": report, "compare": compare}[args.command](args)
+    return {"run": run, "report": report, "compare": compare, "contacts": contacts}[args.command](args)
 
 
 if __name__ == "__main__":
