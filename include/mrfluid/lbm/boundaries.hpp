@@ -41,4 +41,21 @@ constexpr Real bounce_back_correction(
   return Real(2) * (L::template w<Real>)[i] * rho0 * cu / L::template cs2<Real>;
 }
 
+/// delta_i of every wall face (index 2 axis + side, side 0 the low end) for every direction i;
+/// zero for the faces of periodic axes.
+template <Lattice L, class Real>
+constexpr std::array<std::array<Real, static_cast<std::size_t>(L::q)>, 2 * static_cast<std::size_t>(L::d)>
+wall_corrections(const std::array<axis_boundary<L::d, Real>, static_cast<std::size_t>(L::d)>& boundary,
+                 Real rho0) noexcept {
+  std::array<std::array<Real, static_cast<std::size_t>(L::q)>, 2 * static_cast<std::size_t>(L::d)> delta{};
+  for (std::size_t a = 1; a < static_cast<std::size_t>(L::d); ++a) {
+    if (!boundary[a].walls) continue;
+    for (std::size_t i = 0; i < static_cast<std::size_t>(L::q); ++i) {
+      delta[2 * a][i] = bounce_back_correction<L>(i, rho0, boundary[a].lower_velocity);
+      delta[2 * a + 1][i] = bounce_back_correction<L>(i, rho0, boundary[a].upper_velocity);
+    }
+  }
+  return delta;
+}
+
 }  // namespace mrfluid

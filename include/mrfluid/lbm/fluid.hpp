@@ -64,6 +64,7 @@
 #include "mrfluid/lbm/equilibrium.hpp"
 #include "mrfluid/lbm/forcing.hpp"
 #include "mrfluid/lbm/macroscopic.hpp"
+#include "mrfluid/lbm/node_collision.hpp"
 #include "mrfluid/lbm/populations.hpp"
 #include "mrfluid/lbm/streaming.hpp"
 
@@ -132,14 +133,8 @@ class lattice_fluid {
         collision_(std::move(collision)),
         a_(Q, n_) {
     if constexpr (!in_place) b_ = population_storage<Real>(Q, n_);
-    for (std::size_t a = 1; a < D; ++a) {
-      if (!p_.boundary[a].walls) continue;
-      has_walls_ = true;
-      for (std::size_t i = 0; i < Q; ++i) {
-        delta_[2 * a][i] = bounce_back_correction<L>(i, p_.rho0, p_.boundary[a].lower_velocity);
-        delta_[2 * a + 1][i] = bounce_back_correction<L>(i, p_.rho0, p_.boundary[a].upper_velocity);
-      }
-    }
+    delta_ = wall_corrections<L>(p_.boundary, p_.rho0);
+    for (std::size_t a = 1; a < D; ++a) has_walls_ = has_walls_ || p_.boundary[a].walls;
     force_on_ = std::any_of(p_.body_force.begin(), p_.body_force.end(), [](Real v) { return v != Real(0); });
     if constexpr (requires { collision_.prepare(omega_); }) collision_.prepare(omega_);
     initialize_uniform(p_.rho0, vector{});
@@ -480,16 +475,6 @@ class lattice_fluid {
     return std::size_t(x < 0 ? x + nx : (x >= nx ? x - nx : x));
   }
 
-  /// The policy's unforced entry point when the force is zero and it has one, else collide(ctx, f).
-  template <bool Force, class C, class Ctx>
-  MRFLUID_ALWAYS_INLINE static void apply(C& c, const Ctx& ctx, std::array<Real, Q>& f) {
-    if constexpr (!Force && requires { c.collide(ctx, f, std::false_type{}); }) {
-      c.collide(ctx, f, std::false_type{});  // optional unforced entry point
-    } else {
-      c.collide(ctx, f);
-    }
-  }
-
   /// Where a node's context cell comes from: none (plain step, or a plain stretch: coll is the
   /// policy's plain() collision), the field's cell(node), or its run_cell(slot) (a uniform run).
   enum class cell_source { none, field, run };
@@ -525,26 +510,16 @@ class lattice_fluid {
   template <bool Force, cell_source Source, class C, class Field>
   MRFLUID_ALWAYS_INLINE void collide_node(C& coll, std::size_t node, std::size_t slot, std::array<Real, Q>& f,
                                           const vector& force, Real omega, Field& nodes) {
-    Real rho;
-    vector j;
-    moments<L>(f, rho, j);
     using cell = cell_t<Field, Source>;
-    collision_context<L, Real, cell> ctx{node, rho, {}, {}, omega, {}};
+    cell c{};
     if constexpr (std::is_same_v<cell, no_cell>) {
       (void)slot;
     } else if constexpr (Source == cell_source::field) {
-      ctx.cell = nodes.cell(node);
+      c = nodes.cell(node);
     } else {
-      ctx.cell = nodes.run_cell(slot);
+      c = nodes.run_cell(slot);
     }
-    const Real inv = Real(1) / rho;
-    if constexpr (Force) {
-      ctx.force = force;
-      unroll<D>([&](auto a) { ctx.u[a] = (j[a] + Real(0.5) * force[a]) * inv; });
-    } else {
-      unroll<D>([&](auto a) { ctx.u[a] = j[a] * inv; });
-    }
-    apply<Force>(coll, ctx, f);
+    collide_populations<Force, L>(coll, node, c, f, force, omega);
   }
 
   /// Per-row addressing: f_i = src_i[x - cx_i] (+ radd_i), dst_i[x + cx_i] = f_i* (+ wadd_i), with

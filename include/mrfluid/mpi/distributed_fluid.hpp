@@ -65,6 +65,7 @@
 #include "mrfluid/lbm/equilibrium.hpp"
 #include "mrfluid/lbm/fluid.hpp"
 #include "mrfluid/lbm/macroscopic.hpp"
+#include "mrfluid/lbm/node_collision.hpp"
 #include "mrfluid/lbm/populations.hpp"
 #include "mrfluid/mpi/block_split.hpp"
 
@@ -126,14 +127,8 @@ class distributed_fluid {
     const std::size_t nodes = padded_[0] * padded_[1] * padded_[2];
     a_ = population_storage<Real>(Q, nodes);
     b_ = population_storage<Real>(Q, nodes);
-    for (std::size_t a = 1; a < D; ++a) {
-      if (!p_.boundary[a].walls) continue;
-      has_walls_ = true;
-      for (std::size_t i = 0; i < Q; ++i) {
-        delta_[2 * a][i] = bounce_back_correction<L>(i, p_.rho0, p_.boundary[a].lower_velocity);
-        delta_[2 * a + 1][i] = bounce_back_correction<L>(i, p_.rho0, p_.boundary[a].upper_velocity);
-      }
-    }
+    delta_ = wall_corrections<L>(p_.boundary, p_.rho0);
+    for (std::size_t a = 1; a < D; ++a) has_walls_ = has_walls_ || p_.boundary[a].walls;
     force_on_ = std::any_of(p_.body_force.begin(), p_.body_force.end(), [](Real v) { return v != Real(0); });
     if constexpr (requires { collision_.prepare(omega_); }) collision_.prepare(omega_);
     make_neighbours();
@@ -698,23 +693,8 @@ class distributed_fluid {
         f[i] = src[i][x - cx];
         if constexpr (Wall) f[i] += radd[i];
       });
-      // lattice_fluid's collide_node for a node without a field, operation for operation
-      Real rho;
-      vector j;
-      moments<L>(f, rho, j);
-      collision_context<L, Real> ctx{node0 + std::size_t(x), rho, {}, {}, omega, {}};
-      const Real inv = Real(1) / rho;
-      if constexpr (Force) {
-        ctx.force = force;
-        unroll<D>([&](auto a) { ctx.u[a] = (j[a] + Real(0.5) * force[a]) * inv; });
-      } else {
-        unroll<D>([&](auto a) { ctx.u[a] = j[a] * inv; });
-      }
-      if constexpr (!Force && requires { coll.collide(ctx, f, std::false_type{}); }) {
-        coll.collide(ctx, f, std::false_type{});
-      } else {
-        coll.collide(ctx, f);
-      }
+      collide_populations<Force, L>(coll, node0 + std::size_t(x), no_cell{}, f, force,
+                                    omega);  // lattice_fluid's
       unroll<Q>([&](auto i) { dst[i][x] = f[i]; });
     }
   }
