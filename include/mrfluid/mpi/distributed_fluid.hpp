@@ -120,8 +120,6 @@ class distributed_fluid {
       coord_[a] = std::size_t(c[a]);
       n_[a] = split_.extent(a, coord_[a]);
       off_[a] = split_.offset(a, coord_[a]);
-      detail::mpi_check(MPI_Cart_shift(comm_, int(a), 1, &neighbour_[a][0], &neighbour_[a][1]),
-                        "MPI_Cart_shift");
     }
     padded_ = {n_[0] + 2, n_[1] + 2, D == 3 ? n_[D - 1] + 2 : 1};
     const std::size_t nodes = padded_[0] * padded_[1] * padded_[2];
@@ -141,20 +139,27 @@ class distributed_fluid {
   }
 
   // ---- set-up -------------------------------------------------------------------------------
-  /// Every node of this rank's block to equilibrium at fn(global coordinates); resets the clock.
+  /// Collective: every node of each rank's block to equilibrium at fn(global coordinates); resets
+  /// the clock. A bad density on any rank throws on every rank (invalid_parameter on its own).
   template <class Fn>
   void initialize(Fn&& fn) {
-    for_each_node([&](std::size_t x, std::size_t y, std::size_t z) {
-      coordinates g{};
-      g[0] = off_[0] + x, g[1] = off_[1] + y;
-      if constexpr (D == 3) g[2] = off_[2] + z;
-      const state s = fn(g);
-      require(s.rho > Real(0) && std::isfinite(s.rho), "initial density", s.rho,
-              "must be positive and finite");
-      const auto feq = equilibria<L>(s.rho, s.u);
-      const std::size_t n = padded(x, y, z);
-      for (std::size_t i = 0; i < Q; ++i) a_[i][n] = feq[i];
-    });
+    std::exception_ptr error;
+    try {
+      for_each_node([&](std::size_t x, std::size_t y, std::size_t z) {
+        coordinates g{};
+        g[0] = off_[0] + x, g[1] = off_[1] + y;
+        if constexpr (D == 3) g[2] = off_[2] + z;
+        const state s = fn(g);
+        require(s.rho > Real(0) && std::isfinite(s.rho), "initial density", s.rho,
+                "must be positive and finite");
+        const auto feq = equilibria<L>(s.rho, s.u);
+        const std::size_t n = padded(x, y, z);
+        for (std::size_t i = 0; i < Q; ++i) a_[i][n] = feq[i];
+      });
+    } catch (...) {
+      error = std::current_exception();
+    }
+    agree_or_throw(error, "initialize");
     t_ = 0;
     wall_force_ = {};
   }
@@ -223,7 +228,7 @@ class distributed_fluid {
     for (int r = 0; r < size; ++r) {
       coordinates ext{}, off{};
       block_of(r, ext, off);
-      const std::size_t nz = D == 3 ? ext[D - 1] : 1, block = ext[0] * ext[1] * nz;
+      const std::size_t nz = D == 3 ? ext[D - 1] : 1;
       std::size_t m = std::size_t(displs[std::size_t(r)]);
       for (std::size_t i = 0; i < Q; ++i)
         for (std::size_t z = 0; z < nz; ++z)
@@ -233,7 +238,6 @@ class distributed_fluid {
               const std::size_t n = off[0] + x + p_.extent[0] * (off[1] + y + p_.extent[1] * gz);
               out[i * global + n] = all[m++];
             }
-      (void)block;
     }
     return out;
   }
@@ -427,16 +431,44 @@ class distributed_fluid {
     for (const auto& face : wall_force_) wf.insert(wf.end(), face.begin(), face.end());
     w.add("wall_force", wf);
   }
-  /// Every rank learns whether any failed; each throws: its own error, or an io_error naming the
-  /// first rank that failed.
+  /// Collective: every rank learns whether any failed. The first rank that failed rethrows its
+  /// error; every other rank throws the same type (invalid_parameter, io_error, or runtime_error)
+  /// with that rank's message, prefixed with its number, so a catch works the same on all ranks.
   void agree_or_throw(const std::exception_ptr& error, const char* what) const {
     const int mine = error ? rank_ : std::numeric_limits<int>::max();
     int first = 0;
-    detail::mpi_check(MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm_), "MPI_Allreduce (checkpoint)");
+    detail::mpi_check(MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm_), "MPI_Allreduce (agreement)");
     if (first == std::numeric_limits<int>::max()) return;
-    if (error) std::rethrow_exception(error);
-    throw io_error(std::string("mrfluid: distributed_fluid checkpoint ") + what + " failed on rank " +
-                   std::to_string(first));
+    int kind = 0;  // 1 invalid_parameter, 2 io_error, 0 anything else
+    std::string message, parameter;
+    if (rank_ == first) {
+      try {
+        std::rethrow_exception(error);
+      } catch (const invalid_parameter& e) {
+        kind = 1, message = e.what(), parameter = e.parameter();
+      } catch (const io_error& e) {
+        kind = 2, message = e.what();
+      } catch (const std::exception& e) {
+        message = e.what();
+      } catch (...) {
+        message = "an unknown exception";
+      }
+    }
+    detail::mpi_check(MPI_Bcast(&kind, 1, MPI_INT, first, comm_), "MPI_Bcast (agreement)");
+    const auto share = [&](std::string& text) {
+      int length = int(text.size());
+      detail::mpi_check(MPI_Bcast(&length, 1, MPI_INT, first, comm_), "MPI_Bcast (agreement)");
+      text.resize(std::size_t(length));
+      detail::mpi_check(MPI_Bcast(text.data(), length, MPI_CHAR, first, comm_), "MPI_Bcast (agreement)");
+    };
+    share(message);
+    share(parameter);
+    if (rank_ == first) std::rethrow_exception(error);
+    const std::string text = std::string("mrfluid: distributed_fluid: ") + what + " failed on rank " +
+                             std::to_string(first) + ": " + message;
+    if (kind == 1) throw invalid_parameter(parameter, text);
+    if (kind == 2) throw io_error(text);
+    throw std::runtime_error(text);
   }
 
   // ---- halo exchange ------------------------------------------------------------------------
@@ -790,7 +822,6 @@ class distributed_fluid {
   MPI_Comm comm_ = MPI_COMM_NULL;
   int rank_ = 0;
   coordinates coord_{}, n_{}, off_{};
-  std::array<std::array<int, 2>, D> neighbour_{};
   std::array<std::size_t, 3> padded_{};
   population_storage<Real> a_, b_;
   std::vector<neighbour> neighbours_;

@@ -173,6 +173,26 @@ TEST_CASE("distributed_fluid: an unstable run stops on every rank with the seria
   CHECK(message.find("distributed_fluid: density rho") != std::string::npos);
 }
 
+TEST_CASE("distributed_fluid: a bad start on one block is refused on every rank") {
+  mrfluid::lattice_fluid<mrfluid::D2Q9>::params p;
+  p.extent = {16, 12};
+  mrfluid::distributed_fluid<mrfluid::D2Q9> fluid(MPI_COMM_WORLD, p);
+  // only the node (15, 11) is bad: every rank throws invalid_parameter naming the parameter (the
+  // others also name the rank that holds the node)
+  const auto bad = [](const std::array<std::size_t, 2>& x) {
+    return mrfluid::node_state<2, double>{x[0] == 15 && x[1] == 11 ? -1.0 : 1.0, {0.0, 0.0}};
+  };
+  try {
+    fluid.initialize(bad);
+    CHECK(false);  // must not get here
+  } catch (const mrfluid::invalid_parameter& e) {
+    CHECK(e.parameter() == "initial density");
+    CHECK(std::string(e.what()).find("must be positive") != std::string::npos);
+  }
+  fluid.step();  // every rank is still in step: no collective is left hanging
+  CHECK(fluid.steps_done() == 1);
+}
+
 TEST_CASE("distributed_fluid: a rank grid that does not hold the ranks is refused, naming it") {
   int size = 0;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
