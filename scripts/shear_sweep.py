@@ -111,9 +111,19 @@ def f(r, k):
     return float(r[k])
 
 
+STEADY_TOLERANCE = 0.05  # the sweeps' steady_tolerance (mr_shear_cell's default)
+
+
+def holds(r):
+    """Steady, and the plateau still holds: no block since off it by more than twice the tolerance
+    (observe/plateau.hpp, holds()). Records written before holds() existed say steady = 1 for a
+    plateau that drifted later; the spread they record tells."""
+    return r.get("steady") == "1" and f(r, "plateau_spread") <= 2 * STEADY_TOLERANCE
+
+
 def stress(r):
-    """A case's stress: the plateau when one was found, else the mean over the averaged range."""
-    return f(r, "plateau_stress_Pa") if r.get("steady") == "1" else f(r, "mean_stress_Pa")
+    """A case's stress: the plateau when one holds, else the mean over the averaged range."""
+    return f(r, "plateau_stress_Pa") if holds(r) else f(r, "mean_stress_Pa")
 
 
 def read_cases(out):
@@ -138,7 +148,7 @@ def report(args):
                     "apparent_viscosity_Pa_s", "stress_over_magnetic_stress", "steps", "wall_s"])
         for r in rows:
             s = stress(r)
-            w.writerow([r["field_A_m"], r["shear_rate_1_s"], r["mason_number"], s, r["steady"],
+            w.writerow([r["field_A_m"], r["shear_rate_1_s"], r["mason_number"], s, int(holds(r)),
                         r["steady_from_strain"], s / f(r, "shear_rate_1_s"),
                         s * f(r, "stress_over_magnetic_stress") / f(r, "mean_stress_Pa"), r["steps"], r["wall_s"]])
     fields = sorted({f(r, "field_A_m") for r in rows})
@@ -151,7 +161,7 @@ def report(args):
         for r in rows:
             s = stress(r)
             ratio_m = f(r, "stress_over_magnetic_stress") * s / f(r, "mean_stress_Pa")
-            steady = f"{f(r, 'steady_from_strain'):.2g}" if r["steady"] == "1" else "not steady"
+            steady = f"{f(r, 'steady_from_strain'):.2g}" if holds(r) else "not steady"
             md.write(f"| {f(r, 'field_A_m'):.4g} | {f(r, 'shear_rate_1_s'):g} | {f(r, 'mason_number'):.3g} | {s:.4g} "
                      f"| {steady} | {s / f(r, 'eta_gamma_dot_Pa'):.3g} | {ratio_m:.4g} | {f(r, 'steps'):.3g} "
                      f"| {f(r, 'wall_s'):.0f} |\n")

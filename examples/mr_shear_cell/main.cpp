@@ -151,13 +151,17 @@ double run_cell(const scene_plan& plan, const cell_options& o, const std::option
               sigma / eta_gd);
   std::printf("  sigma / (mu_f beta^2 H0^2) = %.4g at Mn = %.4g\n", sigma / sigma_m,
               mason_number(sc.viscosity, gd, sc.mu_f, sc.beta(), sc.field));
-  if (plateau.steady()) {
+  if (plateau.holds()) {
     std::printf(
         "  steady (blocks of %.3g strain, %d within %.3g): from strain %.3g, plateau %.4g Pa (block means "
-        "within "
-        "%.2g %%)\n",
+        "within %.2g %%)\n",
         o.steady.block, o.steady.blocks, o.steady.tolerance, plateau.steady_from(), plateau.mean(),
         100 * plateau.spread());
+  } else if (plateau.steady()) {  // settled once, then moved on (observe/plateau.hpp, holds)
+    std::printf(
+        "  NOT steady: a plateau of %.4g Pa from strain %.3g did not hold (a block mean since is %.2g %% "
+        "off it, more than twice the tolerance %.3g): shear further\n",
+        plateau.mean(), plateau.steady_from(), 100 * plateau.spread(), o.steady.tolerance);
   } else {
     std::printf("  NOT steady by strain %.3g (blocks of %.3g strain, %d within %.3g): shear further\n",
                 o.strain, o.steady.block, o.steady.blocks, o.steady.tolerance);
@@ -169,7 +173,7 @@ double run_cell(const scene_plan& plan, const cell_options& o, const std::option
          "spread\n";
   sum << gd << ',' << sc.field << ',' << mason_number(sc.viscosity, gd, sc.mu_f, sc.beta(), sc.field) << ','
       << (loaded ? 0 : o.chains) << ',' << sc.particles << ',' << o.strain << ',' << sigma << ',' << eta_gd
-      << ',' << sigma / sigma_m << ',' << steps << ',' << wall << ',' << (plateau.steady() ? 1 : 0) << ','
+      << ',' << sigma / sigma_m << ',' << steps << ',' << wall << ',' << (plateau.holds() ? 1 : 0) << ','
       << plateau.steady_from() << ',' << plateau.mean() << ',' << plateau.spread() << '\n';
   sum.commit();
   return sigma;

@@ -7,7 +7,12 @@
 // of blocks k .. k + blocks - 1 all lie within tolerance x |their mean| of their mean. From then on
 // the plateau value is the mean of every closed block since block k, and its scatter the largest
 // relative deviation of those block means from it. Steadiness is latched: a later excursion shows
-// in spread(), not by un-detecting.
+// in spread(), not by un-detecting. holds() says whether the plateau still holds: steady, and no
+// block mean since has left the plateau value by more than twice the tolerance. (The detection lets
+// each of its blocks lie within the tolerance of their mean, so two windows that both pass can
+// differ by up to twice that; a block beyond it belongs to no plateau the criterion accepts.) A
+// signal that settled and then moved on, such as a stress that rests at one level and then climbs,
+// is steady() but does not hold().
 //
 //   plateau_detector<> d({0.5, 4, 0.05});  // blocks of 0.5 strain, 4 of them within 5 %
 //   while (...) { s.step(); d.add(s.time() * gamma_dot, plate_shear_stress(s).total()); }
@@ -76,6 +81,8 @@ class plateau_detector {
     for (std::size_t k = first_; k < means_.size(); ++k) d = std::max(d, std::abs(means_[k] - m));
     return d / std::abs(m);
   }
+  /// steady() and spread() <= 2 tolerance: the plateau found still describes every block since.
+  [[nodiscard]] bool holds() const noexcept { return steady() && spread() <= Real(2) * prm_.tolerance; }
   /// The means of the closed blocks, in order.
   [[nodiscard]] const std::vector<Real>& block_means() const noexcept { return means_; }
   [[nodiscard]] const params& parameters() const noexcept { return prm_; }

@@ -41,6 +41,24 @@ TEST_CASE("plateau: a ramp never settles; a strict tolerance waits for the trans
   CHECK(strict.mean() == doctest::Approx(10).epsilon(0.002));
 }
 
+TEST_CASE("plateau: a signal that rests and then climbs is steady but no longer holds") {
+  // 10 for x < 0.5, then a ramp to 90 at x = 1 (the shape of a sheared structure that holds at
+  // first and then loads up): blocks of 0.1, 4 within 5 %, latch on the rest at x = 0
+  mrfluid::plateau_detector<> d({0.1, 4, 0.05});
+  for (int k = 0; k <= 1000; ++k) {
+    const double x = k * 1e-3;
+    d.add(x, x < 0.5 ? 10.0 : 10.0 + 160.0 * (x - 0.5));
+  }
+  CHECK(d.steady());
+  CHECK(d.steady_from() == doctest::Approx(0.0));
+  CHECK(d.spread() > 1.0);  // the last block's mean is far above the plateau's
+  CHECK_FALSE(d.holds());
+  // a plateau that stays within the tolerance holds
+  mrfluid::plateau_detector<> flat({0.1, 4, 0.05});
+  for (int k = 0; k <= 1000; ++k) flat.add(k * 1e-3, 10.0 + 0.2 * std::sin(0.05 * k));
+  CHECK(flat.holds());
+}
+
 TEST_CASE("plateau: bad parameters and samples are refused by name") {
   CHECK_THROWS_AS(plateau_detector<>({0.0, 4, 0.05}), invalid_parameter);
   CHECK_THROWS_AS(plateau_detector<>({0.5, 1, 0.05}), invalid_parameter);
