@@ -198,11 +198,7 @@ class distributed_fluid {
   /// node x + nx (y + ny z) (lattice_fluid::save's "populations" layout with two_lattice); empty on
   /// the other ranks.
   [[nodiscard]] std::vector<Real> gather_populations(int root = 0) const {
-    const std::size_t local = local_nodes();
-    std::vector<Real> mine(Q * local);
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < Q; ++i)
-      for_each_node([&](std::size_t x, std::size_t y, std::size_t z) { mine[k++] = a_[i][padded(x, y, z)]; });
+    const std::vector<Real> mine = block_populations();
     int size = 0;
     MPI_Comm_size(comm_, &size);
     std::vector<int> counts, displs;
@@ -388,6 +384,14 @@ class distributed_fluid {
     const std::ptrdiff_t zz = D == 3 ? z + 1 : 0;
     return std::size_t((x + 1) + std::ptrdiff_t(padded_[0]) * ((y + 1) + std::ptrdiff_t(padded_[1]) * zz));
   }
+  /// This block's post-collision populations, direction-major, x fastest (no ghosts).
+  [[nodiscard]] std::vector<Real> block_populations() const {
+    std::vector<Real> pop(Q * local_nodes());
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < Q; ++i)
+      for_each_node([&](std::size_t x, std::size_t y, std::size_t z) { pop[k++] = a_[i][padded(x, y, z)]; });
+    return pop;
+  }
   [[nodiscard]] std::size_t local_nodes() const noexcept { return n_[0] * n_[1] * (D == 3 ? n_[D - 1] : 1); }
   template <class F>
   void for_each_node(F&& f) const {
@@ -422,11 +426,7 @@ class distributed_fluid {
     w.add_scalar("real_bytes", static_cast<std::uint64_t>(sizeof(Real)));
     w.add("block_offset", off);
     w.add("block_extent", ext);
-    std::vector<Real> pop(Q * local_nodes());
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < Q; ++i)
-      for_each_node([&](std::size_t x, std::size_t y, std::size_t z) { pop[k++] = a_[i][padded(x, y, z)]; });
-    w.add("populations", pop);
+    w.add("populations", block_populations());
     std::vector<double> wf;
     for (const auto& face : wall_force_) wf.insert(wf.end(), face.begin(), face.end());
     w.add("wall_force", wf);
@@ -477,6 +477,7 @@ class distributed_fluid {
   struct neighbour {
     std::array<int, D> offset{};
     int rank = MPI_PROC_NULL;  ///< MPI_PROC_NULL beyond a wall
+    int from = MPI_PROC_NULL;  ///< the block at -offset, whose message this one receives
     int tag = 0;
     std::vector<std::size_t> directions;
     std::vector<Real> send, recv;  ///< sized once: no allocation in a step
@@ -526,6 +527,11 @@ class distributed_fluid {
       nb.recv.resize(count);
       neighbours_.push_back(std::move(nb));
     }
+    for (neighbour& nb : neighbours_) {  // the sets of offsets and of their opposites are the same
+      std::array<int, D> back{};
+      for (std::size_t a = 0; a < D; ++a) back[a] = -nb.offset[a];
+      nb.from = rank_at(back);
+    }
     requests_.resize(2 * neighbours_.size());
   }
 
@@ -557,11 +563,8 @@ class distributed_fluid {
     std::size_t r = 0;
     for (neighbour& nb : neighbours_) {
       // from the block at -offset, which sent with this offset's tag
-      std::array<int, D> back{};
-      for (std::size_t a = 0; a < D; ++a) back[a] = -nb.offset[a];
-      const int from = rank_at(back);
-      detail::mpi_check(MPI_Irecv(nb.recv.data(), int(nb.recv.size()), detail::mpi_real<Real>(), from, nb.tag,
-                                  comm_, &requests_[r++]),
+      detail::mpi_check(MPI_Irecv(nb.recv.data(), int(nb.recv.size()), detail::mpi_real<Real>(), nb.from,
+                                  nb.tag, comm_, &requests_[r++]),
                         "MPI_Irecv (halo)");
     }
     for (neighbour& nb : neighbours_) {
@@ -580,9 +583,7 @@ class distributed_fluid {
     detail::mpi_check(MPI_Waitall(int(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE),
                       "MPI_Waitall");
     for (neighbour& nb : neighbours_) {
-      std::array<int, D> back{};
-      for (std::size_t a = 0; a < D; ++a) back[a] = -nb.offset[a];
-      if (rank_at(back) == MPI_PROC_NULL) continue;  // a wall: its links bounce back, no ghost is read
+      if (nb.from == MPI_PROC_NULL) continue;  // a wall: its links bounce back, no ghost is read
       std::size_t k = 0;
       for (const std::size_t i : nb.directions) {
         Real* dst = a_[i];
@@ -590,7 +591,7 @@ class distributed_fluid {
       }
     }
   }
-  /// The rank of the neighbour at offset o (MPI_PROC_NULL beyond a wall).
+  /// The rank of the neighbour at offset o (MPI_PROC_NULL beyond a wall); set-up only.
   [[nodiscard]] int rank_at(const std::array<int, D>& o) const noexcept {
     for (const neighbour& nb : neighbours_)
       if (nb.offset == o) return nb.rank;
