@@ -128,6 +128,14 @@ int run(char** argv) {
   for (long k = 0; k < warmup; ++k) sys.step();
   const std::size_t contact_rebuilds0 = sys.dem().neighbours().rebuilds(),
                     magnetic_rebuilds0 = magnetic_rebuilds();
+  const auto solver_iterations = [&sys] {
+    if constexpr (stepper_t::has_magnetism) {
+      return double(sys.magnetism().iterations());
+    } else {
+      return 0.0;
+    }
+  };
+  const double iterations0 = solver_iterations();
   double contacts = 0;
   const auto t0 = std::chrono::steady_clock::now();
   for (long k = 0; k < steps; ++k) {
@@ -146,10 +154,11 @@ int run(char** argv) {
   const double n = double(q.size()), timed = double(std::max(steps, 1L));
   std::printf(
       "dt %.17g\nparticle_steps_per_s %.6g\nseconds %.6g\ncontacts_per_particle %.4g\n"
-      "magnetic_pairs_per_particle %.4g %.4g\ncontact_rebuilds %zu\nmagnetic_rebuilds %zu\nmoment %.17g\n",
+      "magnetic_pairs_per_particle %.4g %.4g\ncontact_rebuilds %zu\nmagnetic_rebuilds %zu\nmoment %.17g\n"
+      "solver_iterations_per_step %.4g\n",
       h, seconds > 0 ? n * double(steps) / seconds : 0.0, seconds, contacts / (timed * n), pairs_start,
       pairs_per_particle(q, box), sys.dem().neighbours().rebuilds() - contact_rebuilds0,
-      magnetic_rebuilds() - magnetic_rebuilds0, moment);
+      magnetic_rebuilds() - magnetic_rebuilds0, moment, (solver_iterations() - iterations0) / timed);
   return 0;
 }
 

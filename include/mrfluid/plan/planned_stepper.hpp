@@ -2,7 +2,8 @@
 // (plan/planned_components.hpp): the planned box, Hertz contacts with the softened modulus (and
 // rigid plates in a shear cell), the planned DEM parameters, the planned lattice (streamed in
 // place), central differences and the planned DEM sub-step; in a shear cell the magnetism is
-// periodic across the plates unless the plan says otherwise (plan_choices::magnetism_across_plates).
+// periodic across the plates unless the plan says otherwise (plan_choices::magnetism_across_plates),
+// and the fluid starts at rest or in the plates' Couette profile (plan_choices::start_fluid).
 //
 //   with_planned_collision(plan, [&]<class Psm>(std::type_identity<Psm>) {
 //     auto s = make_planned_stepper<Psm>(plan, random_planned_particles<2>(plan, seed), magnet);
@@ -27,6 +28,28 @@ template <int Dim, class Psm, class Magnet, class Law = hertz<double>>
 using planned_stepper_t = coupled_stepper<std::conditional_t<Dim == 2, D2Q9, D3Q19>, Psm, Law, Magnet,
                                           central_difference, resolved_lattice, double, aa_pattern>;
 
+/// Sets the fluid of a shear cell to its plates' steady Couette profile: at every node the
+/// equilibrium at rho0 and u_x = v_wall (y + 1/2) / n_y (half-way bounce-back puts the plates half a
+/// node beyond the first and last rows), with the plates' velocities taken from the lattice's
+/// boundary parameters. Only the equilibrium is set: the viscous stress's non-equilibrium part
+/// builds up within a few tau steps, which the start-up of any observer's average covers.
+template <class Fluid>
+void start_in_couette_profile(Fluid& fluid) {
+  constexpr std::size_t D = Fluid::D;
+  using real = typename Fluid::real;
+  const auto& b = fluid.parameters().boundary[D - 1];
+  require(b.walls, "fluid.boundary (last axis)", "periodic", "needs walls for a Couette profile");
+  const auto n = static_cast<double>(fluid.extent()[D - 1]);
+  fluid.initialize([&](const typename Fluid::coordinates& x) {
+    const double s = (static_cast<double>(x[D - 1]) + 0.5) / n;  // 0 at the lower plate, 1 at the upper
+    typename Fluid::state st{fluid.parameters().rho0, {}};
+    for (std::size_t a = 0; a < D; ++a)
+      st.u[a] = static_cast<real>((1 - s) * static_cast<double>(b.lower_velocity[a]) +
+                                  s * static_cast<double>(b.upper_velocity[a]));
+    return st;
+  });
+}
+
 /// Builds the planned resolved scene with these particles and this magnetic model. A frictional
 /// plan needs Law = planned_frictional_law_t<double> (refused with Hertz, not dropped).
 template <class Psm, class Law = hertz<double>, int Dim, class Magnet>
@@ -42,6 +65,8 @@ template <class Psm, class Law = hertz<double>, int Dim, class Magnet>
   stepper_t s(typename stepper_t::fluid_type(planned_fluid_params<Dim>(plan)), plan.units(), std::move(dem),
               std::move(magnet), plan.dem_time_step * (1 + 1e-12));
   if (plan.scene.shear_rate > 0 && plan.magnetism_across_plates) s.set_magnetism_fully_periodic();
+  if (plan.scene.shear_rate > 0 && plan.start_fluid == fluid_start::couette)
+    start_in_couette_profile(s.fluid());
   return s;
 }
 

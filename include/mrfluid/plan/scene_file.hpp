@@ -151,6 +151,7 @@ inline void require_all_used(const scene_settings& s) {
       {"collision", "automatic | bgk_seed | trt_seed | bgk_superposition | trt_superposition", "bgk_seed"},
       {"acceleration", "time step / the seed's step; 0: the largest the bounds allow", "0"},
       {"magnetism_across_plates", "periodic | walls (a shear cell's magnetism)", "periodic"},
+      {"fluid_start", "rest | couette (a shear cell's fluid at the start)", "rest"},
       {"particle_reynolds", "bound on Re_p", "0.05"},
       {"channel_reynolds", "bound on Re_W of a shear cell", "0.5"},
       {"mach", "bound on the lattice Mach number", "0.05"},
@@ -225,6 +226,11 @@ struct scene_request {
       throw invalid_parameter("magnetism_across_plates",
                               "mrfluid: magnetism_across_plates = '" + m + "' (periodic or walls)");
     r.choices.magnetism_across_plates = m == "periodic";
+  }
+  if (const auto f = take_word(s, "fluid_start"); !f.empty()) {
+    if (f != "rest" && f != "couette")
+      throw invalid_parameter("fluid_start", "mrfluid: fluid_start = '" + f + "' (rest or couette)");
+    r.choices.start_fluid = f == "couette" ? fluid_start::couette : fluid_start::rest;
   }
   if (const auto m = take_word(s, "model"); !m.empty()) {
     const std::map<std::string, magnetic_choice> names{

@@ -61,6 +61,14 @@ class plan_infeasible : public invalid_parameter {
 enum class duration_unit { seconds, magnetic_times, strain };
 enum class hydrodynamics_choice { automatic, resolved, free_draining };
 enum class magnetic_choice { automatic, fixed, mutual, tabulated, tabulated_mutual };
+/// How the fluid of a shear cell starts: at rest (the plate's momentum diffuses across the gap in
+/// Re_W strain units, which the channel-Reynolds bound keeps short), or in the plates' steady
+/// Couette profile u_x = gamma_dot y, so that only the particles' own disturbances relax (at the
+/// particle scale, in Re_p strain units): docs/planning.md measures what this allows.
+enum class fluid_start { rest, couette };
+[[nodiscard]] constexpr const char* to_string(fluid_start f) noexcept {
+  return f == fluid_start::couette ? "couette" : "rest";
+}
 
 [[nodiscard]] constexpr const char* to_string(hydrodynamics_choice h) noexcept {
   return h == hydrodynamics_choice::resolved        ? "resolved (PSM lattice)"
@@ -159,6 +167,8 @@ struct plan_choices {
   /// Sec. 6.2), so chains spanning the gap are held against both plates; false: magnetism sees
   /// the walls as the contacts do.
   bool magnetism_across_plates = true;
+  /// Shear cells: the fluid's start (fluid_start: at rest, or in the plates' Couette profile).
+  fluid_start start_fluid = fluid_start::rest;
 };
 
 /// The largest DEM step factor (step / Eq. 2.10) whose collisions keep their energy: measured in
@@ -191,7 +201,8 @@ struct scene_plan {
   hydrodynamics_choice hydrodynamics = hydrodynamics_choice::resolved;
   magnetic_choice magnetic = magnetic_choice::mutual;
   psm_variant collision = psm_variant::trt_superposition;
-  bool magnetism_across_plates = true;  ///< (shear) magnetism periodic across the plates
+  bool magnetism_across_plates = true;          ///< (shear) magnetism periodic across the plates
+  fluid_start start_fluid = fluid_start::rest;  ///< (shear) the fluid's start
   double tau = 0.75;
   double time_step = 0;            ///< [s] per step (fluid step; DEM step when free-draining)
   double reference_time_step = 0;  ///< the seed's step: tau = 0.75 at the physical rho_f
@@ -413,6 +424,15 @@ inline scene_plan detail::plan_at_resolution(const physical_scene& s, const plan
   };
   p.magnetic = c.magnetic;
   p.magnetism_across_plates = c.magnetism_across_plates;
+  if (c.start_fluid == fluid_start::couette && !(s.shear_rate > 0))
+    throw invalid_parameter("fluid_start",
+                            "mrfluid: fluid_start = couette needs a shear cell (shear_rate > 0, got " +
+                                detail::to_text(s.shear_rate) + ")");
+  p.start_fluid = c.start_fluid;
+  if (s.shear_rate > 0)
+    p.reasons.emplace_back(c.start_fluid == fluid_start::couette
+                               ? "fluid started in the plates' Couette profile (chosen by the user)"
+                               : "fluid started at rest");
   if (s.shear_rate > 0)
     p.reasons.emplace_back(c.magnetism_across_plates
                                ? "magnetism periodic across the plates (the seed's RVE, Sec. 6.2)"
@@ -687,6 +707,7 @@ inline void scene_plan::write_record(std::ostream& os, const std::string& prefix
   put("viscosity_Pa_s", scene.viscosity);
   if (scene.shear_rate > 0) put("shear_rate_1_s", scene.shear_rate);
   if (scene.shear_rate > 0) put("magnetism_across_plates", magnetism_across_plates ? 1 : 0);
+  if (scene.shear_rate > 0) os << prefix << "fluid_start = " << to_string(start_fluid) << '\n';
   if (scene.frictional()) put("friction", scene.friction), put("rolling_friction", scene.rolling_friction);
   put("lattice_spacing_m", scene.lattice_spacing);
   put("tau", tau);

@@ -112,8 +112,9 @@ inline physical_scene sheared_chain_scene(double mason) {
 }
 
 /// The sheared chain's observable: the plate's shear stress (fluid + contacts) averaged over strain
-/// 1-3, in units of mu_f beta^2 H0^2 (mutual dipoles r_c = 4R, the seed's PSM pair on BGK).
-inline double sheared_chain_stress(const scene_plan& plan) {
+/// `from`-`until` (default 1-3), in units of mu_f beta^2 H0^2 (mutual dipoles r_c = 4R, the seed's
+/// PSM pair on BGK).
+inline double sheared_chain_stress(const scene_plan& plan, double from = 1.0, double until = 3.0) {
   if (plan.collision != psm_variant::bgk_seed)
     throw std::logic_error("the sheared chain instantiates the seed's pair on BGK; this plan chose another");
   const double R = plan.scene.radius;
@@ -124,9 +125,9 @@ inline double sheared_chain_stress(const scene_plan& plan) {
   const double gd = plan.scene.shear_rate;
   double sum = 0;
   std::size_t n = 0;
-  while (s.time() * gd < 3.0) {
+  while (s.time() * gd < until) {
     s.step();
-    if (s.time() * gd >= 1.0) {
+    if (s.time() * gd >= from) {
       sum += plate_shear_stress(s).total();
       ++n;
     }

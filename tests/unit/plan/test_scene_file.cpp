@@ -41,6 +41,7 @@ TEST_CASE("scene file: keys reach the planner's scene, bounds and choices; the c
                                "  \"hydrodynamics\": \"resolved\",\n"
                                "  \"stokes\": 0.02,\n"
                                "  \"duration_in\": \"strain\",\n"
+                               "  \"fluid_start\": \"couette\",\n"
                                "  \"chains\": 3 }\n");
   const std::string file = path.string();
   // the file comes first whatever the order; hyphens and underscores name the same key
@@ -62,6 +63,7 @@ TEST_CASE("scene file: keys reach the planner's scene, bounds and choices; the c
   CHECK(r.bounds.stokes == 0.02);
   CHECK(r.choices.magnetic == magnetic_choice::fixed);
   CHECK(r.choices.hydrodynamics == hydrodynamics_choice::resolved);
+  CHECK(r.choices.start_fluid == fluid_start::couette);
   CHECK(r.scene.viscosity == physical_scene{}.viscosity);  // absent keys keep the defaults
 
   const char* hyphens[] = {"prog", "--scene", file.c_str(), "--shear-rate", "50"};
@@ -112,6 +114,8 @@ TEST_CASE("scene file: bad JSON, a bad value, a bad word, an unknown key or opti
         std::string::npos);
   scene_settings w{{"model", "mutal"}};
   CHECK(error_of([&] { (void)take_scene_request(w); }).find("mutal") != std::string::npos);
+  scene_settings fs{{"fluid_start", "linear"}};
+  CHECK(error_of([&] { (void)take_scene_request(fs); }).find("fluid_start = 'linear'") != std::string::npos);
   scene_settings typo{{"sheer_rate", "100"}};
   (void)take_scene_request(typo);
   CHECK(error_of([&] { require_all_used(typo); }).find("sheer_rate") != std::string::npos);

@@ -140,6 +140,30 @@ TEST_CASE(
   CHECK(a > newtonian);  // the chain adds to the carrier's stress
 }
 
+TEST_CASE(
+    "plan invariance: a sheared chain's plate stress, fluid at rest and Re_W 0.5 against the Couette start "
+    "and Re_W 2") {
+  // Mn 0.5: the channel-Reynolds bound sets the step, so Re_W 2 is a 4x larger step
+  const physical_scene s = test::sheared_chain_scene(0.5);
+  const auto rest = plan_scene(s, {}, mutual_resolved());
+  plan_bounds loose;
+  loose.channel_reynolds = 2;
+  plan_choices couette = mutual_resolved();
+  couette.start_fluid = fluid_start::couette;
+  const auto fast = plan_scene(s, loose, couette);
+  REQUIRE(fast.tau == doctest::Approx(rest.tau));
+  REQUIRE(fast.acceleration > 3.5 * rest.acceleration);
+  const double a = test::sheared_chain_stress(rest, 1.0, 2.0), b = test::sheared_chain_stress(fast, 1.0, 2.0);
+  MESSAGE("sigma / sigma_m over strain 1-2: " << a << " at rest, Re_W 0.5 (acceleration " << rest.acceleration
+                                              << "); " << b << " Couette start, Re_W 2 (" << fast.acceleration
+                                              << ")");
+  // Past the chain's own transient the plate's stress lags the bulk by ~Re_W / pi^2 strain (momentum
+  // crossing the gap), which a 1-strain average of a near-steady stress hardly sees: measured 0.17 %
+  // here and 0.05-0.2 % over strain 1-4 in the small cell (docs/planning.md, where the transient,
+  // strain 0.25-1, differs by 1.2 %); 1 % is the tolerance.
+  CHECK(b == doctest::Approx(a).epsilon(0.01));
+}
+
 TEST_CASE("plan: the superposition operator with free particles is detected and stopped, not run on") {
   // docs/coupling.md: the hydrodynamic force on a free particle oscillates and grows with the
   // superposition solid operator. The run must stop with a named error (a blow-up, a density out of
