@@ -126,13 +126,23 @@ def stress(r):
     return f(r, "plateau_stress_Pa") if holds(r) else f(r, "mean_stress_Pa")
 
 
+def late_mean(r, strain_from):
+    """A case's plate stress averaged over its stress.csv rows from `strain_from` on (the rows are
+    means over equal strain intervals, so their plain mean is the time average)."""
+    rows = read_csv(os.path.join(r["case_dir"], "stress.csv"))
+    late = [float(x["sigma_total_Pa"]) for x in rows if float(x["strain"]) > strain_from]
+    if not late:
+        sys.exit(f"shear_sweep: {r['case_dir']}: no stress sample beyond strain {strain_from:g}")
+    return sum(late) / len(late)
+
+
 def read_cases(out):
     """Every finished case's summary row under `out`, by field then shear rate."""
     rows = []
     for name in sorted(os.listdir(out)) if os.path.isdir(out) else []:
         p = os.path.join(out, name, "summary.csv")
         if os.path.exists(p):
-            rows.append(read_csv(p)[0])
+            rows.append(dict(read_csv(p)[0], case_dir=os.path.join(out, name)))
     if not rows:
         sys.exit(f"shear_sweep: no summary.csv under {out}")
     rows.sort(key=lambda r: (f(r, "field_A_m"), f(r, "shear_rate_1_s")))
@@ -235,12 +245,21 @@ def compare(args):
     with open(args.markdown, "w") as md:
         md.write(f"# {args.label} against {args.against_label}: the shear sweep case by case\n\n"
                  "<!-- written by scripts/shear_sweep.py compare -->\nDiscussion in [rheology.md](rheology.md).\n\n")
+        late = args.late_from is not None
+        if late:
+            md.write(f"The last three columns: the mean over strain {args.late_from:g} to the end, the "
+                     "stress history's tail (stress.csv), for both and their ratio.\n\n")
         md.write(f"| H₀ [A/m] | γ̇ [1/s] | Mn | σ, {args.against_label} [Pa] | σ, {args.label} [Pa] | ratio | "
-                 f"steps, {args.label} | wall [s] |\n|---|---|---|---|---|---|---|---|\n")
+                 f"steps, {args.label} | wall [s] |" + (" tail, against [Pa] | tail [Pa] | ratio |" if late else "")
+                 + "\n|---|---|---|---|---|---|---|---|" + ("---|---|---|" if late else "") + "\n")
         for r, q in pairs:
             md.write(f"| {f(r, 'field_A_m'):.4g} | {f(r, 'shear_rate_1_s'):g} | {f(r, 'mason_number'):.3g} "
                      f"| {stress(q):.4g} | {stress(r):.4g} | {stress(r) / stress(q):.3f} | {f(r, 'steps'):.3g} "
-                     f"| {f(r, 'wall_s'):.0f} |\n")
+                     f"| {f(r, 'wall_s'):.0f} |")
+            if late:
+                ta, tb = late_mean(q, args.late_from), late_mean(r, args.late_from)
+                md.write(f" {ta:.4g} | {tb:.4g} | {tb / ta:.3f} |")
+            md.write("\n")
         md.write(f"\nBingham fit σ = τ_y + η_p γ̇ per field over γ̇ ≥ {args.fit_from:g} s⁻¹ (the cases in both):\n\n"
                  f"| H₀ [A/m] | τ_y, {args.against_label} [Pa] | τ_y, {args.label} [Pa] | η_p, {args.against_label} "
                  f"[Pa s] | η_p, {args.label} [Pa s] | R², {args.against_label} / {args.label} |\n"
@@ -343,6 +362,7 @@ def main():
     c.add_argument("--markdown", default="docs/shear_sweep_models.md")
     c.add_argument("--charts", default="docs/images")
     c.add_argument("--fit-from", type=float, default=50)
+    c.add_argument("--late-from", type=float, help="also compare the mean stress from this strain to the end")
     t = sub.add_parser("contacts", help="touching pairs at the end of the cases two sweeps share")
     t.add_argument("--out", required=True, help="a sweep's output folder (its runs, not --keep records)")
     t.add_argument("--against", required=True)
