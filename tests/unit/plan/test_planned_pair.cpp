@@ -73,6 +73,19 @@ TEST_CASE(
   MESSAGE("largest deviation from the linear profile after 500 steps: " << worst << " of the plate speed");
   CHECK(worst < 1e-12);  // measured 2.8e-14: round-off of 500 steps, nothing relaxes
 
+  // make_planned_stepper starts its fluid that way for such a plan (and at rest without it), away
+  // from the particle at the cell's left edge
+  particle_set<2> one;
+  one.add(Eigen::Vector2d(2 * s.radius, 0.5 * s.box[1]), s.radius, plan.particle_density);
+  const auto planned = make_planned_stepper<test::tested_psm>(plan, one, test::chain_magnet(plan));
+  const std::size_t xm = fluid.extent()[0] / 2;
+  CHECK(planned.fluid().at({xm, ny / 2}).u[0] == doctest::Approx(uw * (double(ny / 2) + 0.5) / double(ny)));
+  plan_choices rest = c;
+  rest.start_fluid = fluid_start::rest;
+  const auto at_rest =
+      make_planned_stepper<test::tested_psm>(plan_scene(s, {}, rest), one, test::chain_magnet(plan));
+  CHECK(at_rest.fluid().at({xm, ny / 2}).u[0] == 0.0);
+
   // a scene without plates has no Couette profile: refused by name
   physical_scene still = s;
   still.shear_rate = 0;
