@@ -30,6 +30,9 @@ tus=("$tu" "$scene_tu")
 mpi_flags=()
 if command -v mpicxx > /dev/null; then
   echo '#include <mrfluid/mpi/distributed_fluid.hpp>' > "$mpi_tu"
+  echo '#include <mrfluid/mpi/distributed_dem.hpp>' >> "$mpi_tu"
+  echo '#include <mrfluid/dem/contact/hertz.hpp>' >> "$mpi_tu"
+  echo 'template class mrfluid::distributed_dem<2, mrfluid::hertz<>>;' >> "$mpi_tu"
   echo 'int main() { return 0; }' >> "$mpi_tu"
   tus+=("$mpi_tu")
   for dir in $(mpicxx --showme:incdirs); do mpi_flags+=(-isystem "$dir"); done

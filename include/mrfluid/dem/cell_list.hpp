@@ -64,6 +64,11 @@ class cell_list {
     range_ = range;
   }
 
+  /// Chooses the grid as for `count` points whatever the number searched (0: the number
+  /// searched). A search of a subset of points on the whole set's grid lists the subset's pairs
+  /// in the whole set's order, as a subsequence (the distributed DEM, mpi/distributed_dem.hpp).
+  void set_grid_points(std::size_t count) noexcept { grid_points_ = count; }
+
   [[nodiscard]] Real range() const noexcept { return range_; }
   [[nodiscard]] const box_type& box() const noexcept { return box_; }
   /// Cells per axis used by the last search.
@@ -226,7 +231,8 @@ class cell_list {
             "must fit a 32-bit index");
     const std::size_t np = x.size();
     // at most 2^30 cells whatever the point count, so every cell index fits an int
-    const double cap = std::min(std::max(64.0, 2.0 * static_cast<double>(np)), 1073741824.0);
+    const double sized_for = static_cast<double>(grid_points_ != 0 ? grid_points_ : np);
+    const double cap = std::min(std::max(64.0, 2.0 * sized_for), 1073741824.0);
     std::array<double, Dim> want{};
     double total = 1;
     for (int a = 0; a < Dim; ++a) {
@@ -357,6 +363,7 @@ class cell_list {
   std::vector<int> cell_of_;
   std::vector<vector> sorted_;   ///< wrapped positions in cell order (shifted images)
   bool shifted_images_ = false;  ///< >= 3 cells along every periodic axis (visit_cells)
+  std::size_t grid_points_ = 0;  ///< set_grid_points (0: the points searched)
 };
 
 /// The O(N^2) reference: every pair with |minimum_image(x_i, x_j)| < range, i < j, sorted.

@@ -55,18 +55,26 @@ struct contact_statistics {
   std::size_t worst_particle = 0;  ///< a particle of the contact with max_overlap_ratio
 };
 
+/// accumulate_wall_forces_of's record when nobody needs the single contacts.
+struct no_wall_record {
+  template <class Vector>
+  void operator()(std::size_t, std::size_t, const Vector&) const noexcept {}
+};
+
 /// Adds the wall contact forces of the particles `index(0..count-1)` to particles.force with law
-/// `law`; resets and accumulates wall.force, updating `stats`.
-template <ContactLaw Law, int Dim, class Real, class Index>
+/// `law`; resets and accumulates wall.force, updating `stats`; touched(wall, particle, force on
+/// it) for every contact, in particle order.
+template <ContactLaw Law, int Dim, class Real, class Index, class Touched>
 void accumulate_wall_forces_of(std::span<flat_wall<Dim, Real>> walls, particle_set<Dim, Real>& p,
                                const Law& law, contact_statistics<Real>& stats, std::size_t count,
-                               Index&& index) {
+                               Index&& index, Touched&& touched) {
   using vector = Eigen::Matrix<Real, Dim, 1>;
   struct touch {
     vector force;
     Real ratio;
   };
-  for (auto& w : walls) {
+  for (std::size_t wall = 0; wall < walls.size(); ++wall) {
+    auto& w = walls[wall];
     vector total = vector::Zero();
     // the particles on threads, the touching ones added in particle order (ordered_sparse_results)
     ordered_sparse_results<touch>(
@@ -84,6 +92,7 @@ void accumulate_wall_forces_of(std::span<flat_wall<Dim, Real>> walls, particle_s
           const std::size_t i = index(k);
           p.force[i] += t.force;
           total -= t.force;
+          touched(wall, i, t.force);
           ++stats.contacts;
           if (t.ratio > stats.max_overlap_ratio) stats.max_overlap_ratio = t.ratio, stats.worst_particle = i;
         });
@@ -96,29 +105,57 @@ void accumulate_wall_forces_of(std::span<flat_wall<Dim, Real>> walls, particle_s
 template <ContactLaw Law, int Dim, class Real>
 void accumulate_wall_forces(std::span<flat_wall<Dim, Real>> walls, particle_set<Dim, Real>& p, const Law& law,
                             contact_statistics<Real>& stats) {
-  accumulate_wall_forces_of(walls, p, law, stats, p.size(), [](std::size_t k) { return k; });
+  accumulate_wall_forces_of(
+      walls, p, law, stats, p.size(), [](std::size_t k) { return k; }, no_wall_record{});
 }
 
 /// The same for the particles listed in `subset` only.
 template <ContactLaw Law, int Dim, class Real>
 void accumulate_wall_forces(std::span<flat_wall<Dim, Real>> walls, particle_set<Dim, Real>& p, const Law& law,
                             contact_statistics<Real>& stats, std::span<const std::uint32_t> subset) {
-  accumulate_wall_forces_of(walls, p, law, stats, subset.size(),
-                            [subset](std::size_t k) { return subset[k]; });
+  accumulate_wall_forces_of(
+      walls, p, law, stats, subset.size(), [subset](std::size_t k) { return subset[k]; }, no_wall_record{});
+}
+
+/// The same, with touched(wall, particle, force on it) called for every contact in subset order
+/// (the distributed DEM sums the walls' forces from these in the serial order).
+template <ContactLaw Law, int Dim, class Real, class Touched>
+void accumulate_wall_forces(std::span<flat_wall<Dim, Real>> walls, particle_set<Dim, Real>& p, const Law& law,
+                            contact_statistics<Real>& stats, std::span<const std::uint32_t> subset,
+                            Touched&& touched) {
+  accumulate_wall_forces_of(
+      walls, p, law, stats, subset.size(), [subset](std::size_t k) { return subset[k]; }, touched);
+}
+
+/// Elastic energy stored in the wall contacts of the particles index(0..count-1).
+template <ContactLaw Law, int Dim, class Real, class Index>
+[[nodiscard]] Real wall_contact_energy_of(std::span<const flat_wall<Dim, Real>> walls,
+                                          const particle_set<Dim, Real>& p, const Law& law, std::size_t count,
+                                          Index&& index) {
+  Real e = 0;
+  for (const auto& w : walls) {
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::size_t i = index(k);
+      const Real overlap = p.radius[i] - w.distance(p.position[i]);
+      if (overlap > Real(0)) e += law.elastic_energy({overlap, Real(0), p.radius[i], p.mass[i]});
+    }
+  }
+  return e;
 }
 
 /// Elastic energy stored in the wall contacts.
 template <ContactLaw Law, int Dim, class Real>
 [[nodiscard]] Real wall_contact_energy(std::span<const flat_wall<Dim, Real>> walls,
                                        const particle_set<Dim, Real>& p, const Law& law) {
-  Real e = 0;
-  for (const auto& w : walls) {
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const Real overlap = p.radius[i] - w.distance(p.position[i]);
-      if (overlap > Real(0)) e += law.elastic_energy({overlap, Real(0), p.radius[i], p.mass[i]});
-    }
-  }
-  return e;
+  return wall_contact_energy_of(walls, p, law, p.size(), [](std::size_t k) { return k; });
+}
+
+/// The same for the particles listed in `subset` only.
+template <ContactLaw Law, int Dim, class Real>
+[[nodiscard]] Real wall_contact_energy(std::span<const flat_wall<Dim, Real>> walls,
+                                       const particle_set<Dim, Real>& p, const Law& law,
+                                       std::span<const std::uint32_t> subset) {
+  return wall_contact_energy_of(walls, p, law, subset.size(), [subset](std::size_t k) { return subset[k]; });
 }
 
 /// Moves every wall by its velocity over dt.

@@ -68,20 +68,9 @@
 #include "mrfluid/lbm/node_collision.hpp"
 #include "mrfluid/lbm/populations.hpp"
 #include "mrfluid/mpi/block_split.hpp"
+#include "mrfluid/mpi/collective.hpp"
 
 namespace mrfluid {
-
-namespace detail {
-template <class Real>
-MPI_Datatype mpi_real() noexcept {
-  static_assert(std::is_same_v<Real, double> || std::is_same_v<Real, float>, "mrfluid::mpi: double or float");
-  return std::is_same_v<Real, double> ? MPI_DOUBLE : MPI_FLOAT;
-}
-/// An MPI call that failed: invalid_parameter is not the right error, a runtime_error names it.
-inline void mpi_check(int rc, const char* what) {
-  if (rc != MPI_SUCCESS) throw std::runtime_error(std::string("mrfluid: MPI call failed: ") + what);
-}
-}  // namespace detail
 
 template <class L, class Collision = bgk, class Real = double>
 class distributed_fluid {
@@ -431,44 +420,9 @@ class distributed_fluid {
     for (const auto& face : wall_force_) wf.insert(wf.end(), face.begin(), face.end());
     w.add("wall_force", wf);
   }
-  /// Collective: every rank learns whether any failed. The first rank that failed rethrows its
-  /// error; every other rank throws the same type (invalid_parameter, io_error, or runtime_error)
-  /// with that rank's message, prefixed with its number, so a catch works the same on all ranks.
+  /// Collective (mpi/collective.hpp): every rank throws when any failed.
   void agree_or_throw(const std::exception_ptr& error, const char* what) const {
-    const int mine = error ? rank_ : std::numeric_limits<int>::max();
-    int first = 0;
-    detail::mpi_check(MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm_), "MPI_Allreduce (agreement)");
-    if (first == std::numeric_limits<int>::max()) return;
-    int kind = 0;  // 1 invalid_parameter, 2 io_error, 0 anything else
-    std::string message, parameter;
-    if (rank_ == first) {
-      try {
-        std::rethrow_exception(error);
-      } catch (const invalid_parameter& e) {
-        kind = 1, message = e.what(), parameter = e.parameter();
-      } catch (const io_error& e) {
-        kind = 2, message = e.what();
-      } catch (const std::exception& e) {
-        message = e.what();
-      } catch (...) {
-        message = "an unknown exception";
-      }
-    }
-    detail::mpi_check(MPI_Bcast(&kind, 1, MPI_INT, first, comm_), "MPI_Bcast (agreement)");
-    const auto share = [&](std::string& text) {
-      int length = int(text.size());
-      detail::mpi_check(MPI_Bcast(&length, 1, MPI_INT, first, comm_), "MPI_Bcast (agreement)");
-      text.resize(std::size_t(length));
-      detail::mpi_check(MPI_Bcast(text.data(), length, MPI_CHAR, first, comm_), "MPI_Bcast (agreement)");
-    };
-    share(message);
-    share(parameter);
-    if (rank_ == first) std::rethrow_exception(error);
-    const std::string text = std::string("mrfluid: distributed_fluid: ") + what + " failed on rank " +
-                             std::to_string(first) + ": " + message;
-    if (kind == 1) throw invalid_parameter(parameter, text);
-    if (kind == 2) throw io_error(text);
-    throw std::runtime_error(text);
+    detail::agree_or_throw(comm_, error, "distributed_fluid", what);
   }
 
   // ---- halo exchange ------------------------------------------------------------------------

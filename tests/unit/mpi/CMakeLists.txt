@@ -1,9 +1,10 @@
-# distributed_fluid against the serial fluid on 1-4 ranks (mpiexec --oversubscribe: more ranks than
-# the machine's cores is fine for a correctness test). Built when mrfluid::mpi exists (MRFLUID_MPI).
+# distributed_fluid and distributed_dem against the serial fluid and DEM on 1-4 ranks (mpiexec
+# --oversubscribe: more ranks than the machine's cores is fine for a correctness test). Built when
+# mrfluid::mpi exists (MRFLUID_MPI).
 if(NOT TARGET mrfluid_mpi)
   return()
 endif()
-add_executable(unit_mpi test_distributed_fluid.cpp)
+add_executable(unit_mpi test_distributed_fluid.cpp test_distributed_dem.cpp)
 target_link_libraries(unit_mpi PRIVATE doctest::doctest mrfluid_dev mrfluid_mpi)
 set_property(GLOBAL APPEND PROPERTY mrfluid_test_programs unit_mpi)
 # 2t: two ranks of two threads each (hybrid), the same bits as the serial fluid too

@@ -1,0 +1,251 @@
+// distributed_dem (mpi/distributed_dem.hpp) against the serial dem_system, run under mpiexec with
+// 1, 2, 3 and 4 ranks (tests/unit/mpi/CMakeLists.txt): after the same steps from the same start the
+// particles (positions, velocities, angular velocities, forces) and the walls' forces must be the
+// serial ones bit for bit on every rank count, through neighbour-list rebuilds and migrations;
+// checkpoints pass between the serial and the distributed system on any rank count.
+#include <doctest/doctest.h>
+#include <mpi.h>
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <filesystem>
+#include <mrfluid/dem/contact/hertz.hpp>
+#include <mrfluid/dem/contact/linear_spring_dashpot.hpp>
+#include <mrfluid/dem/dem_system.hpp>
+#include <mrfluid/integrate/velocity_verlet.hpp>
+#include <mrfluid/io/checkpoint.hpp>
+#include <mrfluid/mpi/distributed_dem.hpp>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace {
+
+int world_size() {
+  int n = 0;
+  MPI_Comm_size(MPI_COMM_WORLD, &n);
+  return n;
+}
+
+int rank_in_world() {
+  int r = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &r);
+  return r;
+}
+
+/// Random sequential addition of n spheres (radii R and 0.7 R, alternating) in the box, with
+/// random velocities of up to v_max along every axis: a gas that collides, crosses the blocks and
+/// the periodic edges, and strikes the walls.
+template <int Dim>
+mrfluid::particle_set<Dim> gas(const mrfluid::periodic_box<Dim>& box, std::size_t n, double R, double v_max,
+                               unsigned seed) {
+  mrfluid::particle_set<Dim> p;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  while (p.size() < n) {
+    const double r = p.size() % 2 == 0 ? R : 0.7 * R;
+    Eigen::Matrix<double, Dim, 1> x;
+    for (int a = 0; a < Dim; ++a) {
+      const double margin = box.periodic(a) ? 0.0 : R;  // off the walls
+      x[a] = box.lower()[a] + margin + u(rng) * (box.length()[a] - 2 * margin);
+    }
+    bool free = true;
+    for (std::size_t k = 0; k < p.size() && free; ++k)
+      free = box.minimum_image(p.position[k], x).norm() >= r + p.radius[k];
+    if (!free) continue;
+    const std::size_t i = p.add(x, r, 7000.0);
+    for (int a = 0; a < Dim; ++a) p.velocity[i][a] = v_max * (2 * u(rng) - 1);
+    p.damping[i] = 0.02 * p.mass[i];  // a little drag, so that the seed's damped scheme is exercised
+  }
+  return p;
+}
+
+/// A triangular crystal slab of nx x ny spheres of radius R pressed to an overlap of 0.4 % of R
+/// (six contacts each: the order of a force sum then shows in its bits), periodic along x, in a
+/// box twice the slab's height (so the search cells outnumber the points: without the whole set's
+/// grid a rank's search would choose a coarser one, and another pair order); drifting at `drift`
+/// with random velocities of up to 0.02 m/s on top.
+mrfluid::particle_set<2> crystal_slab(std::size_t nx, std::size_t ny, double R, const Eigen::Vector2d& drift,
+                                      mrfluid::periodic_box<2>& box) {
+  const double a = 2 * R * (1 - 0.002), h = a * std::sqrt(3.0) / 2;
+  box = mrfluid::periodic_box<2>({0, 0}, {double(nx) * a, 2 * double(ny) * h}, {true, true});
+  mrfluid::particle_set<2> p;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (std::size_t row = 0; row < ny; ++row)
+    for (std::size_t col = 0; col < nx; ++col) {
+      const std::size_t i =
+          p.add({(double(col) + (row % 2 == 0 ? 0.25 : 0.75)) * a, (double(row) + 0.5) * h}, R, 7000.0);
+      p.velocity[i] = drift + 0.02 * Eigen::Vector2d(u(rng), u(rng));
+    }
+  return p;
+}
+
+/// How many entries of the two sets differ in any bit (positions, velocities, omegas, forces).
+template <int Dim>
+std::size_t differing(const mrfluid::particle_set<Dim>& a, const mrfluid::particle_set<Dim>& b) {
+  std::size_t bad = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    bad += a.position[i] != b.position[i] || a.velocity[i] != b.velocity[i] || a.force[i] != b.force[i];
+    if constexpr (Dim == 2) {
+      bad += a.omega[i] != b.omega[i];
+    } else {
+      bad += a.omega[i] != b.omega[i];
+    }
+  }
+  return bad;
+}
+
+/// The serial and the distributed system, the same set-up, `steps` steps; the state bit for bit.
+template <int Dim, class Law, class Integ>
+void compare_with_serial(const mrfluid::periodic_box<Dim>& box, const mrfluid::particle_set<Dim>& start,
+                         const Law& law, const std::vector<mrfluid::flat_wall<Dim>>& walls, std::size_t steps,
+                         std::array<std::size_t, Dim> ranks = {}) {
+  using serial_system = mrfluid::dem_system<Dim, Law, Integ>;
+  serial_system serial(start, box, law, law, walls);
+  mrfluid::distributed_dem<Dim, Law, Integ> dist(MPI_COMM_WORLD, start, box, law, law, walls, {}, {}, ranks);
+  const double dt = serial.recommended_time_step();
+  CHECK(dist.recommended_time_step() == dt);
+  std::size_t owned = dist.owned().size(), total = 0;
+  MPI_Allreduce(&owned, &total, 1, MPI_UNSIGNED_LONG, MPI_SUM, MPI_COMM_WORLD);
+  CHECK(total == start.size());  // every particle has exactly one owner
+  std::size_t contact_steps = 0;
+  for (std::size_t s = 0; s < steps; ++s) serial.step(dt), dist.step(dt), contact_steps += serial.contacts();
+  const auto all = dist.gather_particles();
+  const auto dist_walls = dist.gather_wall_forces();
+  CHECK(dist.rebuilds() == serial.neighbours().rebuilds());
+  std::string grid;
+  for (const std::size_t r : dist.rank_grid()) grid += (grid.empty() ? "" : " x ") + std::to_string(r);
+  MESSAGE("ranks " << grid << ", rebuilds " << serial.neighbours().rebuilds()
+                   << ", contacts summed over the steps " << contact_steps);
+  // the scene is a test only if particles cross the blocks (rebuilds, migrations) and collide
+  CHECK(serial.neighbours().rebuilds() > 10);
+  CHECK(contact_steps > 5 * steps);
+  CHECK(dist.contacts() == serial.contacts());
+  // sums over ranks in another order: the kinetic energy of ~10^2 positive terms to 1e-13 (each
+  // reordered addition moves it by at most an ulp of the total, ~1e-16 relative)
+  CHECK(dist.kinetic_energy() == doctest::Approx(serial.kinetic_energy()).epsilon(1e-13));
+  if (rank_in_world() == 0) {
+    REQUIRE(all.size() == start.size());
+    CHECK(differing(all, serial.particles()) == 0);
+    for (std::size_t w = 0; w < walls.size(); ++w) CHECK(dist_walls[w].force == serial.walls()[w].force);
+  }
+}
+
+}  // namespace
+
+TEST_CASE(
+    "distributed_dem: a 2D Hertz gas between a fixed and a moving wall equals the serial DEM bit for bit") {
+  const double R = 1e-4;
+  const mrfluid::periodic_box<2> box({0, 0}, {60 * R, 36 * R}, {true, false});
+  const auto start = gas<2>(box, 400, R, 0.05, 7);
+  const mrfluid::hertz<> law({.youngs_modulus = 1e6, .poisson_ratio = 0.3, .damping_ratio = 0.1});
+  const std::vector<mrfluid::flat_wall<2>> walls{
+      mrfluid::flat_wall<2>::make({0, 0}, {0, 1}),
+      mrfluid::flat_wall<2>::make({0, 36 * R}, {0, -1}, {0.02, 0})};
+  compare_with_serial<2, mrfluid::hertz<>, mrfluid::central_difference>(box, start, law, walls, 1500);
+  if (world_size() == 4)  // blocks with corners: ghosts from the diagonal neighbours too
+    compare_with_serial<2, mrfluid::hertz<>, mrfluid::central_difference>(box, start, law, walls, 1500,
+                                                                          {2, 2});
+}
+
+TEST_CASE(
+    "distributed_dem: a drifting 2D crystal slab (six contacts a sphere) equals the serial DEM bit for bit") {
+  const double R = 1e-4;
+  mrfluid::periodic_box<2> box({0, 0}, {1, 1}, {true, true});
+  const auto start = crystal_slab(24, 12, R, {0.3, 0.05}, box);
+  const mrfluid::hertz<> law({.youngs_modulus = 1e6, .poisson_ratio = 0.3, .damping_ratio = 0.05});
+  compare_with_serial<2, mrfluid::hertz<>, mrfluid::central_difference>(box, start, law, {}, 600);
+  if (world_size() == 4)
+    compare_with_serial<2, mrfluid::hertz<>, mrfluid::central_difference>(box, start, law, {}, 600, {2, 2});
+}
+
+TEST_CASE(
+    "distributed_dem: a periodic 3D linear-spring gas with velocity Verlet equals the serial DEM bit for "
+    "bit") {
+  const double R = 1e-4;
+  const mrfluid::periodic_box<3> box({0, 0, 0}, {16 * R, 14 * R, 12 * R}, {true, true, true});
+  const auto start = gas<3>(box, 300, R, 0.05, 11);
+  const mrfluid::linear_spring_dashpot<> law({.stiffness = 50.0, .restitution = 0.8});
+  compare_with_serial<3, mrfluid::linear_spring_dashpot<>, mrfluid::velocity_verlet>(box, start, law, {},
+                                                                                     800);
+  if (world_size() == 4)
+    compare_with_serial<3, mrfluid::linear_spring_dashpot<>, mrfluid::velocity_verlet>(box, start, law, {},
+                                                                                       800, {1, 2, 2});
+}
+
+TEST_CASE("distributed_dem: checkpoints pass between the serial and the distributed DEM on any rank count") {
+  const double R = 1e-4;
+  const mrfluid::periodic_box<2> box({0, 0}, {48 * R, 30 * R}, {true, false});
+  const auto start = gas<2>(box, 180, R, 0.05, 3);
+  const mrfluid::hertz<> law({.youngs_modulus = 1e6, .poisson_ratio = 0.3, .damping_ratio = 0.1});
+  const std::vector<mrfluid::flat_wall<2>> walls{
+      mrfluid::flat_wall<2>::make({0, 0}, {0, 1}),
+      mrfluid::flat_wall<2>::make({0, 30 * R}, {0, -1}, {0.02, 0})};
+  using serial_system = mrfluid::dem_system<2, mrfluid::hertz<>, mrfluid::velocity_verlet>;
+  using dist_system = mrfluid::distributed_dem<2, mrfluid::hertz<>, mrfluid::velocity_verlet>;
+  serial_system whole(start, box, law, law, walls);
+  const double dt = whole.recommended_time_step();
+  const std::size_t half = 500;
+  for (std::size_t s = 0; s < 2 * half; ++s) whole.step(dt);
+
+  // a directory every rank sees (the test runs on one machine)
+  const auto dir = std::filesystem::temp_directory_path() / "mrfluid_test_distributed_dem";
+  if (rank_in_world() == 0) std::filesystem::create_directories(dir);
+  MPI_Barrier(MPI_COMM_WORLD);
+  const auto from_dist = dir / "distributed.ckpt", from_serial = dir / "serial.ckpt";
+
+  // distributed for half the run, saved; a serial system loads it and finishes
+  {
+    dist_system first(MPI_COMM_WORLD, start, box, law, law, walls);
+    for (std::size_t s = 0; s < half; ++s) first.step(dt);
+    first.save(from_dist);
+  }
+  if (rank_in_world() == 0) {
+    serial_system rest(start, box, law, law, walls);
+    rest.load(mrfluid::checkpoint_reader(from_dist), "");
+    for (std::size_t s = 0; s < half; ++s) rest.step(dt);
+    CHECK(differing(rest.particles(), whole.particles()) == 0);
+    CHECK(rest.neighbours().rebuilds() == whole.neighbours().rebuilds());
+    // and the serial half, saved, for the next part
+    serial_system begin(start, box, law, law, walls);
+    for (std::size_t s = 0; s < half; ++s) begin.step(dt);
+    mrfluid::checkpoint_writer w;
+    begin.save(w, "");
+    w.write(from_serial);
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  // serial for half the run, saved; a distributed system on this rank count loads it and finishes
+  dist_system second(MPI_COMM_WORLD, start, box, law, law, walls);
+  second.load(from_serial);
+  CHECK(second.steps() == half);
+  for (std::size_t s = 0; s < half; ++s) second.step(dt);
+  const auto all = second.gather_particles();
+  const auto second_walls = second.gather_wall_forces();
+  if (rank_in_world() == 0) {
+    CHECK(differing(all, whole.particles()) == 0);
+    for (std::size_t w = 0; w < walls.size(); ++w) CHECK(second_walls[w].force == whole.walls()[w].force);
+  }
+  // a checkpoint of another set-up is refused on every rank, naming the section, and changes nothing
+  const auto other = gas<2>(box, 170, R, 0.05, 5);
+  dist_system wrong(MPI_COMM_WORLD, other, box, law, law, walls);
+  CHECK_THROWS_WITH_AS(wrong.load(from_serial), doctest::Contains("particles (count)"),
+                       mrfluid::invalid_parameter);
+  CHECK(wrong.steps() == 0);
+  MPI_Barrier(MPI_COMM_WORLD);
+  if (rank_in_world() == 0) std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("distributed_dem: a rank grid that does not hold the ranks is refused on every rank") {
+  int size = 0;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  const double R = 1e-4;
+  const mrfluid::periodic_box<2> box({0, 0}, {40 * R, 40 * R}, {true, true});
+  const auto start = gas<2>(box, 50, R, 0.0, 1);
+  const mrfluid::hertz<> law({.youngs_modulus = 1e6, .poisson_ratio = 0.3});
+  using dist_system = mrfluid::distributed_dem<2, mrfluid::hertz<>>;
+  CHECK_THROWS_WITH_AS(
+      dist_system(MPI_COMM_WORLD, start, box, law, law, {}, {}, {}, {std::size_t(size) + 1, 1}),
+      doctest::Contains("ranks"), mrfluid::invalid_parameter);
+}
