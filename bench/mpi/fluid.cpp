@@ -17,6 +17,8 @@
 #include <benchmark/benchmark.h>
 #include <mpi.h>
 
+#include "mpi_bench.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <mrfluid/lattice/D2Q9.hpp>
@@ -28,11 +30,7 @@
 
 namespace {
 
-int world_size() {
-  int s = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &s);
-  return s;
-}
+using mrfluid::bench::world_size;
 
 template <class L>
 typename mrfluid::lattice_fluid<L>::params params_of(const std::vector<std::int64_t>& extent, bool walls) {
@@ -77,12 +75,6 @@ void BM_serial(benchmark::State& state, std::vector<std::int64_t> extent, bool w
   state.counters["MLUPS"] = benchmark::Counter(double(state.iterations()) * double(nodes_of(p)) * 1e-6,
                                                benchmark::Counter::kIsRate);
 }
-
-/// Reports nothing (the ranks other than 0).
-struct silent_reporter : benchmark::BenchmarkReporter {
-  bool ReportContext(const Context&) override { return true; }
-  void ReportRuns(const std::vector<Run>&) override {}
-};
 
 void register_cases() {
   struct scene {
@@ -133,20 +125,4 @@ void register_cases() {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  int provided = 0;
-  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
-  benchmark::Initialize(&argc, argv);
-  register_cases();
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  if (rank == 0) {
-    benchmark::RunSpecifiedBenchmarks();
-  } else {
-    silent_reporter quiet;
-    benchmark::RunSpecifiedBenchmarks(&quiet);
-  }
-  benchmark::Shutdown();
-  MPI_Finalize();
-  return 0;
-}
+int main(int argc, char** argv) { return mrfluid::bench::run_on_every_rank(argc, argv, register_cases); }

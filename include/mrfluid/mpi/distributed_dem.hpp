@@ -140,7 +140,8 @@ class distributed_dem {
     check_time_step(dt, critical_time_step(), prm_.allow_above_critical_time_step);
     integrator_.pre_force(p_, dt);
     advance_walls(std::span<wall_type>(walls_), dt);
-    for (auto& x : p_.position) x = box_.wrap(x);
+    const detail::image_folder<Dim, real> fold(box_);
+    for (auto& x : p_.position) x = fold.wrap(x);
     if (needs_rebuild()) {
       rebuild();
     } else {
@@ -204,7 +205,13 @@ class distributed_dem {
   }
   /// Pair and wall contacts of the last force evaluation, over all ranks.
   [[nodiscard]] std::size_t contacts() const {
-    unsigned long long mine = owned_contacts_, all = 0;
+    // pairs with a ghost are held on both ranks: each counted on the owner of its lower index
+    unsigned long long mine = wall_contacts_, all = 0;
+    for (const index_pair& pr : pairs_) {
+      if (!owned_flag_[pr.i]) continue;
+      const real r = box_.minimum_image(p_.position[pr.i], p_.position[pr.j]).norm();
+      mine += (p_.radius[pr.i] + p_.radius[pr.j] - r > real(0)) ? 1 : 0;
+    }
     detail::mpi_check(MPI_Allreduce(&mine, &all, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm_), "MPI_Allreduce");
     return std::size_t(all);
   }
@@ -549,14 +556,14 @@ class distributed_dem {
     const std::size_t n = neighbours_.size();
     std::vector<std::vector<double>> out(n), in;
     // 1. owned particles that left the block go to their new owner; ghosts are dropped
-    particles_type kept;
-    std::vector<std::uint64_t> kept_id;
+    std::vector<std::uint32_t>& stay = scratch_;
+    stay.clear();
     int lost = -1;
     for (std::size_t i = 0; i < p_.size(); ++i) {
       if (!owned_flag_.empty() && !owned_flag_[i]) continue;
       const int owner = owner_of(p_.position[i]);
       if (owner == rank_) {
-        copy_particle(p_, i, kept), kept_id.push_back(id_[i]);
+        stay.push_back(std::uint32_t(i));
         continue;
       }
       const auto at = std::find(neighbours_.begin(), neighbours_.end(), owner);
@@ -573,29 +580,36 @@ class distributed_dem {
                                   " moved beyond the neighbouring blocks between two rebuilds (step " +
                                   std::to_string(steps_) + ")",
                               steps_);
-    exchange(out, in, false);
-    for (const auto& records : in) unpack(records, kept, kept_id);
-    sort_by_index(kept, kept_id);
+    select_into(p_, stay, staging_);
+    gather_into(id_, stay, staged_id_);
+    std::swap(p_, staging_), std::swap(id_, staged_id_);
+    if (n > 0) {
+      exchange(out, in, false);
+      runs_.assign(1, 0);
+      for (const auto& records : in) runs_.push_back(p_.size()), unpack(records, p_, id_);
+      sort_by_index(nullptr);
+    }
     // 2. the owned particles each neighbour needs as ghosts, in index order
     std::vector<std::vector<std::uint64_t>> sent_ids(n);
-    p_ = std::move(kept), id_ = std::move(kept_id);
     owned_flag_.assign(p_.size(), 1);
     for (std::size_t k = 0; k < n; ++k) {
       out[k].clear();
       for (std::size_t i = 0; i < p_.size(); ++i)
         if (within_range(p_.position[i], neighbours_[k])) pack(i, out[k]), sent_ids[k].push_back(id_[i]);
     }
-    exchange(out, in, false);
     std::vector<std::vector<std::uint64_t>> received_ids(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::size_t before = id_.size();
-      unpack(in[k], p_, id_);
-      received_ids[k].assign(id_.begin() + std::ptrdiff_t(before), id_.end());
+    if (n > 0) {
+      exchange(out, in, false);
+      runs_.assign(1, 0);
+      for (std::size_t k = 0; k < n; ++k) {
+        const std::size_t before = id_.size();
+        runs_.push_back(before);
+        unpack(in[k], p_, id_);
+        received_ids[k].assign(id_.begin() + std::ptrdiff_t(before), id_.end());
+      }
+      owned_flag_.resize(p_.size(), 0);
+      sort_by_index(&owned_flag_);
     }
-    owned_flag_.resize(p_.size(), 0);
-    std::vector<std::uint8_t> flag = owned_flag_;
-    sort_by_index(p_, id_, &flag);
-    owned_flag_ = std::move(flag);
     owned_.clear();
     for (std::size_t i = 0; i < p_.size(); ++i)
       if (owned_flag_[i]) owned_.push_back(std::uint32_t(i));
@@ -617,21 +631,41 @@ class distributed_dem {
     ++rebuilds_;
   }
 
-  // Sorts the particles (and `flag`) by global index.
-  static void sort_by_index(particles_type& p, std::vector<std::uint64_t>& ids,
-                            std::vector<std::uint8_t>* flag = nullptr) {
-    std::vector<std::size_t> order(ids.size());
-    std::iota(order.begin(), order.end(), std::size_t{0});
-    std::sort(order.begin(), order.end(), [&](std::size_t u, std::size_t v) { return ids[u] < ids[v]; });
-    particles_type sorted;
-    std::vector<std::uint64_t> sorted_ids;
-    std::vector<std::uint8_t> sorted_flag;
-    for (const std::size_t k : order) {
-      copy_particle(p, k, sorted), sorted_ids.push_back(ids[k]);
-      if (flag) sorted_flag.push_back((*flag)[k]);
+  // Sorts the local particles (and `flag`) by global index, merging the sorted runs that start at
+  // runs_ (the owned ones, then each neighbour's); the arrays keep their capacity.
+  void sort_by_index(std::vector<std::uint8_t>* flag) {
+    if (std::is_sorted(id_.begin(), id_.end())) return;
+    std::vector<std::uint32_t>& order = scratch_;
+    order.resize(id_.size());
+    std::iota(order.begin(), order.end(), std::uint32_t{0});
+    const auto by_id = [&](std::uint32_t u, std::uint32_t v) { return id_[u] < id_[v]; };
+    for (std::size_t r = 1; r < runs_.size(); ++r)
+      std::inplace_merge(order.begin(), order.begin() + std::ptrdiff_t(runs_[r]),
+                         order.begin() + std::ptrdiff_t(r + 1 < runs_.size() ? runs_[r + 1] : order.size()),
+                         by_id);
+    select_into(p_, order, staging_);
+    gather_into(id_, order, staged_id_);
+    std::swap(p_, staging_), std::swap(id_, staged_id_);
+    if (flag) {
+      gather_into(*flag, order, staged_flag_);
+      std::swap(*flag, staged_flag_);
     }
-    p = std::move(sorted), ids = std::move(sorted_ids);
-    if (flag) *flag = std::move(sorted_flag);
+  }
+  template <class T>
+  static void gather_into(const std::vector<T>& from, std::span<const std::uint32_t> which,
+                          std::vector<T>& out) {
+    out.resize(which.size());
+    for (std::size_t k = 0; k < which.size(); ++k) out[k] = from[which[k]];
+  }
+  // The particles `which` of p, in that order, array by array into `out`.
+  static void select_into(const particles_type& p, std::span<const std::uint32_t> which,
+                          particles_type& out) {
+    gather_into(p.position, which, out.position), gather_into(p.velocity, which, out.velocity);
+    gather_into(p.omega, which, out.omega), gather_into(p.force, which, out.force);
+    gather_into(p.torque, which, out.torque), gather_into(p.moment, which, out.moment);
+    gather_into(p.radius, which, out.radius), gather_into(p.mass, which, out.mass);
+    gather_into(p.inertia, which, out.inertia), gather_into(p.damping, which, out.damping);
+    gather_into(p.angular_damping, which, out.angular_damping);
   }
 
   // Every step without a rebuild: the owners' positions and velocities into their ghosts.
@@ -657,13 +691,6 @@ class distributed_dem {
     p_.clear_forces();
     contact_statistics<real> stats{};
     accumulate_contact_forces(std::span<const index_pair>(pairs_), p_, box_, pair_law_, r_max_, stats);
-    // pairs with a ghost are counted on both ranks: count each on the owner of its lower index
-    std::size_t pair_contacts = 0;
-    for (const index_pair& pr : pairs_) {
-      if (!owned_flag_[pr.i]) continue;
-      const real r = box_.minimum_image(p_.position[pr.i], p_.position[pr.j]).norm();
-      pair_contacts += (p_.radius[pr.i] + p_.radius[pr.j] - r > real(0)) ? 1 : 0;
-    }
     touches_.clear();
     contact_statistics<real> wall_stats{};
     if (!walls_.empty()) {
@@ -673,7 +700,7 @@ class distributed_dem {
                                touches_.push_back({w, id_[i], f});
                              });
     }
-    owned_contacts_ = pair_contacts + wall_stats.contacts;
+    wall_contacts_ = wall_stats.contacts;
     struct {
       double ratio;
       int id;
@@ -779,13 +806,15 @@ class distributed_dem {
     detail::mpi_check(MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(),
                                   MPI_DOUBLE, 0, comm_),
                       "MPI_Gatherv");
-    particles_type p;
+    particles_type p, sorted;
     std::vector<std::uint64_t> ids;
     if (rank_ == 0) {
       unpack(all, p, ids);
-      sort_by_index(p, ids);
+      std::vector<std::uint32_t> order(ids.size());
+      for (std::size_t k = 0; k < ids.size(); ++k) order[std::size_t(ids[k])] = std::uint32_t(k);
+      select_into(p, order, sorted);
     }
-    return p;
+    return sorted;
   }
 
   struct wall_touch {
@@ -817,7 +846,13 @@ class distributed_dem {
   std::vector<std::vector<double>> ghost_out_, ghost_in_;
   mutable std::vector<MPI_Request> requests_;
   std::vector<wall_touch> touches_;
-  std::size_t owned_contacts_ = 0, worst_particle_ = 0, rebuilds_ = 0, steps_ = 0;
+  // rebuild's work space, kept so that its arrays keep their capacity
+  std::vector<std::uint32_t> scratch_;
+  std::vector<std::size_t> runs_;  ///< the starts of the sorted runs sort_by_index merges
+  particles_type staging_;
+  std::vector<std::uint64_t> staged_id_;
+  std::vector<std::uint8_t> staged_flag_;
+  std::size_t wall_contacts_ = 0, worst_particle_ = 0, rebuilds_ = 0, steps_ = 0;
   real max_overlap_ratio_ = 0, time_ = 0, reference_energy_ = 0;
   bool forces_ready_ = false;
   bool walls_loaded_ = false;  ///< walls_' forces are a checkpoint's (load), not this rank's part
