@@ -52,6 +52,7 @@
 #include "mrfluid/core/errors.hpp"
 #include "mrfluid/core/index_pair.hpp"
 #include "mrfluid/core/particles.hpp"
+#include "mrfluid/coupling/scene_policies.hpp"
 #include "mrfluid/dem/cell_list.hpp"
 #include "mrfluid/dem/contact/critical_time_step.hpp"
 #include "mrfluid/dem/contact_forces.hpp"
@@ -59,12 +60,23 @@
 #include "mrfluid/dem/walls.hpp"
 #include "mrfluid/integrate/central_difference.hpp"
 #include "mrfluid/io/checkpoint.hpp"
+#include "mrfluid/magnetic/fixed_dipole.hpp"
+#include "mrfluid/magnetic/magnetic_interaction.hpp"
 #include "mrfluid/mpi/block_split.hpp"
 #include "mrfluid/mpi/collective.hpp"
 
 namespace mrfluid {
 
-template <int Dim, ContactLaw Law, class Integ = central_difference>
+namespace detail {
+/// Magnetic models whose moments need no solve across particles (each from its own radius), so
+/// that a rank computes its ghosts' moments itself.
+template <class M>
+inline constexpr bool local_moments = false;
+template <int Dim, class Real>
+inline constexpr bool local_moments<fixed_dipole<Dim, Real>> = true;
+}  // namespace detail
+
+template <int Dim, ContactLaw Law, class Integ = central_difference, class Magnetic = no_magnetism>
 class distributed_dem {
  public:
   using real = typename Law::real;
@@ -79,18 +91,34 @@ class distributed_dem {
                 "mrfluid::distributed_dem: normal contact laws only (friction's springs do not migrate yet)");
   static_assert(!MultipleTimeStepIntegrator<integrator_type, particles_type>,
                 "mrfluid::distributed_dem: no collision sub-stepping (respa) yet");
+  /// Whether the particles carry a magnetic model (coupled_stepper's schedule without a fluid).
+  static constexpr bool has_magnetism = !std::is_same_v<Magnetic, no_magnetism>;
+  static_assert(
+      !has_magnetism || detail::local_moments<Magnetic>,
+      "mrfluid::distributed_dem: fixed dipoles only (the mutual models' dipole system across ranks is "
+      "not there yet)");
+  using magnetic_type = Magnetic;
 
   /// Every rank passes the same whole particle set, box, laws, walls and params (as for one
   /// dem_system); each keeps what it owns and its ghosts. ranks: the rank grid, or all zero for
   /// the split with the smallest faces. Bad input: invalid_parameter on every rank.
   distributed_dem(MPI_Comm comm, const particles_type& all, const box_type& box, const Law& pair_law,
                   const Law& wall_law, std::vector<wall_type> walls, Integ integrator = {},
+                  const params& prm = params{}, coordinates ranks = {}) requires(!has_magnetism)
+      : distributed_dem(comm, all, box, pair_law, wall_law, std::move(walls), Magnetic{},
+                        std::move(integrator), prm, ranks) {}
+
+  /// With magnetism: the serial counterpart is coupled_stepper without a fluid (contacts filtered
+  /// from the magnetic Verlet list of r_c + R_max / 4, then moments and magnetic forces).
+  distributed_dem(MPI_Comm comm, const particles_type& all, const box_type& box, const Law& pair_law,
+                  const Law& wall_law, std::vector<wall_type> walls, Magnetic magnetic, Integ integrator = {},
                   const params& prm = params{}, coordinates ranks = {})
       : box_(box),
         walls_(std::move(walls)),
         pair_law_(pair_law),
         wall_law_(wall_law),
         integrator_(std::move(integrator)),
+        magnetic_(std::move(magnetic)),
         prm_(prm),
         cells_(box, checked_range(all, box, prm)) {
     detail::mpi_check(MPI_Comm_dup(comm, &comm_), "MPI_Comm_dup");
@@ -116,8 +144,18 @@ class distributed_dem {
     r_max_ = serial.max_radius();
     m_min_ = *std::min_element(all.mass.begin(), all.mass.end());
     r_min_ = *std::min_element(all.radius.begin(), all.radius.end());
-    skin_ = prm_.skin_fraction * r_max_;
-    range_ = real(2) * r_max_ + skin_;
+    if constexpr (has_magnetism) {
+      // the serial magnetic list's checks and skin (coupled_stepper: a quarter of R_max)
+      using interaction = magnetic_interaction<Magnetic>;
+      const interaction serial_magnetism(magnetic_, box_, all, interaction::default_skin(r_max_));
+      skin_ = serial_magnetism.pairs().skin();
+      range_ = serial_magnetism.pairs().range();
+      cells_.set_range(range_);
+    } else {
+      skin_ = prm_.skin_fraction * r_max_;
+      range_ = real(2) * r_max_ + skin_;
+    }
+    contact_range_ = real(2) * r_max_ + skin_;
     n_global_ = all.size();
     cells_.set_grid_points(n_global_);
     split_grid(ranks);
@@ -623,10 +661,20 @@ class distributed_dem {
       for (const auto id : received_ids[k]) recv_[k].push_back(local(id));
     }
     // 4. the serial list's pairs that touch an owned particle, in the serial order
+    // (with magnetism the magnetic list, and the contacts filtered from it as verlet_list::follow)
     cells_.find_pairs(p_.position, all_pairs_);
-    pairs_.clear();
+    std::vector<index_pair>& searched = has_magnetism ? magnetic_pairs_ : pairs_;
+    searched.clear();
     for (const index_pair& pr : all_pairs_)
-      if (owned_flag_[pr.i] || owned_flag_[pr.j]) pairs_.push_back(pr);
+      if (owned_flag_[pr.i] || owned_flag_[pr.j]) searched.push_back(pr);
+    if constexpr (has_magnetism) {
+      const real range2 = contact_range_ * contact_range_;
+      const detail::image_folder<Dim, real> fold(box_);
+      pairs_.clear();
+      for (const index_pair& pr : magnetic_pairs_)
+        if (fold.minimum_image(p_.position[pr.i], p_.position[pr.j]).squaredNorm() < range2)
+          pairs_.push_back(pr);
+    }
     reference_ = p_.position;
     ++rebuilds_;
   }
@@ -701,6 +749,10 @@ class distributed_dem {
                              });
     }
     wall_contacts_ = wall_stats.contacts;
+    if constexpr (has_magnetism) {  // every local particle's moment: the ghosts' enter the owned forces
+      (void)magnetic_.update_moments(p_, box_, std::span<const index_pair>(magnetic_pairs_));
+      magnetic_.accumulate_forces(p_, box_, std::span<const index_pair>(magnetic_pairs_));
+    }
     struct {
       double ratio;
       int id;
@@ -829,8 +881,9 @@ class distributed_dem {
   std::vector<wall_type> walls_;
   Law pair_law_, wall_law_;
   [[no_unique_address]] integrator_type integrator_;
+  [[no_unique_address]] Magnetic magnetic_;
   params prm_;
-  real r_max_{}, m_min_{}, r_min_{}, skin_{}, range_{};
+  real r_max_{}, m_min_{}, r_min_{}, skin_{}, range_{}, contact_range_{};
   std::size_t n_global_ = 0;
   block_split<Dim> split_{};
   std::array<real, Dim> width_{};
@@ -841,7 +894,7 @@ class distributed_dem {
   std::vector<std::uint32_t> owned_;
   std::vector<vector> reference_;
   cell_list<Dim, real> cells_;
-  std::vector<index_pair> all_pairs_, pairs_;
+  std::vector<index_pair> all_pairs_, pairs_, magnetic_pairs_;
   std::vector<std::vector<std::uint32_t>> send_, recv_;
   std::vector<std::vector<double>> ghost_out_, ghost_in_;
   mutable std::vector<MPI_Request> requests_;

@@ -10,11 +10,13 @@
 #include <cmath>
 #include <cstddef>
 #include <filesystem>
+#include <mrfluid/coupling/coupled_stepper.hpp>
 #include <mrfluid/dem/contact/hertz.hpp>
 #include <mrfluid/dem/contact/linear_spring_dashpot.hpp>
 #include <mrfluid/dem/dem_system.hpp>
 #include <mrfluid/integrate/velocity_verlet.hpp>
 #include <mrfluid/io/checkpoint.hpp>
+#include <mrfluid/magnetic/fixed_dipole.hpp>
 #include <mrfluid/mpi/distributed_dem.hpp>
 #include <random>
 #include <string>
@@ -175,6 +177,52 @@ TEST_CASE(
                                                                                        800, {1, 2, 2});
 }
 
+TEST_CASE(
+    "distributed_dem: fixed dipoles chaining in a 2D gas equal the serial coupled stepper bit for bit") {
+  // the serial counterpart: coupled_stepper without a fluid (contacts filtered from the magnetic
+  // list, then the moments and the dipole forces over it)
+  using magnet_t = mrfluid::fixed_dipole<2>;
+  using stepper_t =
+      mrfluid::coupled_stepper<mrfluid::no_lattice<2>, mrfluid::no_collision, mrfluid::hertz<>, magnet_t,
+                               mrfluid::central_difference, mrfluid::no_hydrodynamics>;
+  const double R = 1e-4;
+  const mrfluid::periodic_box<2> box({0, 0}, {60 * R, 40 * R}, {true, true});
+  const auto start = gas<2>(box, 300, R, 0.02, 13);
+  const mrfluid::hertz<> law({.youngs_modulus = 1e6, .poisson_ratio = 0.3, .damping_ratio = 0.2});
+  auto magnetics = mrfluid::magnetic_properties<2>::seed();
+  magnetics.H0 = {0.0, 4e4};  // strong enough to pull the gas into chains within the run
+  const magnet_t magnet({magnetics, 4.0, 0.0});
+  mrfluid::dem_system<2, mrfluid::hertz<>> probe(start, box, law);
+  const double dt = probe.recommended_time_step();
+  const auto run = [&](std::array<std::size_t, 2> ranks) {
+    mrfluid::distributed_dem<2, mrfluid::hertz<>, mrfluid::central_difference, magnet_t> dist(
+        MPI_COMM_WORLD, start, box, law, law, {}, magnet, {}, {}, ranks);
+    stepper_t reference(mrfluid::dem_system<2, mrfluid::hertz<>>(start, box, law), magnet, {}, dt);
+    std::size_t contact_steps = 0;
+    const std::size_t steps = 1500;
+    for (std::size_t s = 0; s < steps; ++s) {
+      reference.step(), dist.step(dt);
+      contact_steps += reference.dem().contacts();
+    }
+    const auto all = dist.gather_particles();
+    CHECK(dist.rebuilds() == reference.magnetism().pairs().rebuilds());
+    MESSAGE("fixed dipoles: magnetic rebuilds " << reference.magnetism().pairs().rebuilds()
+                                                << ", contacts summed over the steps " << contact_steps);
+    CHECK(reference.magnetism().pairs().rebuilds() > 10);
+    CHECK(contact_steps > 20 * steps);  // chains: most spheres touch one or two others
+    if (rank_in_world() == 0) {
+      REQUIRE(all.size() == start.size());
+      CHECK(differing(all, reference.particles()) == 0);
+      std::size_t moments = 0;
+      for (std::size_t i = 0; i < all.size(); ++i)
+        moments += all.moment[i] != reference.particles().moment[i];
+      CHECK(moments == 0);
+    }
+  };
+  run({});
+  if (world_size() == 4) run({2, 2});
+}
+
 TEST_CASE("distributed_dem: checkpoints pass between the serial and the distributed DEM on any rank count") {
   const double R = 1e-4;
   const mrfluid::periodic_box<2> box({0, 0}, {48 * R, 30 * R}, {true, false});
@@ -245,7 +293,7 @@ TEST_CASE("distributed_dem: a rank grid that does not hold the ranks is refused 
   const auto start = gas<2>(box, 50, R, 0.0, 1);
   const mrfluid::hertz<> law({.youngs_modulus = 1e6, .poisson_ratio = 0.3});
   using dist_system = mrfluid::distributed_dem<2, mrfluid::hertz<>>;
-  CHECK_THROWS_WITH_AS(
-      dist_system(MPI_COMM_WORLD, start, box, law, law, {}, {}, {}, {std::size_t(size) + 1, 1}),
-      doctest::Contains("ranks"), mrfluid::invalid_parameter);
+  CHECK_THROWS_WITH_AS(dist_system(MPI_COMM_WORLD, start, box, law, law, {}, mrfluid::central_difference{},
+                                   dist_system::params{}, dist_system::coordinates{std::size_t(size) + 1, 1}),
+                       doctest::Contains("ranks"), mrfluid::invalid_parameter);
 }
