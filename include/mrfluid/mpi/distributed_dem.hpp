@@ -24,8 +24,16 @@
 // order (gather_wall_forces). Sums over ranks that are only checked (the kinetic energy against
 // the blow-up limit, the potential energy of the reference) are reduced in another order.
 //
-// Not yet: friction (its springs would migrate with their pairs), collision sub-stepping,
-// magnetism and the fluid coupling across ranks (docs/parallel.md, "Not yet").
+// Magnetism (a Magnetic model: coupled_stepper's schedule without a fluid). The ghosts then reach
+// the magnetic list's r_c + R_max / 4, the rebuild follows that list, and the contact pairs are
+// filtered from it as verlet_list::follow does. Fixed dipoles: every rank computes its ghosts'
+// moments. Mutual dipoles by Jacobi: distributed_jacobi sweeps the owned rows and exchanges the
+// ghosts' moments after every sweep (the iterates are the serial ones; the stopping rule's sums
+// are reduced over ranks).
+//
+// Not yet: friction (its springs would migrate with their pairs), collision sub-stepping, the
+// Gauss-Seidel, CG and tabulated magnetic models, and the fluid coupling across ranks
+// (docs/parallel.md, "Not yet").
 //
 // Every public call is collective unless it says otherwise.
 #pragma once
@@ -61,19 +69,48 @@
 #include "mrfluid/integrate/central_difference.hpp"
 #include "mrfluid/io/checkpoint.hpp"
 #include "mrfluid/magnetic/fixed_dipole.hpp"
+#include "mrfluid/magnetic/jacobi.hpp"
 #include "mrfluid/magnetic/magnetic_interaction.hpp"
+#include "mrfluid/magnetic/mutual_dipole.hpp"
 #include "mrfluid/mpi/block_split.hpp"
 #include "mrfluid/mpi/collective.hpp"
+#include "mrfluid/mpi/distributed_jacobi.hpp"
 
 namespace mrfluid {
 
 namespace detail {
-/// Magnetic models whose moments need no solve across particles (each from its own radius), so
-/// that a rank computes its ghosts' moments itself.
-template <class M>
-inline constexpr bool local_moments = false;
-template <int Dim, class Real>
-inline constexpr bool local_moments<fixed_dipole<Dim, Real>> = true;
+/// The magnetic models distributed_dem takes: fixed dipoles (each moment from its own radius: a
+/// rank computes its ghosts' moments itself) and mutual dipoles solved by Jacobi, which becomes
+/// distributed_jacobi (the sweeps over the owned rows, the ghosts' moments exchanged after each).
+template <class M, class Exchange>
+struct distributed_magnetism {
+  static constexpr bool supported = false;
+};
+template <class Exchange>
+struct distributed_magnetism<no_magnetism, Exchange> {
+  static constexpr bool supported = true;
+  using type = no_magnetism;
+  static type make(no_magnetism m, Exchange) { return m; }
+};
+template <int Dim, class Real, class Exchange>
+struct distributed_magnetism<fixed_dipole<Dim, Real>, Exchange> {
+  static constexpr bool supported = true;
+  using type = fixed_dipole<Dim, Real>;
+  static type make(type m, Exchange) { return m; }
+};
+template <int Dim, class Real, class Exchange>
+struct distributed_magnetism<mutual_dipole<Dim, Real, jacobi>, Exchange> {
+  static constexpr bool supported = true;
+  using type = mutual_dipole<Dim, Real, distributed_jacobi<Exchange>>;
+  static type make(mutual_dipole<Dim, Real, jacobi> m, Exchange exchange) {
+    typename type::params prm;
+    static_cast<magnetic_model_params<Dim, Real>&>(prm) = m.parameters();
+    // a failed solve throws on every rank (the stopping rule sees the same reduced values); the
+    // sparse-LU fall-back is a serial factorisation of the whole system
+    prm.failure = on_failure::throw_error;
+    return type(prm, distributed_jacobi<Exchange>{m.solver().prm, exchange});
+  }
+};
 }  // namespace detail
 
 template <int Dim, ContactLaw Law, class Integ = central_difference, class Magnetic = no_magnetism>
@@ -94,9 +131,9 @@ class distributed_dem {
   /// Whether the particles carry a magnetic model (coupled_stepper's schedule without a fluid).
   static constexpr bool has_magnetism = !std::is_same_v<Magnetic, no_magnetism>;
   static_assert(
-      !has_magnetism || detail::local_moments<Magnetic>,
-      "mrfluid::distributed_dem: fixed dipoles only (the mutual models' dipole system across ranks is "
-      "not there yet)");
+      detail::distributed_magnetism<Magnetic, int>::supported,
+      "mrfluid::distributed_dem: fixed_dipole or mutual_dipole<Dim, Real, jacobi> (Gauss-Seidel, CG and "
+      "the tabulated model across ranks are not there yet)");
   using magnetic_type = Magnetic;
 
   /// Every rank passes the same whole particle set, box, laws, walls and params (as for one
@@ -118,7 +155,8 @@ class distributed_dem {
         pair_law_(pair_law),
         wall_law_(wall_law),
         integrator_(std::move(integrator)),
-        magnetic_(std::move(magnetic)),
+        magnetic_(detail::distributed_magnetism<Magnetic, moment_exchange>::make(std::move(magnetic),
+                                                                                 moment_exchange{this})),
         prm_(prm),
         cells_(box, checked_range(all, box, prm)) {
     detail::mpi_check(MPI_Comm_dup(comm, &comm_), "MPI_Comm_dup");
@@ -146,7 +184,7 @@ class distributed_dem {
     r_min_ = *std::min_element(all.radius.begin(), all.radius.end());
     if constexpr (has_magnetism) {
       // the serial magnetic list's checks and skin (coupled_stepper: a quarter of R_max)
-      using interaction = magnetic_interaction<Magnetic>;
+      using interaction = magnetic_interaction<model_type>;
       const interaction serial_magnetism(magnetic_, box_, all, interaction::default_skin(r_max_));
       skin_ = serial_magnetism.pairs().skin();
       range_ = serial_magnetism.pairs().range();
@@ -278,6 +316,8 @@ class distributed_dem {
   /// The ranks this one exchanges ghosts with.
   [[nodiscard]] const std::vector<int>& neighbour_ranks() const noexcept { return neighbours_; }
   [[nodiscard]] std::size_t rebuilds() const noexcept { return rebuilds_; }
+  /// Moment-solver iterations summed over the run (0 for fixed dipoles; the same on every rank).
+  [[nodiscard]] long long magnetic_iterations() const noexcept { return magnetic_iterations_; }
   [[nodiscard]] std::size_t steps() const noexcept { return steps_; }
   [[nodiscard]] real time() const noexcept { return time_; }
   [[nodiscard]] std::size_t size() const noexcept { return n_global_; }
@@ -717,19 +757,21 @@ class distributed_dem {
   }
 
   // Every step without a rebuild: the owners' positions and velocities into their ghosts.
-  void forward_ghosts() {
+  void forward_ghosts() { forward(p_.position, p_.velocity); }
+  // The owners' values of `fields` (arrays of vectors over the local particles) into their ghosts.
+  template <class... Fields>
+  void forward(Fields&... fields) {
     const std::size_t n = neighbours_.size();
     ghost_out_.resize(n), ghost_in_.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
       ghost_out_[k].clear();
-      for (const std::uint32_t i : send_[k])
-        put(ghost_out_[k], p_.position[i]), put(ghost_out_[k], p_.velocity[i]);
-      ghost_in_[k].resize(recv_[k].size() * 2 * Dim);
+      for (const std::uint32_t i : send_[k]) (put(ghost_out_[k], fields[i]), ...);
+      ghost_in_[k].resize(recv_[k].size() * sizeof...(Fields) * Dim);
     }
     exchange(ghost_out_, ghost_in_, true);
     for (std::size_t k = 0; k < n; ++k) {
       const double* at = ghost_in_[k].data();
-      for (const std::uint32_t i : recv_[k]) take(at, p_.position[i]), take(at, p_.velocity[i]);
+      for (const std::uint32_t i : recv_[k]) (take(at, fields[i]), ...);
     }
   }
 
@@ -750,7 +792,8 @@ class distributed_dem {
     }
     wall_contacts_ = wall_stats.contacts;
     if constexpr (has_magnetism) {  // every local particle's moment: the ghosts' enter the owned forces
-      (void)magnetic_.update_moments(p_, box_, std::span<const index_pair>(magnetic_pairs_));
+      magnetic_iterations_ +=
+          magnetic_.update_moments(p_, box_, std::span<const index_pair>(magnetic_pairs_)).iterations;
       magnetic_.accumulate_forces(p_, box_, std::span<const index_pair>(magnetic_pairs_));
     }
     struct {
@@ -881,7 +924,20 @@ class distributed_dem {
   std::vector<wall_type> walls_;
   Law pair_law_, wall_law_;
   [[no_unique_address]] integrator_type integrator_;
-  [[no_unique_address]] Magnetic magnetic_;
+  // What distributed_jacobi needs of this system (mpi/distributed_jacobi.hpp).
+  struct moment_exchange {
+    distributed_dem* dem = nullptr;
+    [[nodiscard]] std::span<const std::uint32_t> owned() const noexcept { return dem->owned_; }
+    void ghosts(std::span<vector> m) const { dem->forward(m); }
+    template <std::size_t N>
+    void sum(std::array<double, N>& values) const {
+      detail::mpi_check(MPI_Allreduce(MPI_IN_PLACE, values.data(), int(N), MPI_DOUBLE, MPI_SUM, dem->comm_),
+                        "MPI_Allreduce (dipole solve)");
+    }
+    [[nodiscard]] std::size_t count() const noexcept { return dem->n_global_; }
+  };
+  using model_type = typename detail::distributed_magnetism<Magnetic, moment_exchange>::type;
+  [[no_unique_address]] model_type magnetic_;
   params prm_;
   real r_max_{}, m_min_{}, r_min_{}, skin_{}, range_{}, contact_range_{};
   std::size_t n_global_ = 0;
@@ -907,6 +963,7 @@ class distributed_dem {
   std::vector<std::uint8_t> staged_flag_;
   std::size_t wall_contacts_ = 0, worst_particle_ = 0, rebuilds_ = 0, steps_ = 0;
   real max_overlap_ratio_ = 0, time_ = 0, reference_energy_ = 0;
+  long long magnetic_iterations_ = 0;
   bool forces_ready_ = false;
   bool walls_loaded_ = false;  ///< walls_' forces are a checkpoint's (load), not this rank's part
 };

@@ -37,7 +37,7 @@
 // Checkpoints: each rank writes its block, rank 0 an index; a restart reads them with any rank count
 // (save/load below).
 //
-// Not yet: particles, magnetism and the PSM node field across ranks (issue 19; docs/parallel.md).
+// Not yet: the PSM node field of particles owned elsewhere (issue 19; docs/parallel.md).
 #pragma once
 
 #include <mpi.h>

@@ -17,6 +17,8 @@
 #include <mrfluid/integrate/velocity_verlet.hpp>
 #include <mrfluid/io/checkpoint.hpp>
 #include <mrfluid/magnetic/fixed_dipole.hpp>
+#include <mrfluid/magnetic/jacobi.hpp>
+#include <mrfluid/magnetic/mutual_dipole.hpp>
 #include <mrfluid/mpi/distributed_dem.hpp>
 #include <random>
 #include <string>
@@ -135,6 +137,57 @@ void compare_with_serial(const mrfluid::periodic_box<Dim>& box, const mrfluid::p
   }
 }
 
+/// A 2D gas pulled into chains by `magnet` (~280 contacts a step): the distributed DEM
+/// against its serial counterpart, coupled_stepper without a fluid (contacts filtered from the
+/// magnetic list, then the moments and the dipole forces over it), on this rank count and 2 x 2.
+template <class Magnet>
+void compare_chaining_with_serial(const Magnet& magnet) {
+  using stepper_t = mrfluid::coupled_stepper<mrfluid::no_lattice<2>, mrfluid::no_collision, mrfluid::hertz<>,
+                                             Magnet, mrfluid::central_difference, mrfluid::no_hydrodynamics>;
+  const double R = 1e-4;
+  const mrfluid::periodic_box<2> box({0, 0}, {60 * R, 40 * R}, {true, true});
+  const auto start = gas<2>(box, 300, R, 0.02, 13);
+  const mrfluid::hertz<> law({.youngs_modulus = 1e6, .poisson_ratio = 0.3, .damping_ratio = 0.2});
+  mrfluid::dem_system<2, mrfluid::hertz<>> probe(start, box, law);
+  const double dt = probe.recommended_time_step();
+  const auto run = [&](std::array<std::size_t, 2> ranks) {
+    mrfluid::distributed_dem<2, mrfluid::hertz<>, mrfluid::central_difference, Magnet> dist(
+        MPI_COMM_WORLD, start, box, law, law, {}, magnet, {}, {}, ranks);
+    stepper_t reference(mrfluid::dem_system<2, mrfluid::hertz<>>(start, box, law), magnet, {}, dt);
+    std::size_t contact_steps = 0;
+    const std::size_t steps = 1500;
+    for (std::size_t s = 0; s < steps; ++s) {
+      reference.step(), dist.step(dt);
+      contact_steps += reference.dem().contacts();
+    }
+    const auto all = dist.gather_particles();
+    CHECK(dist.rebuilds() == reference.magnetism().pairs().rebuilds());
+    CHECK(dist.magnetic_iterations() == reference.magnetism().iterations());  // every solve, the same sweeps
+    MESSAGE("magnetic rebuilds " << reference.magnetism().pairs().rebuilds()
+                                 << ", contacts summed over the steps " << contact_steps
+                                 << ", solver iterations " << reference.magnetism().iterations());
+    CHECK(reference.magnetism().pairs().rebuilds() > 10);
+    CHECK(contact_steps > 20 * steps);  // chains: most spheres touch one or two others
+    if (rank_in_world() == 0) {
+      REQUIRE(all.size() == start.size());
+      CHECK(differing(all, reference.particles()) == 0);
+      std::size_t moments = 0;
+      for (std::size_t i = 0; i < all.size(); ++i)
+        moments += all.moment[i] != reference.particles().moment[i];
+      CHECK(moments == 0);
+    }
+  };
+  run({});
+  if (world_size() == 4) run({2, 2});
+}
+
+/// mu_r = 2000, H0 along y: strong enough to pull the gas into chains within the run.
+mrfluid::magnetic_properties<2> chaining_field(double H0) {
+  auto magnetics = mrfluid::magnetic_properties<2>::seed();
+  magnetics.H0 = {0.0, H0};
+  return magnetics;
+}
+
 }  // namespace
 
 TEST_CASE(
@@ -179,48 +232,16 @@ TEST_CASE(
 
 TEST_CASE(
     "distributed_dem: fixed dipoles chaining in a 2D gas equal the serial coupled stepper bit for bit") {
-  // the serial counterpart: coupled_stepper without a fluid (contacts filtered from the magnetic
-  // list, then the moments and the dipole forces over it)
-  using magnet_t = mrfluid::fixed_dipole<2>;
-  using stepper_t =
-      mrfluid::coupled_stepper<mrfluid::no_lattice<2>, mrfluid::no_collision, mrfluid::hertz<>, magnet_t,
-                               mrfluid::central_difference, mrfluid::no_hydrodynamics>;
-  const double R = 1e-4;
-  const mrfluid::periodic_box<2> box({0, 0}, {60 * R, 40 * R}, {true, true});
-  const auto start = gas<2>(box, 300, R, 0.02, 13);
-  const mrfluid::hertz<> law({.youngs_modulus = 1e6, .poisson_ratio = 0.3, .damping_ratio = 0.2});
-  auto magnetics = mrfluid::magnetic_properties<2>::seed();
-  magnetics.H0 = {0.0, 4e4};  // strong enough to pull the gas into chains within the run
-  const magnet_t magnet({magnetics, 4.0, 0.0});
-  mrfluid::dem_system<2, mrfluid::hertz<>> probe(start, box, law);
-  const double dt = probe.recommended_time_step();
-  const auto run = [&](std::array<std::size_t, 2> ranks) {
-    mrfluid::distributed_dem<2, mrfluid::hertz<>, mrfluid::central_difference, magnet_t> dist(
-        MPI_COMM_WORLD, start, box, law, law, {}, magnet, {}, {}, ranks);
-    stepper_t reference(mrfluid::dem_system<2, mrfluid::hertz<>>(start, box, law), magnet, {}, dt);
-    std::size_t contact_steps = 0;
-    const std::size_t steps = 1500;
-    for (std::size_t s = 0; s < steps; ++s) {
-      reference.step(), dist.step(dt);
-      contact_steps += reference.dem().contacts();
-    }
-    const auto all = dist.gather_particles();
-    CHECK(dist.rebuilds() == reference.magnetism().pairs().rebuilds());
-    MESSAGE("fixed dipoles: magnetic rebuilds " << reference.magnetism().pairs().rebuilds()
-                                                << ", contacts summed over the steps " << contact_steps);
-    CHECK(reference.magnetism().pairs().rebuilds() > 10);
-    CHECK(contact_steps > 20 * steps);  // chains: most spheres touch one or two others
-    if (rank_in_world() == 0) {
-      REQUIRE(all.size() == start.size());
-      CHECK(differing(all, reference.particles()) == 0);
-      std::size_t moments = 0;
-      for (std::size_t i = 0; i < all.size(); ++i)
-        moments += all.moment[i] != reference.particles().moment[i];
-      CHECK(moments == 0);
-    }
-  };
-  run({});
-  if (world_size() == 4) run({2, 2});
+  compare_chaining_with_serial(mrfluid::fixed_dipole<2>({chaining_field(4e4), 4.0, 0.0}));
+}
+
+TEST_CASE(
+    "distributed_dem: mutual dipoles by Jacobi across ranks equal the serial coupled stepper bit for bit") {
+  // every sweep's moments are the serial ones; only the stopping rule's sums are reduced in another
+  // order, which could move the last sweep only at a tolerance crossed within round-off
+  mrfluid::mutual_dipole<2, double, mrfluid::jacobi>::params prm;
+  prm.magnetic = chaining_field(1.5e4);  // the mutual moments near contact are ~3x the fixed ones
+  compare_chaining_with_serial(mrfluid::mutual_dipole<2, double, mrfluid::jacobi>(prm));
 }
 
 TEST_CASE("distributed_dem: checkpoints pass between the serial and the distributed DEM on any rank count") {
