@@ -26,13 +26,13 @@
 //
 // Magnetism (a Magnetic model: coupled_stepper's schedule without a fluid). The ghosts then reach
 // the magnetic list's r_c + R_max / 4, the rebuild follows that list, and the contact pairs are
-// filtered from it as verlet_list::follow does. Fixed dipoles: every rank computes its ghosts'
-// moments. Mutual dipoles by Jacobi: distributed_jacobi sweeps the owned rows and exchanges the
-// ghosts' moments after every sweep (the iterates are the serial ones; the stopping rule's sums
-// are reduced over ranks).
+// filtered from it as verlet_list::follow does. Fixed dipoles and the tabulated model with fixed
+// moments: every rank computes its ghosts' moments. Mutual dipoles by Jacobi: distributed_jacobi sweeps the
+// owned rows and exchanges the ghosts' moments after every sweep (the iterates are the serial ones; the
+// stopping rule's sums are reduced over ranks).
 //
-// Not yet: friction (its springs would migrate with their pairs), collision sub-stepping, the
-// Gauss-Seidel, CG and tabulated magnetic models, and the fluid coupling across ranks
+// Not yet: friction (its springs would migrate with their pairs), collision sub-stepping,
+// Gauss-Seidel, CG and the tabulated mutual model, and the fluid coupling across ranks
 // (docs/parallel.md, "Not yet").
 //
 // Every public call is collective unless it says otherwise.
@@ -68,6 +68,7 @@
 #include "mrfluid/dem/walls.hpp"
 #include "mrfluid/integrate/central_difference.hpp"
 #include "mrfluid/io/checkpoint.hpp"
+#include "mrfluid/magnetic/cutoff_tabulated.hpp"
 #include "mrfluid/magnetic/fixed_dipole.hpp"
 #include "mrfluid/magnetic/jacobi.hpp"
 #include "mrfluid/magnetic/magnetic_interaction.hpp"
@@ -79,8 +80,9 @@
 namespace mrfluid {
 
 namespace detail {
-/// The magnetic models distributed_dem takes: fixed dipoles (each moment from its own radius: a
-/// rank computes its ghosts' moments itself) and mutual dipoles solved by Jacobi, which becomes
+/// The magnetic models distributed_dem takes: fixed dipoles and the cutoff-tabulated model with
+/// fixed moments (each moment from its own radius: a rank computes its ghosts' moments itself),
+/// and mutual dipoles solved by Jacobi, which becomes
 /// distributed_jacobi (the sweeps over the owned rows, the ghosts' moments exchanged after each).
 template <class M, class Exchange>
 struct distributed_magnetism {
@@ -96,6 +98,12 @@ template <int Dim, class Real, class Exchange>
 struct distributed_magnetism<fixed_dipole<Dim, Real>, Exchange> {
   static constexpr bool supported = true;
   using type = fixed_dipole<Dim, Real>;
+  static type make(type m, Exchange) { return m; }
+};
+template <int Dim, class Real, class Exchange>
+struct distributed_magnetism<cutoff_tabulated<Dim, Real, fixed_moments>, Exchange> {
+  static constexpr bool supported = true;
+  using type = cutoff_tabulated<Dim, Real, fixed_moments>;
   static type make(type m, Exchange) { return m; }
 };
 template <int Dim, class Real, class Exchange>

@@ -16,6 +16,7 @@
 #include <mrfluid/dem/dem_system.hpp>
 #include <mrfluid/integrate/velocity_verlet.hpp>
 #include <mrfluid/io/checkpoint.hpp>
+#include <mrfluid/magnetic/cutoff_tabulated.hpp>
 #include <mrfluid/magnetic/fixed_dipole.hpp>
 #include <mrfluid/magnetic/jacobi.hpp>
 #include <mrfluid/magnetic/mutual_dipole.hpp>
@@ -38,17 +39,17 @@ int rank_in_world() {
   return r;
 }
 
-/// Random sequential addition of n spheres (radii R and 0.7 R, alternating) in the box, with
+/// Random sequential addition of n spheres (radii R and small_ratio R, alternating) in the box, with
 /// random velocities of up to v_max along every axis: a gas that collides, crosses the blocks and
 /// the periodic edges, and strikes the walls.
 template <int Dim>
 mrfluid::particle_set<Dim> gas(const mrfluid::periodic_box<Dim>& box, std::size_t n, double R, double v_max,
-                               unsigned seed) {
+                               unsigned seed, double small_ratio = 0.7) {
   mrfluid::particle_set<Dim> p;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   while (p.size() < n) {
-    const double r = p.size() % 2 == 0 ? R : 0.7 * R;
+    const double r = p.size() % 2 == 0 ? R : small_ratio * R;
     Eigen::Matrix<double, Dim, 1> x;
     for (int a = 0; a < Dim; ++a) {
       const double margin = box.periodic(a) ? 0.0 : R;  // off the walls
@@ -141,12 +142,12 @@ void compare_with_serial(const mrfluid::periodic_box<Dim>& box, const mrfluid::p
 /// against its serial counterpart, coupled_stepper without a fluid (contacts filtered from the
 /// magnetic list, then the moments and the dipole forces over it), on this rank count and 2 x 2.
 template <class Magnet>
-void compare_chaining_with_serial(const Magnet& magnet) {
+void compare_chaining_with_serial(const Magnet& magnet, double small_ratio = 0.7) {
   using stepper_t = mrfluid::coupled_stepper<mrfluid::no_lattice<2>, mrfluid::no_collision, mrfluid::hertz<>,
                                              Magnet, mrfluid::central_difference, mrfluid::no_hydrodynamics>;
   const double R = 1e-4;
   const mrfluid::periodic_box<2> box({0, 0}, {60 * R, 40 * R}, {true, true});
-  const auto start = gas<2>(box, 300, R, 0.02, 13);
+  const auto start = gas<2>(box, 300, R, 0.02, 13, small_ratio);
   const mrfluid::hertz<> law({.youngs_modulus = 1e6, .poisson_ratio = 0.3, .damping_ratio = 0.2});
   mrfluid::dem_system<2, mrfluid::hertz<>> probe(start, box, law);
   const double dt = probe.recommended_time_step();
@@ -233,6 +234,19 @@ TEST_CASE(
 TEST_CASE(
     "distributed_dem: fixed dipoles chaining in a 2D gas equal the serial coupled stepper bit for bit") {
   compare_chaining_with_serial(mrfluid::fixed_dipole<2>({chaining_field(4e4), 4.0, 0.0}));
+}
+
+TEST_CASE(
+    "distributed_dem: the cutoff-tabulated model (fixed moments) equals the serial coupled stepper bit for "
+    "bit") {
+  // identical spheres (the table is for a pair of equal spheres); mu_r = 5 and a coarse table keep
+  // the build cheap: the check is the plumbing across ranks, bit for bit
+  mrfluid::cutoff_tabulated<2>::params prm;
+  prm.magnetic = chaining_field(4e4);
+  prm.magnetic.mu_p = 5 * prm.magnetic.mu_f;
+  prm.table.gap_offset = 1e-2;
+  prm.table.nodes = 16;
+  compare_chaining_with_serial(mrfluid::cutoff_tabulated<2>(prm), 1.0);
 }
 
 TEST_CASE(
