@@ -67,6 +67,7 @@
 #include "mrfluid/dem/dem_system.hpp"
 #include "mrfluid/dem/walls.hpp"
 #include "mrfluid/integrate/central_difference.hpp"
+#include "mrfluid/integrate/velocity_verlet.hpp"
 #include "mrfluid/io/checkpoint.hpp"
 #include "mrfluid/magnetic/cutoff_tabulated.hpp"
 #include "mrfluid/magnetic/fixed_dipole.hpp"
@@ -136,6 +137,10 @@ class distributed_dem {
                 "mrfluid::distributed_dem: normal contact laws only (friction's springs do not migrate yet)");
   static_assert(!MultipleTimeStepIntegrator<integrator_type, particles_type>,
                 "mrfluid::distributed_dem: no collision sub-stepping (respa) yet");
+  // integrators whose state is global (steps), not per particle: local indices change at migration
+  static_assert(std::is_same_v<Integ, central_difference> || std::is_same_v<Integ, velocity_verlet>,
+                "mrfluid::distributed_dem: central_difference or velocity_verlet (the overdamped integrator keeps "
+                "per-particle reversal counts, which do not migrate yet)");
   /// Whether the particles carry a magnetic model (coupled_stepper's schedule without a fluid).
   static constexpr bool has_magnetism = !std::is_same_v<Magnetic, no_magnetism>;
   static_assert(
