@@ -27,12 +27,12 @@
 // Magnetism (a Magnetic model: coupled_stepper's schedule without a fluid). The ghosts then reach
 // the magnetic list's r_c + R_max / 4, the rebuild follows that list, and the contact pairs are
 // filtered from it as verlet_list::follow does. Fixed dipoles and the tabulated model with fixed
-// moments: every rank computes its ghosts' moments. Mutual dipoles by Jacobi: distributed_jacobi sweeps the
-// owned rows and exchanges the ghosts' moments after every sweep (the iterates are the serial ones; the
-// stopping rule's sums are reduced over ranks).
+// moments: every rank computes its ghosts' moments. Mutual dipoles by Jacobi (distributed_jacobi:
+// the serial iterates, the stopping rule's sums reduced over ranks) or CG (distributed_cg: the
+// moments to round-off), each exchanging the ghosts' values every iteration.
 //
 // Not yet: friction (its springs would migrate with their pairs), collision sub-stepping,
-// Gauss-Seidel, CG and the tabulated mutual model, and the fluid coupling across ranks
+// Gauss-Seidel and the tabulated mutual model, and the fluid coupling across ranks
 // (docs/parallel.md, "Not yet").
 //
 // Every public call is collective unless it says otherwise.
@@ -69,6 +69,7 @@
 #include "mrfluid/integrate/central_difference.hpp"
 #include "mrfluid/integrate/velocity_verlet.hpp"
 #include "mrfluid/io/checkpoint.hpp"
+#include "mrfluid/magnetic/conjugate_gradient.hpp"
 #include "mrfluid/magnetic/cutoff_tabulated.hpp"
 #include "mrfluid/magnetic/fixed_dipole.hpp"
 #include "mrfluid/magnetic/jacobi.hpp"
@@ -76,6 +77,7 @@
 #include "mrfluid/magnetic/mutual_dipole.hpp"
 #include "mrfluid/mpi/block_split.hpp"
 #include "mrfluid/mpi/collective.hpp"
+#include "mrfluid/mpi/distributed_cg.hpp"
 #include "mrfluid/mpi/distributed_jacobi.hpp"
 
 namespace mrfluid {
@@ -107,17 +109,34 @@ struct distributed_magnetism<cutoff_tabulated<Dim, Real, fixed_moments>, Exchang
   using type = cutoff_tabulated<Dim, Real, fixed_moments>;
   static type make(type m, Exchange) { return m; }
 };
-template <int Dim, class Real, class Exchange>
-struct distributed_magnetism<mutual_dipole<Dim, Real, jacobi>, Exchange> {
+// The serial solver policy's distributed form.
+template <class Solver, class Exchange>
+struct distributed_solver {
+  static constexpr bool supported = false;
+};
+template <class Exchange>
+struct distributed_solver<jacobi, Exchange> {
   static constexpr bool supported = true;
-  using type = mutual_dipole<Dim, Real, distributed_jacobi<Exchange>>;
-  static type make(mutual_dipole<Dim, Real, jacobi> m, Exchange exchange) {
+  using type = distributed_jacobi<Exchange>;
+};
+template <class Exchange>
+struct distributed_solver<conjugate_gradient, Exchange> {
+  static constexpr bool supported = true;
+  using type = distributed_cg<Exchange>;
+};
+template <int Dim, class Real, class Solver, class Exchange>
+requires distributed_solver<Solver, Exchange>::supported struct distributed_magnetism<
+    mutual_dipole<Dim, Real, Solver>, Exchange> {
+  static constexpr bool supported = true;
+  using solver_type = typename distributed_solver<Solver, Exchange>::type;
+  using type = mutual_dipole<Dim, Real, solver_type>;
+  static type make(mutual_dipole<Dim, Real, Solver> m, Exchange exchange) {
     typename type::params prm;
     static_cast<magnetic_model_params<Dim, Real>&>(prm) = m.parameters();
     // a failed solve throws on every rank (the stopping rule sees the same reduced values); the
     // sparse-LU fall-back is a serial factorisation of the whole system
     prm.failure = on_failure::throw_error;
-    return type(prm, distributed_jacobi<Exchange>{m.solver().prm, exchange});
+    return type(prm, solver_type{m.solver().prm, exchange});
   }
 };
 }  // namespace detail
@@ -138,9 +157,10 @@ class distributed_dem {
   static_assert(!MultipleTimeStepIntegrator<integrator_type, particles_type>,
                 "mrfluid::distributed_dem: no collision sub-stepping (respa) yet");
   // integrators whose state is global (steps), not per particle: local indices change at migration
-  static_assert(std::is_same_v<Integ, central_difference> || std::is_same_v<Integ, velocity_verlet>,
-                "mrfluid::distributed_dem: central_difference or velocity_verlet (the overdamped integrator keeps "
-                "per-particle reversal counts, which do not migrate yet)");
+  static_assert(
+      std::is_same_v<Integ, central_difference> || std::is_same_v<Integ, velocity_verlet>,
+      "mrfluid::distributed_dem: central_difference or velocity_verlet (the overdamped integrator keeps "
+      "per-particle reversal counts, which do not migrate yet)");
   /// Whether the particles carry a magnetic model (coupled_stepper's schedule without a fluid).
   static constexpr bool has_magnetism = !std::is_same_v<Magnetic, no_magnetism>;
   static_assert(

@@ -6,6 +6,7 @@
 #include <doctest/doctest.h>
 #include <mpi.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -16,6 +17,7 @@
 #include <mrfluid/dem/dem_system.hpp>
 #include <mrfluid/integrate/velocity_verlet.hpp>
 #include <mrfluid/io/checkpoint.hpp>
+#include <mrfluid/magnetic/conjugate_gradient.hpp>
 #include <mrfluid/magnetic/cutoff_tabulated.hpp>
 #include <mrfluid/magnetic/fixed_dipole.hpp>
 #include <mrfluid/magnetic/jacobi.hpp>
@@ -23,6 +25,7 @@
 #include <mrfluid/mpi/distributed_dem.hpp>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -182,6 +185,19 @@ void compare_chaining_with_serial(const Magnet& magnet, double small_ratio = 0.7
   if (world_size() == 4) run({2, 2});
 }
 
+/// The largest distance between the two sets' positions, in radii, and the largest moment
+/// difference relative to the largest moment.
+std::pair<double, double> largest_differences(const mrfluid::particle_set<2>& a,
+                                              const mrfluid::particle_set<2>& b) {
+  double dx = 0, dm = 0, m_max = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    dx = std::max(dx, (a.position[i] - b.position[i]).norm() / a.radius[i]);
+    dm = std::max(dm, (a.moment[i] - b.moment[i]).norm());
+    m_max = std::max(m_max, b.moment[i].norm());
+  }
+  return {dx, dm / m_max};
+}
+
 /// mu_r = 2000, H0 along y: strong enough to pull the gas into chains within the run.
 mrfluid::magnetic_properties<2> chaining_field(double H0) {
   auto magnetics = mrfluid::magnetic_properties<2>::seed();
@@ -247,6 +263,45 @@ TEST_CASE(
   prm.table.gap_offset = 1e-2;
   prm.table.nodes = 16;
   compare_chaining_with_serial(mrfluid::cutoff_tabulated<2>(prm), 1.0);
+}
+
+TEST_CASE(
+    "distributed_dem: mutual dipoles by CG across ranks follow the serial coupled stepper to round-off") {
+  using magnet_t = mrfluid::mutual_dipole<2, double, mrfluid::conjugate_gradient>;
+  using stepper_t =
+      mrfluid::coupled_stepper<mrfluid::no_lattice<2>, mrfluid::no_collision, mrfluid::hertz<>, magnet_t,
+                               mrfluid::central_difference, mrfluid::no_hydrodynamics>;
+  magnet_t::params prm;
+  prm.magnetic = chaining_field(1.5e4);
+  const magnet_t magnet(prm);
+  const double R = 1e-4;
+  const mrfluid::periodic_box<2> box({0, 0}, {60 * R, 40 * R}, {true, true});
+  const auto start = gas<2>(box, 300, R, 0.02, 13);
+  const mrfluid::hertz<> law({.youngs_modulus = 1e6, .poisson_ratio = 0.3, .damping_ratio = 0.2});
+  const double dt = mrfluid::dem_system<2, mrfluid::hertz<>>(start, box, law).recommended_time_step();
+  mrfluid::distributed_dem<2, mrfluid::hertz<>, mrfluid::central_difference, magnet_t> dist(
+      MPI_COMM_WORLD, start, box, law, law, {}, magnet);
+  stepper_t reference(mrfluid::dem_system<2, mrfluid::hertz<>>(start, box, law), magnet, {}, dt);
+  // the moments differ at round-off from the first solve on (the dot products are summed in
+  // another order; on one rank, and below 512 particles, in the same), and the contacts amplify it:
+  // measured on 2-4 ranks, moments 2e-16 .. 4e-16 after 10 steps; positions 4e-14 .. 6e-14 R and
+  // moments 1e-14 after 300; positions 1e-11 .. 1e-10 R after 1000. The bounds leave 100-1000x;
+  // a wrong exchange errs by O(1).
+  struct bound {
+    std::size_t steps;
+    double position, moment;
+  };
+  for (const bound b : {bound{10, 1e-14, 1e-13}, bound{300, 1e-11, 1e-12}, bound{1000, 1e-7, 1e-8}}) {
+    while (dist.steps() < b.steps) reference.step(), dist.step(dt);
+    const auto all = dist.gather_particles();
+    if (rank_in_world() == 0) {
+      const auto [dx, dm] = largest_differences(all, reference.particles());
+      MESSAGE("CG across ranks after " << b.steps << " steps: positions within " << dx
+                                       << " R, moments within " << dm);
+      CHECK(dx <= b.position);
+      CHECK(dm <= b.moment);
+    }
+  }
 }
 
 TEST_CASE(
