@@ -165,8 +165,9 @@ class distributed_dem {
   static constexpr bool has_magnetism = !std::is_same_v<Magnetic, no_magnetism>;
   static_assert(
       detail::distributed_magnetism<Magnetic, int>::supported,
-      "mrfluid::distributed_dem: fixed_dipole or mutual_dipole<Dim, Real, jacobi> (Gauss-Seidel, CG and "
-      "the tabulated model across ranks are not there yet)");
+      "mrfluid::distributed_dem: fixed_dipole, cutoff_tabulated<Dim, Real, fixed_moments>, or mutual_dipole "
+      "with jacobi or conjugate_gradient (Gauss-Seidel and the tabulated mutual model across ranks are not "
+      "there yet)");
   using magnetic_type = Magnetic;
 
   /// Every rank passes the same whole particle set, box, laws, walls and params (as for one
