@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <random>
@@ -122,6 +123,49 @@ TEST_CASE("cell_list: few cells per axis (range = L/2, 2 or 1 cells) still finds
   const auto x3 = random_points(box3, 60, rng3);
   check_equal(box3, x3, 2.0);
   check_equal(box3, x3, 1.5);
+}
+
+namespace {
+// The search of a subset (every k-th point from `from`) on the whole set's grid (set_grid_points)
+// must list exactly the whole search's pairs within the subset, in its order: what the distributed
+// DEM's serial bits rest on (mpi/distributed_dem.hpp).
+template <int Dim>
+void check_subset_order(const mrfluid::periodic_box<Dim>& box, const std::vector<vec<Dim>>& x, double range,
+                        std::size_t k, std::size_t from) {
+  mrfluid::cell_list<Dim> whole(box, range);
+  const auto all = whole.find_pairs(x);
+  std::vector<vec<Dim>> sub;
+  std::vector<std::uint32_t> index_in_sub(x.size(), std::numeric_limits<std::uint32_t>::max());
+  for (std::size_t i = from; i < x.size(); i += k)
+    index_in_sub[i] = std::uint32_t(sub.size()), sub.push_back(x[i]);
+  std::vector<mrfluid::index_pair> expected;
+  for (const auto& pr : all)
+    if (index_in_sub[pr.i] != std::numeric_limits<std::uint32_t>::max() &&
+        index_in_sub[pr.j] != std::numeric_limits<std::uint32_t>::max())
+      expected.push_back({index_in_sub[pr.i], index_in_sub[pr.j]});
+  mrfluid::cell_list<Dim> part(box, range);
+  part.set_grid_points(x.size());
+  const auto found = part.find_pairs(sub);
+  REQUIRE(found.size() == expected.size());
+  std::size_t differing = 0;
+  for (std::size_t q = 0; q < found.size(); ++q)
+    differing += found[q].i != expected[q].i || found[q].j != expected[q].j;
+  CHECK(differing == 0);
+  CHECK(part.cells() == whole.cells());  // the whole set's grid, not the subset's coarser one
+}
+}  // namespace
+
+TEST_CASE(
+    "cell_list: a subset on the whole set's grid (set_grid_points) lists the whole search's pairs in order") {
+  std::mt19937 rng(21);
+  const mrfluid::periodic_box<2> box(vec<2>(0, 0), vec<2>(30.0, 20.0), {true, false});
+  const auto x = random_points(box, 500, rng);
+  for (const double range : {0.8, 1.7, 10.0})  // many cells (shifted images), and 2 or 1 along x
+    for (const std::size_t k : {2, 5}) check_subset_order(box, x, range, k, 1);
+  const mrfluid::periodic_box<3> box3(vec<3>(0, 0, 0), vec<3>(8.0, 7.0, 6.0), {true, true, true});
+  std::mt19937 rng3(22);
+  const auto x3 = random_points(box3, 800, rng3);
+  for (const double range : {0.6, 3.0}) check_subset_order(box3, x3, range, 3, 0);
 }
 
 TEST_CASE("cell_list: points outside a walled axis are binned at the edge, still exact") {
