@@ -233,6 +233,20 @@ TEST_CASE(
     compare_with_serial<2, mrfluid::hertz<>, mrfluid::central_difference>(box, start, law, {}, 600, {2, 2});
 }
 
+TEST_CASE("distributed_dem: a slab large enough for the threads' chunks equals the serial DEM bit for bit") {
+  // 8000 spheres: every rank of two holds over 4096 particles and pairs, so with OMP_NUM_THREADS=2
+  // (unit_mpi_2t: 2 ranks x 2 threads) the integrator, the search and the pair forces run on both
+  // threads of each rank (core/parallel.hpp: chunks of at least 2048)
+  const double R = 1e-4;
+  mrfluid::periodic_box<2> box({0, 0}, {1, 1}, {true, true});
+  const auto start = crystal_slab(100, 80, R, {0.3, 0.05}, box);
+  const mrfluid::hertz<> law({.youngs_modulus = 1e6, .poisson_ratio = 0.3, .damping_ratio = 0.05});
+  // cut across x, the slab's long side: every rank holds a part of it (the smallest faces would cut
+  // across y, leaving the slab on one rank)
+  compare_with_serial<2, mrfluid::hertz<>, mrfluid::central_difference>(box, start, law, {}, 200,
+                                                                        {std::size_t(world_size()), 1});
+}
+
 TEST_CASE(
     "distributed_dem: a periodic 3D linear-spring gas with velocity Verlet equals the serial DEM bit for "
     "bit") {
