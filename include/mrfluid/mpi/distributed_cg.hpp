@@ -37,9 +37,11 @@ struct distributed_cg {
     solve_result& res = st.res;
     const auto owned = exchange.owned();
     const std::size_t n = sys.size();
-    auto& w = workspace<Dim, Real>();
-    w.r.resize(n), w.z.resize(n), w.p.resize(n), w.q.resize(n);
-    const std::span<vector> r(w.r), z(w.z), p(w.p), q(w.q);
+    // the work vectors (r, z = C_p r, the direction p, q = A p), kept between solves
+    const std::span<vector> r = detail::solver_scratch<distributed_cg, 0, Dim, Real>(n),
+                            z = detail::solver_scratch<distributed_cg, 1, Dim, Real>(n),
+                            p = detail::solver_scratch<distributed_cg, 2, Dim, Real>(n),
+                            q = detail::solver_scratch<distributed_cg, 3, Dim, Real>(n);
     const double bn = std::sqrt(static_cast<double>(exchange.count())) * static_cast<double>(sys.H0().norm());
     if (!(bn > 0)) {  // b = 0: the solution is m = 0
       for (auto& v : x) v.setZero();
@@ -107,18 +109,6 @@ struct distributed_cg {
       for (const std::uint32_t i : owned) p[i] = z[i] + beta * p[i];
     }
     return finish(solver_status::stalled);
-  }
-
- private:
-  // the work vectors (r, z = C_p r, the direction p, q = A p), kept between solves
-  template <int Dim, class Real>
-  struct work {
-    std::vector<Eigen::Matrix<Real, Dim, 1>> r, z, p, q;
-  };
-  template <int Dim, class Real>
-  static work<Dim, Real>& workspace() {
-    thread_local work<Dim, Real> w;
-    return w;
   }
 };
 

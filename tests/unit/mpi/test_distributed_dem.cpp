@@ -95,12 +95,8 @@ template <int Dim>
 std::size_t differing(const mrfluid::particle_set<Dim>& a, const mrfluid::particle_set<Dim>& b) {
   std::size_t bad = 0;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    bad += a.position[i] != b.position[i] || a.velocity[i] != b.velocity[i] || a.force[i] != b.force[i];
-    if constexpr (Dim == 2) {
-      bad += a.omega[i] != b.omega[i];
-    } else {
-      bad += a.omega[i] != b.omega[i];
-    }
+    bad += a.position[i] != b.position[i] || a.velocity[i] != b.velocity[i] || a.force[i] != b.force[i] ||
+           a.omega[i] != b.omega[i];
   }
   return bad;
 }
