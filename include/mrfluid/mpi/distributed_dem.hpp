@@ -91,23 +91,24 @@ template <class M, class Exchange>
 struct distributed_magnetism {
   static constexpr bool supported = false;
 };
-/// A model used across ranks as it is (its moments need no other rank's).
-template <class M>
-struct used_as_it_is {
-  static constexpr bool supported = true;
-  using type = M;
-  template <class Exchange>
-  static type make(type m, Exchange) {
-    return m;
-  }
-};
 template <class Exchange>
-struct distributed_magnetism<no_magnetism, Exchange> : used_as_it_is<no_magnetism> {};
+struct distributed_magnetism<no_magnetism, Exchange> {
+  static constexpr bool supported = true;
+  using type = no_magnetism;
+  static type make(no_magnetism m, Exchange) { return m; }
+};
 template <int Dim, class Real, class Exchange>
-struct distributed_magnetism<fixed_dipole<Dim, Real>, Exchange> : used_as_it_is<fixed_dipole<Dim, Real>> {};
+struct distributed_magnetism<fixed_dipole<Dim, Real>, Exchange> {
+  static constexpr bool supported = true;
+  using type = fixed_dipole<Dim, Real>;
+  static type make(type m, Exchange) { return m; }
+};
 template <int Dim, class Real, class Exchange>
-struct distributed_magnetism<cutoff_tabulated<Dim, Real, fixed_moments>, Exchange>
-    : used_as_it_is<cutoff_tabulated<Dim, Real, fixed_moments>> {};
+struct distributed_magnetism<cutoff_tabulated<Dim, Real, fixed_moments>, Exchange> {
+  static constexpr bool supported = true;
+  using type = cutoff_tabulated<Dim, Real, fixed_moments>;
+  static type make(type m, Exchange) { return m; }
+};
 // The serial solver policy's distributed form.
 template <class Solver, class Exchange>
 struct distributed_solver {
