@@ -19,9 +19,8 @@
 #include <mrfluid/lattice/D2Q9.hpp>
 #include <mrfluid/magnetic/fixed_dipole.hpp>
 #include <mrfluid/magnetic/mutual_dipole.hpp>
-#include <numbers>
-#include <random>
 
+#include "seed_shear_scene.hpp"
 #include "threads.hpp"
 
 namespace {
@@ -29,59 +28,20 @@ namespace {
 using namespace mrfluid;
 using V2 = Eigen::Vector2d;
 
-constexpr double h = 0.5e-6, tau = 0.75, nu = 1e-4, rho_f = 1000.0;
-constexpr double R = 1.5e-6, rho_p = 7000.0, E_iron = 200e9, nu_iron = 0.29;
-constexpr std::size_t nx = 475, ny = 201, n_particles = 341;
-constexpr double u_wall_lattice = 0.01;  // lattice Mach 0.017
+using namespace bench::seed_shear;
 
 using psm_t = psm<bgk, psm_weighting::noble_torczynski, psm_solid::noble_torczynski>;
 using fluid_t = lattice_fluid<D2Q9, psm_t, double>;
 using dem_t = dem_system<2, hertz<double>, central_difference>;
 
-const unit_converter& units() {
-  static const unit_converter u(h, tau, nu, rho_f);
-  return u;
-}
-
 template <class Streaming = two_lattice>
 lattice_fluid<D2Q9, psm_t, double, Streaming> make_fluid() {
-  fluid_params<2, double> p;
-  p.extent = {nx, ny};
-  p.tau = tau;
-  p.boundary[1].walls = true;
-  p.boundary[1].upper_velocity = {u_wall_lattice, 0.0};
-  return lattice_fluid<D2Q9, psm_t, double, Streaming>(p);
+  return lattice_fluid<D2Q9, psm_t, double, Streaming>(fluid());
 }
 
-dem_t make_dem() {
-  const double L = double(nx) * h, H = double(ny) * h;
-  const periodic_box<2> box(V2(0, 0), V2(L, H), {true, false});
-  std::mt19937 rng(2010);
-  std::uniform_real_distribution<double> ux(0.0, L), uy(R * 1.05, H - R * 1.05);
-  particle_set<2> p;
-  p.reserve(n_particles);
-  while (p.size() < n_particles) {
-    const V2 x(ux(rng), uy(rng));
-    bool ok = true;
-    for (std::size_t k = 0; k < p.size() && ok; ++k)
-      ok = box.minimum_image(p.position[k], x).norm() > 2.1 * R;
-    if (ok) p.add(x, R, rho_p);
-  }
-  const double u_wall = u_wall_lattice * units().lattice_speed();
-  std::vector<flat_wall<2>> walls{flat_wall<2>::make(V2(0, 0), V2(0, 1)),
-                                  flat_wall<2>::make(V2(0, H), V2(0, -1), V2(u_wall, 0))};
-  const hertz<double> pair_law({E_iron, nu_iron});
-  const hertz<double> wall_law({E_iron, nu_iron}, {std::numeric_limits<double>::infinity(), nu_iron});
-  return dem_t(p, box, pair_law, wall_law, walls);
-}
+dem_t make_dem() { return dem_t(particles(), box(), pair_law(), wall_law(), walls()); }
 
-magnetic_properties<2> seed_magnetism() {
-  magnetic_properties<2> mp;
-  mp.mu_f = 4e-7 * std::numbers::pi;
-  mp.mu_p = 2000 * mp.mu_f;
-  mp.H0 = V2(0, 1.33e4);
-  return mp;
-}
+magnetic_properties<2> seed_magnetism() { return magnetism(); }
 
 template <class Magnet, class Streaming = two_lattice>
 using stepper_t = coupled_stepper<D2Q9, psm_t, hertz<double>, Magnet, central_difference, resolved_lattice,

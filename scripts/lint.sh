@@ -33,6 +33,9 @@ if command -v mpicxx > /dev/null; then
   echo '#include <mrfluid/mpi/distributed_dem.hpp>' >> "$mpi_tu"
   echo '#include <mrfluid/dem/contact/hertz.hpp>' >> "$mpi_tu"
   echo 'template class mrfluid::distributed_dem<2, mrfluid::hertz<>>;' >> "$mpi_tu"
+  echo '#include <mrfluid/lattice/D2Q9.hpp>' >> "$mpi_tu"
+  echo '#include <mrfluid/mpi/distributed_coupled_stepper.hpp>' >> "$mpi_tu"
+  echo 'template class mrfluid::distributed_coupled_stepper<mrfluid::D2Q9, mrfluid::psm<>, mrfluid::hertz<>>;' >> "$mpi_tu"
   echo 'int main() { return 0; }' >> "$mpi_tu"
   tus+=("$mpi_tu")
   for dir in $(mpicxx --showme:incdirs); do mpi_flags+=(-isystem "$dir"); done

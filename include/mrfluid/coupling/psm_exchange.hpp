@@ -21,10 +21,12 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mrfluid/core/box.hpp"
@@ -37,6 +39,14 @@
 #include "mrfluid/coupling/solid_fraction.hpp"
 
 namespace mrfluid {
+
+/// A block of a lattice (one MPI rank's part, mpi/distributed_coupled_stepper.hpp): its nodes along
+/// each axis and its first global node. A psm_exchange of a block builds the coverage map of the
+/// block's nodes only, from the particles it is given (those that can reach the block).
+template <int Dim>
+struct lattice_block {
+  std::array<std::size_t, Dim> extent{}, offset{};
+};
 
 template <int Dim, class Real = double>
 class psm_exchange {
@@ -58,6 +68,14 @@ class psm_exchange {
   template <class Fluid>
   psm_exchange(const Fluid& fluid, const unit_converter& units, const periodic_box<Dim, Real>& box,
                std::size_t particles)
+      : psm_exchange(fluid, units, box, particles, whole_lattice(fluid)) {}
+
+  /// The same for one block of the fluid's lattice: the map covers the block's nodes (local index
+  /// x + nx (y + ny z)), wrapping only along the periodic axes the block spans whole; positions are
+  /// taken as the image nearest the block along the others.
+  template <class Fluid>
+  psm_exchange(const Fluid& fluid, const unit_converter& units, const periodic_box<Dim, Real>& box,
+               std::size_t particles, const lattice_block<Dim>& block)
       : units_(units),
         h_(static_cast<Real>(units.lattice_spacing())),
         dt_(static_cast<Real>(units.time_step())),
@@ -79,9 +97,21 @@ class psm_exchange {
       require(lat.periodic[a] == box.periodic(static_cast<int>(a)), "box.periodic", a,
               "the particle box and the fluid lattice must be periodic along the same axes");
     }
-    coverage_ = std::make_unique<coverage_type>(lat);
-    x_.resize(particles), r_.resize(particles), v_.resize(particles), w_.resize(particles);
-    loads_.resize(particles);
+    lattice_extent<Dim> local = lat;
+    for (std::size_t a = 0; a < static_cast<std::size_t>(Dim); ++a) {
+      require(block.extent[a] >= 1 && block.offset[a] + block.extent[a] <= ext[a], "lattice_block.extent",
+              block.extent[a], "the block must lie inside the lattice along axis " + std::to_string(a));
+      local.n[a] = static_cast<int>(block.extent[a]);
+      offset_[static_cast<Eigen::Index>(a)] = static_cast<Real>(block.offset[a]);
+      nodes_[static_cast<Eigen::Index>(a)] = static_cast<Real>(ext[a]);
+      centre_[static_cast<Eigen::Index>(a)] = Real(0.5) * static_cast<Real>(block.extent[a]);
+      // a periodic axis the block does not span whole is cut: the map clips it, positions take an image
+      nearest_image_[a] = lat.periodic[a] && block.extent[a] != ext[a];
+      local.periodic[a] = lat.periodic[a] && !nearest_image_[a];
+      whole_ = whole_ && block.extent[a] == ext[a];
+    }
+    coverage_ = std::make_unique<coverage_type>(local);
+    resize(particles);
   }
 
   /// A particle's largest speed in lattice units (v dt / h): the lattice sound speed 1/sqrt(3). The
@@ -94,6 +124,15 @@ class psm_exchange {
   /// A particle at or above max_lattice_speed, or with a non-finite velocity, stops the run with
   /// instability_error naming it and `step`, before the map is built from it.
   void map_particles(const particles_type& p, std::size_t step = 0) {
+    to_lattice_units(p);
+    check_speeds(step);
+    build_map();
+  }
+
+  /// map_particles in three parts, for a caller that agrees on the speed check with other ranks:
+  /// the state in lattice units (the arrays follow p's size: a rank's set changes at a rebuild)...
+  void to_lattice_units(const particles_type& p) {
+    if (p.size() != x_.size()) resize(p.size());
     const Real inv_h = Real(1) / h_;
     const Real inv_c = dt_ * inv_h;  // 1 / (h / dt)
     parallel_for(
@@ -107,8 +146,38 @@ class psm_exchange {
           }
         },
         per_particle_chunk);
-    check_speeds(step);
-    coverage_->build(x_, r_, v_, w_);
+    if (!whole_) to_block();
+  }
+  /// ... the fastest particle (its squared speed in lattice units and its index; 0 and 0 for none;
+  /// NaN wins) ...
+  [[nodiscard]] std::pair<Real, std::size_t> fastest() const {
+    Real worst = 0;
+    std::size_t which = 0;
+    for (std::size_t i = 0; i < v_.size(); ++i) {
+      const Real s2 = v_[i].squaredNorm();
+      if (!(s2 <= worst)) {  // NaN too
+        worst = s2, which = i;
+        if (!std::isfinite(s2)) break;
+      }
+    }
+    return {worst, which};
+  }
+  /// ... and the map.
+  void build_map() { coverage_->build(x_, r_, v_, w_); }
+
+  /// Whether a squared lattice speed passes the check of map_particles.
+  [[nodiscard]] static bool speed_allowed(Real speed2) noexcept {
+    return speed2 < Real(max_lattice_speed * max_lattice_speed);
+  }
+  /// The error map_particles throws for particle `which` moving at sqrt(speed2) lattice units.
+  [[nodiscard]] instability_error speed_error(Real speed2, std::size_t which, std::size_t step) const {
+    const Real s = std::sqrt(speed2);
+    return instability_error("mrfluid: psm_exchange: particle " + std::to_string(which) + " moves " +
+                                 detail::to_text(s) +
+                                 " lattice units per step, at or above the lattice sound speed " +
+                                 detail::to_text(max_lattice_speed) + " (velocity " +
+                                 detail::to_text(s * h_ / dt_) + " m/s) at step " + std::to_string(step),
+                             step);
   }
 
   /// The PSM forces the last collision left in the coverage map, summed per particle.
@@ -126,25 +195,35 @@ class psm_exchange {
   [[nodiscard]] const coupling_units<Dim>& units() const noexcept { return units_; }
 
  private:
-  void check_speeds(std::size_t step) const {
-    Real worst = 0;
-    std::size_t which = 0;
-    for (std::size_t i = 0; i < v_.size(); ++i) {
-      const Real s2 = v_[i].squaredNorm();
-      if (!(s2 <= worst)) {  // NaN too
-        worst = s2, which = i;
-        if (!std::isfinite(s2)) break;
+  template <class Fluid>
+  static lattice_block<Dim> whole_lattice(const Fluid& fluid) {
+    lattice_block<Dim> b;
+    for (std::size_t a = 0; a < static_cast<std::size_t>(Dim); ++a) b.extent[a] = fluid.extent()[a];
+    return b;
+  }
+  void resize(std::size_t particles) {
+    x_.resize(particles), r_.resize(particles), v_.resize(particles), w_.resize(particles);
+    loads_.resize(particles);
+  }
+  // Positions from the lattice origin to the block's first node; along a cut periodic axis the
+  // image nearest the block's centre (a shift by a whole number of nodes: exact).
+  void to_block() {
+    for (auto& x : x_) {
+      x -= offset_;
+      for (Eigen::Index a = 0; a < Dim; ++a) {
+        if (!nearest_image_[static_cast<std::size_t>(a)]) continue;
+        const Real t = x[a] - centre_[a];
+        if (t > Real(0.5) * nodes_[a]) {
+          x[a] -= nodes_[a];
+        } else if (t < Real(-0.5) * nodes_[a]) {
+          x[a] += nodes_[a];
+        }
       }
     }
-    if (!(worst < Real(max_lattice_speed * max_lattice_speed))) {
-      throw instability_error("mrfluid: psm_exchange: particle " + std::to_string(which) + " moves " +
-                                  detail::to_text(std::sqrt(worst)) +
-                                  " lattice units per step, at or above the lattice sound speed " +
-                                  detail::to_text(max_lattice_speed) + " (velocity " +
-                                  detail::to_text(v_[which].norm() * h_ / dt_) + " m/s) at step " +
-                                  std::to_string(step),
-                              step);
-    }
+  }
+  void check_speeds(std::size_t step) const {
+    const auto [worst, which] = fastest();
+    if (!speed_allowed(worst)) throw speed_error(worst, which, step);
   }
 
   static void agree(const char* name, double value, const char* other, double expected) {
@@ -156,6 +235,9 @@ class psm_exchange {
   coupling_units<Dim> units_;
   Real h_, dt_;
   vector lower_;
+  vector offset_ = vector::Zero(), nodes_ = vector::Zero(), centre_ = vector::Zero();  // lattice units
+  std::array<bool, Dim> nearest_image_{};
+  bool whole_ = true;  // the block is the whole lattice
   std::unique_ptr<coverage_type> coverage_;
   std::vector<vector> x_, v_;
   std::vector<Real> r_;

@@ -60,6 +60,7 @@
 #include "mrfluid/core/errors.hpp"
 #include "mrfluid/core/index_pair.hpp"
 #include "mrfluid/core/particles.hpp"
+#include "mrfluid/coupling/hydrodynamic_loads.hpp"
 #include "mrfluid/coupling/scene_policies.hpp"
 #include "mrfluid/dem/cell_list.hpp"
 #include "mrfluid/dem/contact/critical_time_step.hpp"
@@ -184,6 +185,27 @@ class distributed_dem {
   distributed_dem(MPI_Comm comm, const particles_type& all, const box_type& box, const Law& pair_law,
                   const Law& wall_law, std::vector<wall_type> walls, Magnetic magnetic, Integ integrator = {},
                   const params& prm = params{}, coordinates ranks = {})
+      : distributed_dem(comm, all, box, pair_law, wall_law, std::move(walls), std::move(magnetic),
+                        std::move(integrator), prm, ranks, nullptr) {}
+
+  /// Blocks given as equal cells split over the ranks: e.g. a fluid lattice's nodes, h wide, split
+  /// as distributed_fluid splits them, so that a rank owns the particles whose centre lies among
+  /// the nodes it steps and holds every particle that reaches them (distributed_coupled_stepper).
+  struct block_cells {
+    block_split<Dim> split;
+    std::array<real, Dim> width{};
+  };
+  /// The same with the blocks of `blocks` (their cells must tile the box).
+  distributed_dem(MPI_Comm comm, const particles_type& all, const box_type& box, const Law& pair_law,
+                  const Law& wall_law, std::vector<wall_type> walls, Magnetic magnetic, Integ integrator,
+                  const params& prm, const block_cells& blocks)
+      : distributed_dem(comm, all, box, pair_law, wall_law, std::move(walls), std::move(magnetic),
+                        std::move(integrator), prm, coordinates{}, &blocks) {}
+
+ private:
+  distributed_dem(MPI_Comm comm, const particles_type& all, const box_type& box, const Law& pair_law,
+                  const Law& wall_law, std::vector<wall_type> walls, Magnetic magnetic, Integ integrator,
+                  const params& prm, coordinates ranks, const block_cells* blocks)
       : box_(box),
         walls_(std::move(walls)),
         pair_law_(pair_law),
@@ -197,12 +219,14 @@ class distributed_dem {
     detail::mpi_check(MPI_Comm_rank(comm_, &rank_), "MPI_Comm_rank");
     detail::mpi_check(MPI_Comm_size(comm_, &size_), "MPI_Comm_size");
     try {
-      set_up(all, ranks);
+      set_up(all, ranks, blocks);
     } catch (...) {
       MPI_Comm_free(&comm_);  // the same input on every rank: every rank throws here
       throw;
     }
   }
+
+ public:
   distributed_dem(const distributed_dem&) = delete;
   distributed_dem& operator=(const distributed_dem&) = delete;
   ~distributed_dem() {
@@ -210,7 +234,7 @@ class distributed_dem {
   }
 
  private:
-  void set_up(const particles_type& all, coordinates ranks) {
+  void set_up(const particles_type& all, coordinates ranks, const block_cells* blocks) {
     // the serial system's checks and constants, on the whole set (the same on every rank)
     const dem_system<Dim, Law, Integ> serial(all, box_, pair_law_, wall_law_, walls_, integrator_, prm_);
     r_max_ = serial.max_radius();
@@ -230,7 +254,7 @@ class distributed_dem {
     contact_range_ = real(2) * r_max_ + skin_;
     n_global_ = all.size();
     cells_.set_grid_points(n_global_);
-    split_grid(ranks);
+    split_grid(ranks, blocks);
     for (std::size_t k = 0; k < all.size(); ++k) {
       if (owner_of(all.position[k]) != rank_) continue;
       copy_particle(all, k, p_);
@@ -242,6 +266,13 @@ class distributed_dem {
  public:
   /// One step of size dt with contact forces only, as dem_system::step.
   void step(real dt) {
+    step(dt, [](particles_type&) {});
+  }
+  /// The same with after_forces(local particles) called once the contact and magnetic forces are
+  /// in, before the integrator's second half: where a coupled stepper adds the fluid's loads
+  /// (coupled_stepper's schedule). It must leave positions and velocities as they are.
+  template <class AfterForces>
+  void step(real dt, AfterForces&& after_forces) {
     if (!forces_ready_) {
       compute_contacts();
       reference_energy_ = std::max(kinetic_energy() + potential_energy(), prm_.energy_scale);
@@ -258,6 +289,7 @@ class distributed_dem {
       forward_ghosts();
     }
     compute_contacts();
+    after_forces(p_);
     integrator_.post_force(p_, dt);
     ++steps_;
     time_ += dt;
@@ -356,6 +388,40 @@ class distributed_dem {
   [[nodiscard]] real time() const noexcept { return time_; }
   [[nodiscard]] std::size_t size() const noexcept { return n_global_; }
   [[nodiscard]] MPI_Comm communicator() const noexcept { return comm_; }
+  [[nodiscard]] const box_type& box() const noexcept { return box_; }
+
+  // ---- what a coupled stepper needs (not collective unless said) -------------------------------
+  /// From now on each local particle carries a hydrodynamic load (held_loads(): the loads of the
+  /// last fluid step, held over its DEM sub-steps), moved with its particle at a rebuild, and the
+  /// ghosts' angular velocities are forwarded every step with their positions and velocities (the
+  /// fluid's coverage map moves with them).
+  void carry_loads() {
+    carry_ = true;
+    held_.resize(p_.size());
+  }
+  /// The carried loads, one per local particle (valid until the next rebuild reorders them).
+  [[nodiscard]] hydrodynamic_loads<Dim, real>& held_loads() noexcept { return held_; }
+  [[nodiscard]] const hydrodynamic_loads<Dim, real>& held_loads() const noexcept { return held_; }
+  /// Collective: adds the ghosts' values of `fields` (arrays over the local particles) into their
+  /// owners' (forward's reverse): each owner adds what the other ranks summed for it, in
+  /// neighbour order after its own part. E.g. the fluid's loads on a particle that reaches over
+  /// several ranks' nodes.
+  template <class... Fields>
+  void reverse_add(Fields&... fields) {
+    const std::size_t n = neighbours_.size();
+    constexpr std::size_t width = (components<typename Fields::value_type>() + ...);
+    ghost_out_.resize(n), ghost_in_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      ghost_out_[k].clear();
+      for (const std::uint32_t i : recv_[k]) (put(ghost_out_[k], fields[i]), ...);
+      ghost_in_[k].resize(send_[k].size() * width);
+    }
+    exchange(ghost_out_, ghost_in_, true);
+    for (std::size_t k = 0; k < n; ++k) {
+      const double* at = ghost_in_[k].data();
+      for (const std::uint32_t i : send_[k]) (add(at, fields[i]), ...);
+    }
+  }
 
   /// Writes the whole state from rank 0 in dem_system's checkpoint sections (prefix ""): a serial
   /// dem_system built from the same set-up loads it, and so does a distributed_dem on any rank
@@ -452,6 +518,7 @@ class distributed_dem {
       if (at_reference) p_.position.back() = reference[k];
       id_.push_back(k);
     }
+    if (carry_) held_.resize(p_.size());  // held over a fluid step's sub-steps only: none between steps
     rebuild();
     for (std::size_t i = 0; i < p_.size(); ++i) p_.position[i] = all.position[id_[i]];
     rebuilds_ = std::size_t(rebuilds);
@@ -482,16 +549,29 @@ class distributed_dem {
   }
 
   // The rank grid over the box's search cells, this rank's block and its neighbour ranks.
-  void split_grid(coordinates ranks) {
-    coordinates cells{};
-    for (int a = 0; a < Dim; ++a)
-      cells[a] = std::max<std::size_t>(1, std::size_t(std::floor(double(box_.length()[a] / range_))));
-    const bool given = std::any_of(ranks.begin(), ranks.end(), [](std::size_t r) { return r != 0; });
-    split_ = given ? block_split<Dim>::with_ranks(cells, ranks)
-                   : block_split<Dim>::best(cells, std::size_t(size_));
+  void split_grid(coordinates ranks, const block_cells* blocks) {
+    if (blocks != nullptr) {
+      split_ = blocks->split;
+      for (int a = 0; a < Dim; ++a) {
+        const auto u = std::size_t(a);
+        const real w = blocks->width[u], length = w * real(split_.global[u]);
+        require(
+            w > real(0) && std::abs(length - box_.length()[a]) <= real(1e-9) * box_.length()[a],
+            "block_cells.width[" + std::to_string(a) + "]", w,
+            "times the cells along that axis must equal the box length " + detail::to_text(box_.length()[a]));
+        width_[u] = w;
+      }
+    } else {
+      coordinates cells{};
+      for (int a = 0; a < Dim; ++a)
+        cells[a] = std::max<std::size_t>(1, std::size_t(std::floor(double(box_.length()[a] / range_))));
+      const bool given = std::any_of(ranks.begin(), ranks.end(), [](std::size_t r) { return r != 0; });
+      split_ = given ? block_split<Dim>::with_ranks(cells, ranks)
+                     : block_split<Dim>::best(cells, std::size_t(size_));
+      for (int a = 0; a < Dim; ++a) width_[a] = box_.length()[a] / real(cells[a]);
+    }
     require(split_.rank_count() == std::size_t(size_), "ranks", split_.rank_count(),
             "the rank grid must hold exactly the communicator's " + std::to_string(size_) + " ranks");
-    for (int a = 0; a < Dim; ++a) width_[a] = box_.length()[a] / real(cells[a]);
     for (int r = 0; r < size_; ++r) {
       if (r != rank_ && blocks_within_range(r)) neighbours_.push_back(r);
     }
@@ -587,6 +667,22 @@ class distributed_dem {
     }
   }
   template <class T>
+  static constexpr std::size_t components() {
+    if constexpr (std::is_arithmetic_v<T>) {
+      return 1;
+    } else {
+      return std::size_t(T::SizeAtCompileTime);
+    }
+  }
+  template <class T>
+  static void add(const double*& in, T& v) {
+    if constexpr (std::is_arithmetic_v<T>) {
+      v += T(*in++);
+    } else {
+      for (Eigen::Index a = 0; a < v.size(); ++a) v[a] += real(*in++);
+    }
+  }
+  template <class T>
   static void take(const double*& in, T& v) {
     if constexpr (std::is_arithmetic_v<T>) {
       v = T(*in++);
@@ -598,10 +694,12 @@ class distributed_dem {
     put(out, reference ? reference_[i] : p_.position[i]), put(out, p_.velocity[i]), put(out, p_.omega[i]);
     put(out, p_.force[i]), put(out, p_.torque[i]), put(out, p_.moment[i]), put(out, p_.radius[i]);
     put(out, p_.mass[i]), put(out, p_.inertia[i]), put(out, p_.damping[i]), put(out, p_.angular_damping[i]);
+    if (carry_) put(out, held_.force[i]), put(out, held_.torque[i]);
     out.push_back(double(id_[i]));
   }
-  // Appends the records of `in` to (p, ids).
-  static void unpack(const std::vector<double>& in, particles_type& p, std::vector<std::uint64_t>& ids) {
+  // Appends the records of `in` to (p, ids), and their carried loads to *held (with carry_).
+  void unpack(const std::vector<double>& in, particles_type& p, std::vector<std::uint64_t>& ids,
+              hydrodynamic_loads<Dim, real>* held) const {
     for (const double* at = in.data(); at < in.data() + in.size();) {
       const std::size_t k = p.size();
       p.position.emplace_back(), p.velocity.emplace_back(), p.omega.emplace_back(), p.force.emplace_back();
@@ -610,6 +708,10 @@ class distributed_dem {
       take(at, p.position[k]), take(at, p.velocity[k]), take(at, p.omega[k]), take(at, p.force[k]);
       take(at, p.torque[k]), take(at, p.moment[k]), take(at, p.radius[k]), take(at, p.mass[k]);
       take(at, p.inertia[k]), take(at, p.damping[k]), take(at, p.angular_damping[k]);
+      if (carry_) {
+        held->force.emplace_back(), held->torque.emplace_back();
+        take(at, held->force.back()), take(at, held->torque.back());
+      }
       ids.push_back(std::uint64_t(*at++));
     }
   }
@@ -695,10 +797,11 @@ class distributed_dem {
     select_into(p_, stay, staging_);
     gather_into(id_, stay, staged_id_);
     std::swap(p_, staging_), std::swap(id_, staged_id_);
+    select_held(stay);
     if (n > 0) {
       exchange(out, in, false);
       runs_.assign(1, 0);
-      for (const auto& records : in) runs_.push_back(p_.size()), unpack(records, p_, id_);
+      for (const auto& records : in) runs_.push_back(p_.size()), unpack(records, p_, id_, &held_);
       sort_by_index(nullptr);
     }
     // 2. the owned particles each neighbour needs as ghosts, in index order
@@ -716,7 +819,7 @@ class distributed_dem {
       for (std::size_t k = 0; k < n; ++k) {
         const std::size_t before = id_.size();
         runs_.push_back(before);
-        unpack(in[k], p_, id_);
+        unpack(in[k], p_, id_, &held_);
         received_ids[k].assign(id_.begin() + std::ptrdiff_t(before), id_.end());
       }
       owned_flag_.resize(p_.size(), 0);
@@ -768,6 +871,7 @@ class distributed_dem {
     select_into(p_, order, staging_);
     gather_into(id_, order, staged_id_);
     std::swap(p_, staging_), std::swap(id_, staged_id_);
+    select_held(order);
     if (flag) {
       gather_into(*flag, order, staged_flag_);
       std::swap(*flag, staged_flag_);
@@ -790,8 +894,23 @@ class distributed_dem {
     gather_into(p.angular_damping, which, out.angular_damping);
   }
 
-  // Every step without a rebuild: the owners' positions and velocities into their ghosts.
-  void forward_ghosts() { forward(p_.position, p_.velocity); }
+  // The carried loads of the particles `which`, in that order (with carry_).
+  void select_held(std::span<const std::uint32_t> which) {
+    if (!carry_) return;
+    gather_into(held_.force, which, staged_held_.force),
+        gather_into(held_.torque, which, staged_held_.torque);
+    std::swap(held_.force, staged_held_.force), std::swap(held_.torque, staged_held_.torque);
+  }
+
+  // Every step without a rebuild: the owners' positions and velocities into their ghosts (and
+  // angular velocities, for a coupled stepper's coverage map).
+  void forward_ghosts() {
+    if (carry_) {
+      forward(p_.position, p_.velocity, p_.omega);
+    } else {
+      forward(p_.position, p_.velocity);
+    }
+  }
   // The owners' values of `fields` (arrays of vectors over the local particles) into their ghosts.
   template <class... Fields>
   void forward(Fields&... fields) {
@@ -800,7 +919,7 @@ class distributed_dem {
     for (std::size_t k = 0; k < n; ++k) {
       ghost_out_[k].clear();
       for (const std::uint32_t i : send_[k]) (put(ghost_out_[k], fields[i]), ...);
-      ghost_in_[k].resize(recv_[k].size() * sizeof...(Fields) * Dim);
+      ghost_in_[k].resize(recv_[k].size() * (components<typename Fields::value_type>() + ...));
     }
     exchange(ghost_out_, ghost_in_, true);
     for (std::size_t k = 0; k < n; ++k) {
@@ -938,7 +1057,8 @@ class distributed_dem {
     particles_type p, sorted;
     std::vector<std::uint64_t> ids;
     if (rank_ == 0) {
-      unpack(all, p, ids);
+      hydrodynamic_loads<Dim, real> held;  // the carried loads travel with the records; not kept
+      unpack(all, p, ids, &held);
       std::vector<std::uint32_t> order(ids.size());
       for (std::size_t k = 0; k < ids.size(); ++k) order[std::size_t(ids[k])] = std::uint32_t(k);
       select_into(p, order, sorted);
@@ -998,6 +1118,8 @@ class distributed_dem {
   std::size_t wall_contacts_ = 0, worst_particle_ = 0, rebuilds_ = 0, steps_ = 0;
   real max_overlap_ratio_ = 0, time_ = 0, reference_energy_ = 0;
   long long magnetic_iterations_ = 0;
+  hydrodynamic_loads<Dim, real> held_, staged_held_;  ///< carried loads (carry_loads)
+  bool carry_ = false;
   bool forces_ready_ = false;
   bool walls_loaded_ = false;  ///< walls_' forces are a checkpoint's (load), not this rank's part
 };

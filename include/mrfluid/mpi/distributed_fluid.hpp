@@ -37,7 +37,8 @@
 // Checkpoints: each rank writes its block, rank 0 an index; a restart reads them with any rank count
 // (save/load below).
 //
-// Not yet: the PSM node field of particles owned elsewhere (issue 19; docs/parallel.md).
+// A node field (step(field): e.g. the coverage map of the particles a block's nodes see) is the
+// block's own, indexed by the block's nodes; distributed_coupled_stepper builds it.
 #pragma once
 
 #include <mpi.h>
@@ -78,6 +79,7 @@ class distributed_fluid {
                 "mrfluid::distributed_fluid: the collision type does not satisfy mrfluid::CollisionModel");
 
  public:
+  static constexpr int d = L::d;  ///< as lattice_fluid::d
   static constexpr std::size_t D = static_cast<std::size_t>(L::d);
   static constexpr std::size_t Q = static_cast<std::size_t>(L::q);
   using params = fluid_params<L::d, Real>;
@@ -158,16 +160,22 @@ class distributed_fluid {
 
   // ---- time stepping (collective) -----------------------------------------------------------
   void step() {
-    // the interior needs no ghost: it is swept while the faces travel
-    start_exchange();
-    if (x_whole()) wrap_x();
-    sweep(false);
-    finish_exchange();
-    sweep(true);
-    std::swap(a_, b_);
-    ++t_;
-    if (has_walls_) measure_wall_forces();
-    if (p_.check_interval != 0 && t_ % p_.check_interval == 0) check_stability();
+    no_field none;
+    advance(none);
+  }
+  /// One step with a node field of this block (concepts/collision.hpp; e.g. a solid_coverage built
+  /// on the block's nodes, psm_exchange with a lattice_block): the collision sees
+  /// field.cell(local node) in ctx.cell, local node x + nx (y + ny z) of the block (no ghosts).
+  /// With the covered-runs hook (psm) the rows are split at field.runs(...), the nodes outside them
+  /// collided by the policy's plain() collision, as lattice_fluid does (the same bits).
+  template <class Field>
+  void step(Field& nodes) {
+    static_assert(NodeField<Field>,
+                  "mrfluid::distributed_fluid::step(field): the field does not satisfy mrfluid::NodeField");
+    static_assert(
+        CollisionModelFor<Collision, L, Real, Field>,
+        "mrfluid::distributed_fluid::step(field): the collision does not accept this field's cells");
+    advance(nodes);
   }
   void run(std::size_t steps) {
     for (std::size_t s = 0; s < steps; ++s) step();
@@ -182,6 +190,10 @@ class distributed_fluid {
   [[nodiscard]] const coordinates& local_offset() const noexcept { return off_; }
   [[nodiscard]] std::size_t steps_done() const noexcept { return t_; }
   [[nodiscard]] const params& parameters() const noexcept { return p_; }
+  /// The whole lattice's extent, tau and lattice viscosity (lattice_fluid's; psm_exchange checks them).
+  [[nodiscard]] const coordinates& extent() const noexcept { return p_.extent; }
+  [[nodiscard]] Real tau() const noexcept { return p_.tau; }
+  [[nodiscard]] Real viscosity() const noexcept { return Real(collision_.viscosity(p_.tau)); }
 
   /// Collective: the post-collision populations of the whole lattice on `root`, direction-major,
   /// node x + nx (y + ny z) (lattice_fluid::save's "populations" layout with two_lattice); empty on
@@ -369,6 +381,21 @@ class distributed_fluid {
   }
 
  private:
+  struct no_field {};
+  template <class Field>
+  void advance(Field& nodes) {
+    // the interior needs no ghost: it is swept while the faces travel
+    start_exchange();
+    if (x_whole()) wrap_x();
+    sweep(false, nodes);
+    finish_exchange();
+    sweep(true, nodes);
+    std::swap(a_, b_);
+    ++t_;
+    if (has_walls_) measure_wall_forces();
+    if (p_.check_interval != 0 && t_ % p_.check_interval == 0) check_stability();
+  }
+
   [[nodiscard]] std::size_t padded(std::ptrdiff_t x, std::ptrdiff_t y, std::ptrdiff_t z) const noexcept {
     const std::ptrdiff_t zz = D == 3 ? z + 1 : 0;
     return std::size_t((x + 1) + std::ptrdiff_t(padded_[0]) * ((y + 1) + std::ptrdiff_t(padded_[1]) * zz));
@@ -599,7 +626,8 @@ class distributed_fluid {
 
   /// The interior (shell: false: nodes whose pulls stay inside the block) or the shell (the rest)
   /// of the block, rows on threads (any split gives the same bits: every node is its own).
-  void sweep(bool shell) {
+  template <class Field>
+  void sweep(bool shell, Field& nodes) {
     const std::size_t nz = D == 3 ? n_[D - 1] : 1, rows = n_[1] * nz;
     parallel_for(
         rows,
@@ -608,15 +636,15 @@ class distributed_fluid {
             const std::size_t y = r % n_[1], z = r / n_[1];
             const auto nx = std::ptrdiff_t(n_[0]);
             if (x_whole()) {  // whole rows: their x ghosts are filled before the interior pass
-              if (shell_row(y, z) == shell) sweep_row(y, z, {0, nx}, {0, 0});
+              if (shell_row(y, z) == shell) sweep_row(y, z, {0, nx}, {0, 0}, nodes);
             } else if (shell_row(y, z) == shell) {
               if (shell) {
-                sweep_row(y, z, {0, nx}, {0, 0});
+                sweep_row(y, z, {0, nx}, {0, 0}, nodes);
               } else if (nx > 2) {
-                sweep_row(y, z, {1, nx - 1}, {0, 0});
+                sweep_row(y, z, {1, nx - 1}, {0, 0}, nodes);
               }
             } else if (shell) {  // an interior row: its two end nodes are on x faces (one plan for both)
-              sweep_row(y, z, {0, 1}, {nx > 1 ? nx - 1 : 1, nx});
+              sweep_row(y, z, {0, 1}, {nx > 1 ? nx - 1 : 1, nx}, nodes);
             }
           }
         },
@@ -626,7 +654,8 @@ class distributed_fluid {
   /// Nodes [first[0], first[1]) and [second[0], second[1]) of row (y, z): the row's addressing
   /// (bounced links point at the node's own opposite population), then the kernel on each range.
   using x_range = std::array<std::ptrdiff_t, 2>;
-  void sweep_row(std::size_t y, std::size_t z, x_range first, x_range second) {
+  template <class Field>
+  void sweep_row(std::size_t y, std::size_t z, x_range first, x_range second, Field& nodes) {
     std::array<const Real*, Q> src{};
     std::array<Real*, Q> dst{};
     std::array<Real, Q> radd{};
@@ -645,44 +674,83 @@ class distributed_fluid {
       }
       dst[i] = b_[i] + padded(0, yy, zz);
     }
-    const std::size_t node0 =
-        off_[0] + p_.extent[0] * (off_[1] + y + p_.extent[1] * (D == 3 ? off_[D - 1] + z : 0));
+    const row_nodes at{off_[0] + p_.extent[0] * (off_[1] + y + p_.extent[1] * (D == 3 ? off_[D - 1] + z : 0)),
+                       n_[0] * (y + n_[1] * z)};
     for (const x_range& r : {first, second}) {
       if (r[0] >= r[1]) continue;
       if (wall) {
-        force_on_ ? run_row<true, true>(src, dst, radd, node0, r[0], r[1])
-                  : run_row<true, false>(src, dst, radd, node0, r[0], r[1]);
+        force_on_ ? run_row<true, true>(src, dst, radd, at, r[0], r[1], nodes)
+                  : run_row<true, false>(src, dst, radd, at, r[0], r[1], nodes);
       } else {
-        force_on_ ? run_row<false, true>(src, dst, radd, node0, r[0], r[1])
-                  : run_row<false, false>(src, dst, radd, node0, r[0], r[1]);
+        force_on_ ? run_row<false, true>(src, dst, radd, at, r[0], r[1], nodes)
+                  : run_row<false, false>(src, dst, radd, at, r[0], r[1], nodes);
       }
     }
   }
+  /// A row's first node: its global index (the collision's ctx.node) and its index in the block
+  /// (the node field's).
+  struct row_nodes {
+    std::size_t global, local;
+  };
 
-  // flatten: moments, the collision policy and the direction lambdas inlined, the x loop vectorised
-  template <bool Wall, bool Force>
+  // flatten: moments, the collision policy and the direction lambdas inlined, the x loop vectorised.
+  // With a node field and the covered-runs hook, the row is cut at the field's runs as in
+  // lattice_fluid: plain stretches by the plain() collision, covered runs with field.cell(node).
+  template <bool Wall, bool Force, class Field>
   [[gnu::flatten]] void run_row(const std::array<const Real*, Q>& src_in, const std::array<Real*, Q>& dst_in,
-                                const std::array<Real, Q>& radd, std::size_t node0, std::ptrdiff_t x0,
-                                std::ptrdiff_t x1) const {
+                                const std::array<Real, Q>& radd, row_nodes at, std::ptrdiff_t x0,
+                                std::ptrdiff_t x1, Field& nodes) const {
+    constexpr bool has_field = !std::is_same_v<Field, no_field>;
+    constexpr bool split = has_field && SplitCollisionModel<Collision, L, Real>;
     const std::array<const Real*, Q> src = src_in;
     const std::array<Real*, Q> dst = dst_in;
     const vector force = p_.body_force;
     const Real omega = omega_;
     Collision coll = collision_;
+    auto plain_coll = [&] {
+      if constexpr (split) {
+        return collision_.plain();
+      } else {
+        return collision_;
+      }
+    }();
+    const auto span = [&](auto covered, std::ptrdiff_t begin, std::ptrdiff_t end) {
     // the two lattices never overlap: tell the vectoriser (as lattice_fluid's kernel does)
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC ivdep
 #endif
-    for (std::ptrdiff_t x = x0; x < x1; ++x) {
-      std::array<Real, Q> f;
-      unroll<Q>([&](auto i) {
-        constexpr int cx = L::c[i][0];
-        f[i] = src[i][x - cx];
-        if constexpr (Wall) f[i] += radd[i];
-      });
-      collide_populations<Force, L>(coll, node0 + std::size_t(x), no_cell{}, f, force,
-                                    omega);  // lattice_fluid's
-      unroll<Q>([&](auto i) { dst[i][x] = f[i]; });
+      for (std::ptrdiff_t x = begin; x < end; ++x) {
+        std::array<Real, Q> f;
+        unroll<Q>([&](auto i) {
+          constexpr int cx = L::c[i][0];
+          f[i] = src[i][x - cx];
+          if constexpr (Wall) f[i] += radd[i];
+        });
+        const std::size_t node = at.global + std::size_t(x);
+        if constexpr (decltype(covered)::value) {
+          collide_populations<Force, L>(coll, node, nodes.cell(at.local + std::size_t(x)), f, force, omega);
+        } else {
+          collide_populations<Force, L>(plain_coll, node, no_cell{}, f, force, omega);  // lattice_fluid's
+        }
+        unroll<Q>([&](auto i) { dst[i][x] = f[i]; });
+      }
+    };
+    using plain_t = std::false_type;
+    using covered_t = std::bool_constant<has_field>;
+    if constexpr (split) {
+      std::ptrdiff_t x = x0;
+      const auto off = std::ptrdiff_t(at.local);
+      for (const node_run& r : nodes.runs(at.local + std::size_t(x0), std::size_t(x1 - x0))) {
+        const std::ptrdiff_t lo = std::max(std::ptrdiff_t(r.lo) - off, x);
+        const std::ptrdiff_t hi = std::min(std::ptrdiff_t(r.hi) - off, x1);
+        if (lo >= hi) continue;
+        span(plain_t{}, x, lo);
+        span(covered_t{}, lo, hi);
+        x = hi;
+      }
+      span(plain_t{}, x, x1);
+    } else {
+      span(covered_t{}, x0, x1);
     }
   }
 

@@ -4,7 +4,7 @@
 if(NOT TARGET mrfluid_mpi)
   return()
 endif()
-add_executable(unit_mpi test_distributed_fluid.cpp test_distributed_dem.cpp)
+add_executable(unit_mpi test_distributed_fluid.cpp test_distributed_dem.cpp test_distributed_coupled.cpp)
 target_link_libraries(unit_mpi PRIVATE doctest::doctest mrfluid_dev mrfluid_mpi)
 set_property(GLOBAL APPEND PROPERTY mrfluid_test_programs unit_mpi)
 # 2t: two ranks of two threads each (hybrid), the same bits as the serial fluid too

@@ -28,19 +28,12 @@
 #include <utility>
 #include <vector>
 
+#include "mpi_testing.hpp"
+
 namespace {
 
-int world_size() {
-  int n = 0;
-  MPI_Comm_size(MPI_COMM_WORLD, &n);
-  return n;
-}
-
-int rank_in_world() {
-  int r = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &r);
-  return r;
-}
+using mrfluid::testing::world_rank;
+using mrfluid::testing::world_size;
 
 /// Random sequential addition of n spheres (radii R and small_ratio R, alternating) in the box, with
 /// random velocities of up to v_max along every axis: a gas that collides, crosses the blocks and
@@ -130,7 +123,7 @@ void compare_with_serial(const mrfluid::periodic_box<Dim>& box, const mrfluid::p
   // sums over ranks in another order: the kinetic energy of ~10^2 positive terms to 1e-13 (each
   // reordered addition moves it by at most an ulp of the total, ~1e-16 relative)
   CHECK(dist.kinetic_energy() == doctest::Approx(serial.kinetic_energy()).epsilon(1e-13));
-  if (rank_in_world() == 0) {
+  if (world_rank() == 0) {
     REQUIRE(all.size() == start.size());
     CHECK(differing(all, serial.particles()) == 0);
     for (std::size_t w = 0; w < walls.size(); ++w) CHECK(dist_walls[w].force == serial.walls()[w].force);
@@ -168,7 +161,7 @@ void compare_chaining_with_serial(const Magnet& magnet, double small_ratio = 0.7
                                  << ", solver iterations " << reference.magnetism().iterations());
     CHECK(reference.magnetism().pairs().rebuilds() > 10);
     CHECK(contact_steps > 20 * steps);  // chains: most spheres touch one or two others
-    if (rank_in_world() == 0) {
+    if (world_rank() == 0) {
       REQUIRE(all.size() == start.size());
       CHECK(differing(all, reference.particles()) == 0);
       std::size_t moments = 0;
@@ -304,7 +297,7 @@ TEST_CASE(
   for (const bound b : {bound{10, 1e-14, 1e-13}, bound{300, 1e-11, 1e-12}, bound{1000, 1e-7, 1e-8}}) {
     while (dist.steps() < b.steps) reference.step(), dist.step(dt);
     const auto all = dist.gather_particles();
-    if (rank_in_world() == 0) {
+    if (world_rank() == 0) {
       const auto [dx, dm] = largest_differences(all, reference.particles());
       MESSAGE("CG across ranks after " << b.steps << " steps: positions within " << dx
                                        << " R, moments within " << dm);
@@ -340,7 +333,7 @@ TEST_CASE("distributed_dem: checkpoints pass between the serial and the distribu
 
   // a directory every rank sees (the test runs on one machine)
   const auto dir = std::filesystem::temp_directory_path() / "mrfluid_test_distributed_dem";
-  if (rank_in_world() == 0) std::filesystem::create_directories(dir);
+  if (world_rank() == 0) std::filesystem::create_directories(dir);
   MPI_Barrier(MPI_COMM_WORLD);
   const auto from_dist = dir / "distributed.ckpt", from_serial = dir / "serial.ckpt";
 
@@ -350,7 +343,7 @@ TEST_CASE("distributed_dem: checkpoints pass between the serial and the distribu
     for (std::size_t s = 0; s < half; ++s) first.step(dt);
     first.save(from_dist);
   }
-  if (rank_in_world() == 0) {
+  if (world_rank() == 0) {
     serial_system rest(start, box, law, law, walls);
     rest.load(mrfluid::checkpoint_reader(from_dist), "");
     for (std::size_t s = 0; s < half; ++s) rest.step(dt);
@@ -371,7 +364,7 @@ TEST_CASE("distributed_dem: checkpoints pass between the serial and the distribu
   for (std::size_t s = 0; s < half; ++s) second.step(dt);
   const auto all = second.gather_particles();
   const auto second_walls = second.gather_wall_forces();
-  if (rank_in_world() == 0) {
+  if (world_rank() == 0) {
     CHECK(differing(all, whole.particles()) == 0);
     for (std::size_t w = 0; w < walls.size(); ++w) CHECK(second_walls[w].force == whole.walls()[w].force);
   }
@@ -382,7 +375,7 @@ TEST_CASE("distributed_dem: checkpoints pass between the serial and the distribu
                        mrfluid::invalid_parameter);
   CHECK(wrong.steps() == 0);
   MPI_Barrier(MPI_COMM_WORLD);
-  if (rank_in_world() == 0) std::filesystem::remove_all(dir);
+  if (world_rank() == 0) std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("distributed_dem: a rank grid that does not hold the ranks is refused on every rank") {

@@ -22,24 +22,12 @@
 #include <string>
 #include <vector>
 
+#include "mpi_testing.hpp"
+
 namespace {
 
-int world_rank() {
-  int r = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &r);
-  return r;
-}
-
-/// Captures lattice_fluid::save's sections (only what the comparison needs).
-struct capture {
-  std::map<std::string, std::vector<double>> doubles;
-  template <class T>
-  void add(const std::string& name, const std::vector<T>& v) {
-    if constexpr (std::is_same_v<T, double>) doubles[name] = v;
-  }
-  template <class T>
-  void add_scalar(const std::string&, T) {}
-};
+using mrfluid::testing::capture;
+using mrfluid::testing::world_rank;
 
 /// A smooth non-uniform start (density and velocity waves), the same function of the global node.
 template <int D>
