@@ -41,9 +41,9 @@
 // dynamics; tests/unit/mpi/test_distributed_coupled.cpp bounds both. Mass is conserved exactly and
 // momentum (fluid plus particles) to round-off on any rank count.
 //
-// Checkpoints: the two components' own (the fluid's blocks, one file per rank and an index; the
-// particles from rank 0), restartable on any rank count; on the same rank count the run goes on bit
-// for bit.
+// Checkpoints: the two components' own, written in parallel (each rank its fluid block and its
+// particles, rank 0 the two indices), restartable on any rank count; on the same rank count the
+// run goes on bit for bit.
 //
 // Not yet: the AA in-place streaming across ranks (the fluid blocks stream two-lattice), the fully
 // periodic magnetism of a shear cell (coupled_stepper::set_magnetism_fully_periodic), Gauss-Seidel
@@ -129,9 +129,9 @@ class distributed_coupled_stepper {
   }
 
   // ---- checkpoints (collective) -----------------------------------------------------------------
-  /// Writes the fluid's blocks and index ("<path>.fluid", distributed_fluid::save: each rank its
-  /// block) and the particles ("<path>.dem", distributed_dem::save: dem_system's sections). The
-  /// loads held over a step's sub-steps are not needed: a step starts with a fluid step.
+  /// Writes the fluid's blocks and index ("<path>.fluid", distributed_fluid::save) and the
+  /// particles' parts and index ("<path>.dem", distributed_dem::save): each rank its own. The loads
+  /// held over a step's sub-steps are not needed: a step starts with a fluid step.
   void save(const std::filesystem::path& path) const {
     fluid_.save(part(path, ".fluid"));
     dem_.save(part(path, ".dem"));

@@ -31,6 +31,9 @@
 // the serial iterates, the stopping rule's sums reduced over ranks) or CG (distributed_cg: the
 // moments to round-off), each exchanging the ghosts' values every iteration.
 //
+// Checkpoints: save() in parallel (each rank its owned particles, rank 0 an index), save_serial()
+// in one file of dem_system's sections; load() reads either, or a dem_system's, on any rank count.
+//
 // Not yet: friction (its springs would migrate with their pairs), collision sub-stepping,
 // Gauss-Seidel and the tabulated mutual model, and the fluid coupling across ranks
 // (docs/parallel.md, "Not yet").
@@ -423,36 +426,36 @@ class distributed_dem {
     }
   }
 
-  /// Writes the whole state from rank 0 in dem_system's checkpoint sections (prefix ""): a serial
-  /// dem_system built from the same set-up loads it, and so does a distributed_dem on any rank
-  /// count.
+  /// Writes the whole state in parallel: each rank its owned particles (with their global indices
+  /// and reference positions) into "<path>.part<rank>", rank 0 the index "<path>" (the walls, the
+  /// integrator, the clocks, the part count). Each file is written whole or not at all
+  /// (checkpoint_writer), and load() refuses parts whose step differs from the index's, so an
+  /// interrupted save never restarts. load() reads it on any rank count.
   void save(const std::filesystem::path& path) const {
-    const particles_type all = gather(false);
-    const particles_type reference = gather(true);
     const std::vector<wall_type> walls = gather_wall_forces();
     std::exception_ptr error;
     try {
+      checkpoint_writer w;
+      particles_type mine;
+      select_into(p_, owned_, mine);
+      mine.save(w, "particles.");
+      std::vector<std::uint64_t> ids;
+      std::vector<vector> reference;
+      for (const std::uint32_t i : owned_) ids.push_back(id_[i]), reference.push_back(reference_[i]);
+      w.add("ids", ids);
+      w.add("neighbours.reference", reference);
+      w.add_scalar("steps", static_cast<std::uint64_t>(steps_));
+      w.write(part_path(path, rank_));
+    } catch (...) {
+      error = std::current_exception();
+    }
+    detail::agree_or_throw(comm_, error, "distributed_dem", "save");
+    try {
       if (rank_ == 0) {
         checkpoint_writer w;
-        all.save(w, "particles.");
-        std::vector<vector> point, velocity, force;
-        for (const auto& wall : walls)
-          point.push_back(wall.point), velocity.push_back(wall.velocity), force.push_back(wall.force);
-        w.add("walls.point", point), w.add("walls.velocity", velocity), w.add("walls.force", force);
-        // the serial list at the last rebuild: the same search of the same reference positions
-        cell_list<Dim, real> search(box_, range_);
-        std::vector<std::uint32_t> flat;
-        for (const index_pair& pr : search.find_pairs(reference.position))
-          flat.push_back(pr.i), flat.push_back(pr.j);
-        w.add("neighbours.pairs", flat);
-        w.add("neighbours.reference", reference.position);
-        w.add_scalar("neighbours.valid", std::uint8_t{1});
-        w.add_scalar("neighbours.rebuilds", static_cast<std::uint64_t>(rebuilds_));
-        if constexpr (requires { integrator_.save(w, ""); }) integrator_.save(w, "integrator.");
-        w.add_scalar("steps", static_cast<std::uint64_t>(steps_));
-        w.add_scalar("time", static_cast<double>(time_));
-        w.add_scalar("reference_energy", static_cast<double>(reference_energy_));
-        w.add_scalar("forces_ready", std::uint8_t{forces_ready_});
+        w.add_scalar("parts", static_cast<std::uint64_t>(size_));
+        w.add_scalar("particles.count", static_cast<std::uint64_t>(n_global_));
+        add_global_sections(w, walls);
         w.write(path);
       }
     } catch (...) {
@@ -461,10 +464,39 @@ class distributed_dem {
     detail::agree_or_throw(comm_, error, "distributed_dem", "save");
   }
 
-  /// Restores a checkpoint of save() or of a serial dem_system (prefix "") of the same set-up, on
-  /// any rank count; every rank reads the file. The run goes on bit for bit: the owners and the
-  /// pairs are those of the saved reference positions, as at the saved run's last rebuild.
-  /// Refused (io_error, invalid_parameter naming the section, on every rank) leaves this unchanged.
+  /// Writes the whole state from rank 0 into one file in dem_system's checkpoint sections (prefix
+  /// ""): a serial dem_system built from the same set-up loads it, and so does load() on any rank
+  /// count.
+  void save_serial(const std::filesystem::path& path) const {
+    const particles_type all = gather(false);
+    const particles_type reference = gather(true);
+    const std::vector<wall_type> walls = gather_wall_forces();
+    std::exception_ptr error;
+    try {
+      if (rank_ == 0) {
+        checkpoint_writer w;
+        all.save(w, "particles.");
+        // the serial list at the last rebuild: the same search of the same reference positions
+        cell_list<Dim, real> search(box_, range_);
+        std::vector<std::uint32_t> flat;
+        for (const index_pair& pr : search.find_pairs(reference.position))
+          flat.push_back(pr.i), flat.push_back(pr.j);
+        w.add("neighbours.pairs", flat);
+        w.add("neighbours.reference", reference.position);
+        add_global_sections(w, walls);
+        w.write(path);
+      }
+    } catch (...) {
+      error = std::current_exception();
+    }
+    detail::agree_or_throw(comm_, error, "distributed_dem", "save");
+  }
+
+  /// Restores a checkpoint of save(), save_serial() or a serial dem_system (prefix "") of the same
+  /// set-up, on any rank count; every rank reads the index and every part. The run goes on bit for
+  /// bit: the owners and the pairs are those of the saved reference positions, as at the saved
+  /// run's last rebuild. Refused (io_error, invalid_parameter naming the section, on every rank)
+  /// leaves this unchanged.
   void load(const std::filesystem::path& path) {
     particles_type all;
     std::vector<vector> reference, point, velocity, force;
@@ -475,7 +507,12 @@ class distributed_dem {
     std::exception_ptr error;
     try {
       const checkpoint_reader r(path);
-      all.load(r, "particles.");
+      if (r.has("parts")) {
+        read_parts(path, r, all, reference);
+      } else {
+        all.load(r, "particles.");
+        r.read("neighbours.reference", reference);
+      }
       require(all.size() == n_global_, "particles (count)", all.size(),
               "the checkpoint holds another particle count than this system's " + std::to_string(n_global_));
       for (std::size_t k = 0; k < all.size(); ++k)
@@ -485,7 +522,6 @@ class distributed_dem {
       require(
           point.size() == walls_.size() && velocity.size() == walls_.size() && force.size() == walls_.size(),
           "walls (count)", point.size(), "must equal the walls of this system");
-      r.read("neighbours.reference", reference);
       valid = r.template scalar<std::uint8_t>("neighbours.valid");
       rebuilds = r.template scalar<std::uint64_t>("neighbours.rebuilds");
       require(valid == 0 || reference.size() == n_global_, "neighbours.reference (count)", reference.size(),
@@ -532,6 +568,64 @@ class distributed_dem {
   }
 
  private:
+  // ---- checkpoint sections -----------------------------------------------------------------------
+  [[nodiscard]] static std::filesystem::path part_path(const std::filesystem::path& path, int rank) {
+    return path.string() + ".part" + std::to_string(rank);
+  }
+  // The sections of the whole system (dem_system's names): walls, list clock, integrator, clocks.
+  void add_global_sections(checkpoint_writer& w, const std::vector<wall_type>& walls) const {
+    std::vector<vector> point, velocity, force;
+    for (const auto& wall : walls)
+      point.push_back(wall.point), velocity.push_back(wall.velocity), force.push_back(wall.force);
+    w.add("walls.point", point), w.add("walls.velocity", velocity), w.add("walls.force", force);
+    w.add_scalar("neighbours.valid", std::uint8_t{1});
+    w.add_scalar("neighbours.rebuilds", static_cast<std::uint64_t>(rebuilds_));
+    if constexpr (requires { integrator_.save(w, ""); }) integrator_.save(w, "integrator.");
+    w.add_scalar("steps", static_cast<std::uint64_t>(steps_));
+    w.add_scalar("time", static_cast<double>(time_));
+    w.add_scalar("reference_energy", static_cast<double>(reference_energy_));
+    w.add_scalar("forces_ready", std::uint8_t{forces_ready_});
+  }
+  // save()'s parts, every one of them, into the whole set and its reference positions in global
+  // order; each part's step must be the index's, and every particle must come exactly once.
+  void read_parts(const std::filesystem::path& path, const checkpoint_reader& index, particles_type& all,
+                  std::vector<vector>& reference) const {
+    const auto parts = index.template scalar<std::uint64_t>("parts");
+    const auto count = index.template scalar<std::uint64_t>("particles.count");
+    const auto steps = index.template scalar<std::uint64_t>("steps");
+    require(count == n_global_, "particles (count)", count,
+            "the checkpoint holds another particle count than this system's " + std::to_string(n_global_));
+    std::vector<std::uint32_t> order(n_global_, std::numeric_limits<std::uint32_t>::max());
+    particles_type joined;
+    std::vector<vector> joined_reference;
+    for (std::uint64_t k = 0; k < parts; ++k) {
+      const checkpoint_reader r(part_path(path, int(k)));
+      const auto part_steps = r.template scalar<std::uint64_t>("steps");
+      require(part_steps == steps, "checkpoint part " + std::to_string(k) + " steps", part_steps,
+              "differs from the index's " + std::to_string(steps) + " (an interrupted save)");
+      particles_type mine;
+      mine.load(r, "particles.");
+      std::vector<std::uint64_t> ids;
+      std::vector<vector> ref;
+      r.read("ids", ids), r.read("neighbours.reference", ref);
+      require(ids.size() == mine.size() && ref.size() == mine.size(),
+              "checkpoint part " + std::to_string(k) + " ids", ids.size(),
+              "one index and one reference position per particle");
+      for (std::size_t i = 0; i < ids.size(); ++i) {
+        require(ids[i] < n_global_ && order[ids[i]] == std::numeric_limits<std::uint32_t>::max(),
+                "checkpoint part " + std::to_string(k) + " particle index", ids[i],
+                "must name a particle of this system, once");
+        order[ids[i]] = std::uint32_t(joined.size());
+        copy_particle(mine, i, joined);
+        joined_reference.push_back(ref[i]);
+      }
+    }
+    require(joined.size() == n_global_, "checkpoint parts (particles)", joined.size(),
+            "must hold every one of the " + std::to_string(n_global_) + " particles");
+    select_into(joined, order, all);
+    gather_into(joined_reference, order, reference);
+  }
+
   // ---- set-up ----------------------------------------------------------------------------------
   static real checked_range(const particles_type& all, const box_type& box, const params& prm) {
     require(!all.empty(), "particles.size()", all.size(), "must be positive");

@@ -316,7 +316,9 @@ TEST_CASE(
   compare_chaining_with_serial(mrfluid::mutual_dipole<2, double, mrfluid::jacobi>(prm));
 }
 
-TEST_CASE("distributed_dem: checkpoints pass between the serial and the distributed DEM on any rank count") {
+TEST_CASE(
+    "distributed_dem: checkpoints, written in parallel or in one file, restart on any rank count and pass "
+    "between the serial and the distributed DEM") {
   const double R = 1e-4;
   const mrfluid::periodic_box<2> box({0, 0}, {48 * R, 30 * R}, {true, false});
   const auto start = gas<2>(box, 180, R, 0.05, 3);
@@ -336,12 +338,44 @@ TEST_CASE("distributed_dem: checkpoints pass between the serial and the distribu
   if (world_rank() == 0) std::filesystem::create_directories(dir);
   MPI_Barrier(MPI_COMM_WORLD);
   const auto from_dist = dir / "distributed.ckpt", from_serial = dir / "serial.ckpt";
+  const auto in_parts = dir / "parts.ckpt", late = dir / "late.ckpt";
 
-  // distributed for half the run, saved; a serial system loads it and finishes
+  // distributed for half the run, saved in parallel (each rank its part) and in one file; a serial
+  // system loads the one file and finishes
   {
     dist_system first(MPI_COMM_WORLD, start, box, law, law, walls);
     for (std::size_t s = 0; s < half; ++s) first.step(dt);
-    first.save(from_dist);
+    first.save_serial(from_dist);
+    first.save(in_parts);
+    first.step(dt);
+    first.save(late);  // a step later: its parts do not belong to in_parts' index
+  }
+  // the parts, loaded on this rank count and on rank 0 alone, finish on the serial run's bits
+  {
+    dist_system again(MPI_COMM_WORLD, start, box, law, law, walls);
+    again.load(in_parts);
+    for (std::size_t s = 0; s < half; ++s) again.step(dt);
+    const auto all = again.gather_particles();
+    if (world_rank() == 0) CHECK(differing(all, whole.particles()) == 0);
+    MPI_Comm alone = MPI_COMM_NULL;
+    MPI_Comm_split(MPI_COMM_WORLD, world_rank() == 0 ? 0 : MPI_UNDEFINED, 0, &alone);
+    if (alone != MPI_COMM_NULL) {
+      dist_system single(alone, start, box, law, law, walls);
+      single.load(in_parts);
+      for (std::size_t s = 0; s < half; ++s) single.step(dt);
+      CHECK(differing(single.gather_particles(), whole.particles()) == 0);
+      MPI_Comm_free(&alone);
+    }
+    // a part of another save (an interrupted save) is refused on every rank, naming the part
+    MPI_Barrier(MPI_COMM_WORLD);
+    if (world_rank() == 0)
+      std::filesystem::copy_file(late.string() + ".part0", in_parts.string() + ".part0",
+                                 std::filesystem::copy_options::overwrite_existing);
+    MPI_Barrier(MPI_COMM_WORLD);
+    dist_system mixed(MPI_COMM_WORLD, start, box, law, law, walls);
+    CHECK_THROWS_WITH_AS(mixed.load(in_parts), doctest::Contains("checkpoint part 0 steps"),
+                         mrfluid::invalid_parameter);
+    CHECK(mixed.steps() == 0);
   }
   if (world_rank() == 0) {
     serial_system rest(start, box, law, law, walls);
