@@ -862,7 +862,10 @@ class distributed_dem {
   // Migration, ghosts, the local pair list and the ghost exchange lists (file comment).
   void rebuild() {
     const std::size_t n = neighbours_.size();
-    std::vector<std::vector<double>> out(n), in;
+    // the per-neighbour buffers are members that keep their capacity from rebuild to rebuild
+    std::vector<std::vector<double>>&out = rebuild_out_, &in = rebuild_in_;
+    out.resize(n);
+    for (auto& records : out) records.clear();
     // 1. owned particles that left the block go to their new owner; ghosts are dropped
     std::vector<std::uint32_t>& stay = scratch_;
     stay.clear();
@@ -899,14 +902,15 @@ class distributed_dem {
       sort_by_index(nullptr);
     }
     // 2. the owned particles each neighbour needs as ghosts, in index order
-    std::vector<std::vector<std::uint64_t>> sent_ids(n);
+    std::vector<std::vector<std::uint64_t>>&sent_ids = sent_ids_, &received_ids = received_ids_;
+    sent_ids.resize(n), received_ids.resize(n);
+    for (std::size_t k = 0; k < n; ++k) sent_ids[k].clear(), received_ids[k].clear();
     owned_flag_.assign(p_.size(), 1);
     for (std::size_t k = 0; k < n; ++k) {
       out[k].clear();
       for (std::size_t i = 0; i < p_.size(); ++i)
         if (within_range(p_.position[i], neighbours_[k])) pack(i, out[k]), sent_ids[k].push_back(id_[i]);
     }
-    std::vector<std::vector<std::uint64_t>> received_ids(n);
     if (n > 0) {
       exchange(out, in, false);
       runs_.assign(1, 0);
@@ -926,7 +930,8 @@ class distributed_dem {
     const auto local = [this](std::uint64_t id) {
       return std::uint32_t(std::lower_bound(id_.begin(), id_.end(), id) - id_.begin());
     };
-    send_.assign(n, {}), recv_.assign(n, {});
+    send_.resize(n), recv_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) send_[k].clear(), recv_[k].clear();
     for (std::size_t k = 0; k < n; ++k) {
       for (const auto id : sent_ids[k]) send_[k].push_back(local(id));
       for (const auto id : received_ids[k]) recv_[k].push_back(local(id));
@@ -1200,6 +1205,8 @@ class distributed_dem {
   cell_list<Dim, real> cells_;
   std::vector<index_pair> all_pairs_, pairs_, magnetic_pairs_;
   std::vector<std::vector<std::uint32_t>> send_, recv_;
+  std::vector<std::vector<double>> rebuild_out_, rebuild_in_;        ///< rebuild's records
+  std::vector<std::vector<std::uint64_t>> sent_ids_, received_ids_;  ///< rebuild's ghost ids
   std::vector<std::vector<double>> ghost_out_, ghost_in_;
   mutable std::vector<MPI_Request> requests_;
   std::vector<wall_touch> touches_;
