@@ -81,6 +81,7 @@ template <class LatticeT, class Collision, ContactLaw Contact, class Magnetic = 
 class distributed_coupled_stepper {
  public:
   static constexpr int dimension = LatticeT::d;
+  static constexpr bool resolved = true;  ///< as coupled_stepper's (observe/wall_stress.hpp asks)
   static_assert(detail::is_psm_v<Collision>,
                 "mrfluid::distributed_coupled_stepper: the resolved coupling needs a psm<...> collision");
   static_assert(std::is_same_v<typename Contact::real, Real>,
@@ -168,6 +169,8 @@ class distributed_coupled_stepper {
   [[nodiscard]] Real dem_time_step() const noexcept { return dem_dt_; }
   [[nodiscard]] Real time_step() const noexcept { return step_dt_; }
   [[nodiscard]] const fluid_type& fluid() const noexcept { return fluid_; }
+  /// The fluid, e.g. to set its start (collective calls only: distributed_fluid::initialize).
+  [[nodiscard]] fluid_type& fluid() noexcept { return fluid_; }
   [[nodiscard]] const dem_type& dem() const noexcept { return dem_; }
   /// This rank's exchange: its block's coverage map and the local particles' loads of the last
   /// fluid step (lattice units, before the ghosts' parts were summed into their owners).

@@ -392,6 +392,10 @@ class distributed_dem {
   [[nodiscard]] std::size_t size() const noexcept { return n_global_; }
   [[nodiscard]] MPI_Comm communicator() const noexcept { return comm_; }
   [[nodiscard]] const box_type& box() const noexcept { return box_; }
+  [[nodiscard]] real max_radius() const noexcept { return r_max_; }
+  /// Collective: the walls with their forces of the last step (gather_wall_forces; dem_system's
+  /// walls(), for code written against it, e.g. observe/wall_stress.hpp).
+  [[nodiscard]] std::vector<wall_type> walls() const { return gather_wall_forces(); }
 
   // ---- what a coupled stepper needs (not collective unless said) -------------------------------
   /// From now on each local particle carries a hydrodynamic load (held_loads(): the loads of the

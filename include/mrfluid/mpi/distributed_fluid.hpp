@@ -80,6 +80,7 @@ class distributed_fluid {
 
  public:
   static constexpr int d = L::d;  ///< as lattice_fluid::d
+  using real = Real;
   static constexpr std::size_t D = static_cast<std::size_t>(L::d);
   static constexpr std::size_t Q = static_cast<std::size_t>(L::q);
   using params = fluid_params<L::d, Real>;
