@@ -110,6 +110,7 @@ class distributed_coupled_stepper {
         substeps_(subcycle_count(units.time_step(), static_cast<double>(max_dem_dt))),
         dem_dt_(static_cast<Real>(units.time_step() / substeps_)),
         step_dt_(static_cast<Real>(units.time_step())) {
+    check_cut_periodic_axes(units);
     dem_.carry_loads();
   }
   distributed_coupled_stepper(const distributed_coupled_stepper&) = delete;
@@ -191,6 +192,23 @@ class distributed_coupled_stepper {
     typename dem_type::block_cells c{f.split(), {}};
     c.width.fill(static_cast<Real>(units.lattice_spacing()));
     return c;
+  }
+  // Along a periodic axis cut into blocks, a particle is mapped at one image: the rest of the
+  // lattice beyond a block must be wider than a particle (with a node to spare), or a particle
+  // could cover both ends of the block.
+  void check_cut_periodic_axes(const unit_converter& units) const {
+    const auto& split = fluid_.split();
+    const double diameter = 2 * double(dem_.max_radius()) / units.lattice_spacing() + 1;
+    for (std::size_t a = 0; a < std::size_t(dimension); ++a) {
+      if (fluid_.parameters().boundary[a].walls || split.ranks[a] == 1) continue;
+      for (std::size_t c = 0; c < split.ranks[a]; ++c) {
+        const double rest = double(split.global[a] - split.extent(a, c));
+        require(rest >= diameter, "ranks along axis " + std::to_string(a), split.ranks[a],
+                "leave " + detail::to_text(rest) +
+                    " nodes beyond a block, fewer than a particle's 2 R / h + 1 = " +
+                    detail::to_text(diameter) + ": use fewer ranks along this axis");
+      }
+    }
   }
   static std::filesystem::path part(const std::filesystem::path& path, const char* suffix) {
     return path.string() + suffix;

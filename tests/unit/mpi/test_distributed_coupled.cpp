@@ -307,3 +307,22 @@ TEST_CASE("distributed_coupled_stepper: a checkpoint restarts the run bit for bi
   MPI_Barrier(MPI_COMM_WORLD);
   if (world_rank() == 0) std::filesystem::remove_all(dir);
 }
+
+TEST_CASE(
+    "distributed_coupled_stepper: blocks too wide for a particle's image along a cut periodic axis are "
+    "refused") {
+  if (world_size() != 2) return;  // the case needs two ranks along x
+  // 13 nodes along x over 2 ranks: 6 nodes beyond the wider block, fewer than 2 R / h + 1 = 7, so a
+  // sphere could cover both ends of that block through two images. Without a skin the contact
+  // search range 2 R = 6 h still fits half the box (the DEM's own check, which a skin makes the
+  // stricter one).
+  const mrfluid::unit_converter units(h, tau, nu, rho_f);
+  mrfluid::dem_params<double> no_skin;
+  no_skin.skin_fraction = 0;
+  const scene sc = make_scene(13, 40, 1, 0.0, false, 1);
+  using dist_t = mrfluid::distributed_coupled_stepper<mrfluid::D2Q9, psm_t, law_t>;
+  CHECK_THROWS_WITH_AS(
+      dist_t(MPI_COMM_WORLD, sc.fluid, psm_t{}, units, sc.particles, sc.box, sc.law, sc.law, sc.walls,
+             mrfluid::no_magnetism{}, mrfluid::central_difference{}, no_skin, units.time_step(), {2, 1}),
+      doctest::Contains("ranks along axis 0"), mrfluid::invalid_parameter);
+}
