@@ -6,15 +6,12 @@
 #include <benchmark/benchmark.h>
 #include <mpi.h>
 
+#include <mrfluid/mpi/collective.hpp>
 #include <vector>
 
 namespace mrfluid::bench {
 
-inline int world_size() {
-  int s = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &s);
-  return s;
-}
+inline int world_size() { return size_of(MPI_COMM_WORLD); }
 
 /// Reports nothing (the ranks other than 0).
 struct silent_reporter : benchmark::BenchmarkReporter {
@@ -29,9 +26,7 @@ int run_on_every_rank(int argc, char** argv, Register&& register_cases) {
   MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
   benchmark::Initialize(&argc, argv);
   register_cases();
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  if (rank == 0) {
+  if (rank_in(MPI_COMM_WORLD) == 0) {
     benchmark::RunSpecifiedBenchmarks();
   } else {
     silent_reporter quiet;

@@ -37,6 +37,7 @@
 #include "mrfluid/magnetic/conjugate_gradient.hpp"
 #include "mrfluid/magnetic/fixed_dipole.hpp"
 #include "mrfluid/magnetic/mutual_dipole.hpp"
+#include "mrfluid/mpi/collective.hpp"
 #include "mrfluid/mpi/planned_distributed_stepper.hpp"
 #include "mrfluid/observe/progress.hpp"
 #include "mrfluid/observe/wall_stress.hpp"
@@ -57,21 +58,10 @@ struct cell_options {
   std::string out = "output/mpi_shear_cell";
 };
 
-int rank_of(MPI_Comm comm) {
-  int r = 0;
-  MPI_Comm_rank(comm, &r);
-  return r;
-}
-int ranks() {
-  int n = 0;
-  MPI_Comm_size(MPI_COMM_WORLD, &n);
-  return n;
-}
-
 // Runs the planned cell on every rank; rank 0 writes the outputs and prints progress.
 template <class Psm, class Magnet>
 void run_cell(const scene_plan& plan, const cell_options& o, Magnet magnet) {
-  const bool root = rank_of(MPI_COMM_WORLD) == 0;
+  const bool root = rank_in(MPI_COMM_WORLD) == 0;
   auto s = make_planned_distributed_stepper<Psm>(
       MPI_COMM_WORLD, plan, spanning_planned_chains<2>(plan, o.chains), std::move(magnet));
   const double gd = plan.scene.shear_rate, eta_gd = plan.scene.viscosity * gd;
@@ -115,7 +105,7 @@ void run_cell(const scene_plan& plan, const cell_options& o, Magnet magnet) {
   csv->commit();
   const double wall = progress.elapsed();
   std::printf("\nsheared to strain %.3g in %zu steps on %d ranks, %.1f s wall (%.0f steps/s)\n", o.strain,
-              steps, ranks(), wall, static_cast<double>(steps) / wall);
+              steps, size_of(MPI_COMM_WORLD), wall, static_cast<double>(steps) / wall);
   std::printf(
       "plate shear stress, mean over strain %.3g-%.3g: %.4g Pa (carrier alone eta gamma_dot = %.4g Pa)\n",
       o.average_from, o.strain, sigma, eta_gd);
@@ -124,7 +114,8 @@ void run_cell(const scene_plan& plan, const cell_options& o, Magnet magnet) {
   sum << "shear_rate_1_s,field_A_m,chains,particles,strain,mean_stress_Pa,eta_gamma_dot_Pa,steps,wall_s,"
          "ranks\n";
   sum << gd << ',' << plan.scene.field << ',' << o.chains << ',' << plan.scene.particles << ',' << o.strain
-      << ',' << sigma << ',' << eta_gd << ',' << steps << ',' << wall << ',' << ranks() << '\n';
+      << ',' << sigma << ',' << eta_gd << ',' << steps << ',' << wall << ',' << size_of(MPI_COMM_WORLD)
+      << '\n';
   sum.commit();
 }
 
@@ -179,11 +170,11 @@ int main(int argc, char** argv) {
     require(plan.resolved(), "hydrodynamics", to_string(plan.hydrodynamics),
             "must be resolved in the shear cell");
     require(plan.scene.dimension == 2, "dimension", plan.scene.dimension, "the example builds a 2D cell");
-    const bool root = rank_of(MPI_COMM_WORLD) == 0;
+    const bool root = rank_in(MPI_COMM_WORLD) == 0;
     if (root) {
       std::printf(
           "MR shear cell over %d ranks: %zu chains of %zu spheres (R = %.3g um) across a %.3g um gap\n",
-          ranks(), o.chains, particles_per_spanning_chain(r.scene), 1e6 * r.scene.radius,
+          size_of(MPI_COMM_WORLD), o.chains, particles_per_spanning_chain(r.scene), 1e6 * r.scene.radius,
           1e6 * r.scene.gap());
       plan.print(std::cout);
       fs::create_directories(o.out);
@@ -210,7 +201,7 @@ int main(int argc, char** argv) {
     if (root) std::printf("outputs in %s\n", o.out.c_str());
   } catch (const std::exception& e) {
     // every rank meets the same input errors; the library's collective errors throw on every rank
-    if (rank_of(MPI_COMM_WORLD) == 0) std::fprintf(stderr, "mpi_shear_cell: %s\n", e.what());
+    if (rank_in(MPI_COMM_WORLD) == 0) std::fprintf(stderr, "mpi_shear_cell: %s\n", e.what());
     code = 2;
   }
   MPI_Finalize();

@@ -70,3 +70,20 @@ inline void agree_or_throw(MPI_Comm comm, const std::exception_ptr& error, const
 }
 
 }  // namespace mrfluid::detail
+
+namespace mrfluid {
+
+/// This process's rank in `comm` (MPI_Comm_rank, checked).
+[[nodiscard]] inline int rank_in(MPI_Comm comm) {
+  int r = 0;
+  detail::mpi_check(MPI_Comm_rank(comm, &r), "MPI_Comm_rank");
+  return r;
+}
+/// The number of ranks of `comm` (MPI_Comm_size, checked).
+[[nodiscard]] inline int size_of(MPI_Comm comm) {
+  int n = 0;
+  detail::mpi_check(MPI_Comm_size(comm, &n), "MPI_Comm_size");
+  return n;
+}
+
+}  // namespace mrfluid

@@ -1,4 +1,4 @@
-// What the MPI tests share: the world's size and this rank, and a writer that captures
+// What the MPI tests share: the world's size and this rank (mpi/collective.hpp's), and a writer that captures
 // lattice_fluid::save's double sections (the serial populations to compare with).
 #pragma once
 
@@ -9,19 +9,12 @@
 #include <type_traits>
 #include <vector>
 
+#include "mrfluid/mpi/collective.hpp"
+
 namespace mrfluid::testing {
 
-inline int world_size() {
-  int n = 0;
-  MPI_Comm_size(MPI_COMM_WORLD, &n);
-  return n;
-}
-
-inline int world_rank() {
-  int r = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &r);
-  return r;
-}
+inline int world_size() { return size_of(MPI_COMM_WORLD); }
+inline int world_rank() { return rank_in(MPI_COMM_WORLD); }
 
 /// Captures lattice_fluid::save's sections (only what the comparisons need: the doubles).
 struct capture {
