@@ -746,9 +746,6 @@ class distributed_dem {
   }
 
   // ---- particles as records (migration, ghosts, gathers) -------------------------------------------
-  static constexpr std::size_t angular = Dim == 2 ? 1 : 3;
-  static constexpr std::size_t record = 4 * Dim + 2 * angular + 6;  // every array, then the index
-
   static void copy_particle(const particles_type& from, std::size_t k, particles_type& to) {
     to.position.push_back(from.position[k]), to.velocity.push_back(from.velocity[k]);
     to.omega.push_back(from.omega[k]), to.force.push_back(from.force[k]), to.torque.push_back(from.torque[k]);
