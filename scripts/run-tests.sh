@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Builds the test programs (Release) and runs the default test suite through ctest. The examples
 # and benchmarks are built by `cmake --build build` (CI does it after this script).
-# Long validations carry the ctest label "long" and are left out here: run them with
-#   ctest --test-dir build -L long
+# Long validations carry the ctest label "long" and are left out here (their programs too): run them with
+#   cmake --build build --target mrfluid_long_tests && ctest --test-dir build -L long
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup-debian.sh

@@ -5,17 +5,24 @@ add_library(mrfluid_doctest_main STATIC doctest_main.cpp)
 target_link_libraries(mrfluid_doctest_main PUBLIC doctest::doctest mrfluid_dev)
 target_include_directories(mrfluid_doctest_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
-# mrfluid_add_test(NAME <name> SOURCES <files...> [LABELS <labels...>] [TIMEOUT <s>])
-# Builds one doctest program and registers it with ctest. Labels: unit, validation, static, packaging.
+# mrfluid_add_test(NAME <name> SOURCES <files...> [LABELS <labels...>] [TIMEOUT <s>] [COST <s>])
+# Builds one doctest program and registers it with ctest. Labels: unit, validation, static, packaging,
+# long (left out of the default suite, and its program out of the mrfluid_tests target). COST: the
+# test's seconds on one core, so that ctest starts the longest tests first on a fresh build (which
+# has no timing data yet) instead of leaving them to the end on one core.
 function(mrfluid_add_test)
-  cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "NAME;TIMEOUT;COST" "SOURCES;LABELS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE mrfluid_doctest_main)
-  set_property(GLOBAL APPEND PROPERTY mrfluid_test_programs ${T_NAME})
-  add_test(NAME ${T_NAME} COMMAND ${T_NAME})
   if(NOT T_LABELS)
     set(T_LABELS unit)
   endif()
+  if("long" IN_LIST T_LABELS)
+    set_property(GLOBAL APPEND PROPERTY mrfluid_long_test_programs ${T_NAME})
+  else()
+    set_property(GLOBAL APPEND PROPERTY mrfluid_test_programs ${T_NAME})
+  endif()
+  add_test(NAME ${T_NAME} COMMAND ${T_NAME})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
@@ -23,6 +30,9 @@ function(mrfluid_add_test)
   # counts), and idle OpenMP threads sleep instead of spinning on a core another test needs.
   set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT}
     ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
+  if(T_COST)
+    set_tests_properties(${T_NAME} PROPERTIES COST ${T_COST})
+  endif()
 endfunction()
 
 # mrfluid_add_failtest(NAME <name> SOURCE <file> REGEX <expected diagnostic>)
@@ -53,8 +63,15 @@ foreach(dir ${mrfluid_test_dirs})
 endforeach()
 add_subdirectory(packaging)
 
-# `cmake --build build --target mrfluid_tests` builds the test programs only (scripts/run-tests.sh):
-# the examples and benchmarks are not needed by ctest and CI builds them in a later stage.
+# `cmake --build build --target mrfluid_tests` builds the default suite's test programs only
+# (scripts/run-tests.sh): the examples, benchmarks and long validations are not needed by
+# `ctest -LE long`, and CI builds them in a later stage. `--target mrfluid_long_tests` builds the
+# long validations' programs (for `ctest -L long`).
 get_property(mrfluid_test_programs GLOBAL PROPERTY mrfluid_test_programs)
 add_custom_target(mrfluid_tests)
 add_dependencies(mrfluid_tests ${mrfluid_test_programs})
+get_property(mrfluid_long_test_programs GLOBAL PROPERTY mrfluid_long_test_programs)
+add_custom_target(mrfluid_long_tests)
+if(mrfluid_long_test_programs)
+  add_dependencies(mrfluid_long_tests ${mrfluid_long_test_programs})
+endif()

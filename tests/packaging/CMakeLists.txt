@@ -10,4 +10,6 @@ add_test(NAME packaging_add_subdirectory
   COMMAND ${CMAKE_COMMAND}
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DCONSUMER_DIR=${consumer}
     -DWORK_DIR=${work}/add_subdirectory -DMODE=add_subdirectory -DEXPECT_SCENE=${MRFLUID_SCENE_FILES} -DEXPECT_THREADS=${MRFLUID_OPENMP_FOUND} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
-set_tests_properties(packaging_find_package packaging_add_subdirectory PROPERTIES LABELS packaging TIMEOUT 600)
+# COST (seconds): started first on a fresh build, beside the other long tests (tests/CMakeLists.txt)
+set_tests_properties(packaging_find_package packaging_add_subdirectory PROPERTIES LABELS packaging TIMEOUT 600
+  COST 28)

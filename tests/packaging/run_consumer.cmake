@@ -17,9 +17,10 @@ if(MODE STREQUAL "find_package")
 else()
   set(args -DMRFLUID_SOURCE_DIR=${SOURCE_DIR} -DMRFLUID_CONSUMER_MODE=add_subdirectory)
 endif()
-# the host's own Release flags (the macro is checked by main.cpp): mrfluid must keep them
+# the host's own Release flags (the macro is checked by main.cpp): mrfluid must keep them. -O1, not
+# CMake's -O3: the consumer runs for milliseconds, and its compile is most of this test's time.
 run(${CMAKE_COMMAND} -S ${CONSUMER_DIR} -B ${WORK_DIR}/build -DCMAKE_BUILD_TYPE=Release
-    "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -DNDEBUG -DMRFLUID_CONSUMER_HOST_FLAGS"
+    "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -DNDEBUG -DMRFLUID_CONSUMER_HOST_FLAGS"
     -DMRFLUID_CONSUMER_EXPECT_THREADS=${EXPECT_THREADS} ${args})
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
 run(${WORK_DIR}/build/consumer)
