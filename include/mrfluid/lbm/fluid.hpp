@@ -66,6 +66,7 @@
 #include "mrfluid/lbm/macroscopic.hpp"
 #include "mrfluid/lbm/node_collision.hpp"
 #include "mrfluid/lbm/populations.hpp"
+#include "mrfluid/lbm/shifted_window.hpp"
 #include "mrfluid/lbm/streaming.hpp"
 
 namespace mrfluid {
@@ -81,6 +82,7 @@ struct fluid_params {
   std::size_t check_interval = 100;                  ///< density/NaN check every N steps (0: never)
   Real min_density_ratio = Real(0.5);                ///< allowed density range, times rho0
   Real max_density_ratio = Real(2);
+  aa_blocks blocks = aa_blocks::automatic;  ///< AA streaming through vector blocks (lbm/streaming.hpp)
 };
 
 /// Density and velocity at one node (initial conditions, point queries).
@@ -136,6 +138,8 @@ class lattice_fluid {
     delta_ = wall_corrections<L>(p_.boundary, p_.rho0);
     for (std::size_t a = 1; a < D; ++a) has_walls_ = has_walls_ || p_.boundary[a].walls;
     force_on_ = std::any_of(p_.body_force.begin(), p_.body_force.end(), [](Real v) { return v != Real(0); });
+    blocks_on_ = p_.blocks == aa_blocks::always ||
+                 (p_.blocks == aa_blocks::automatic && Q * n_ * sizeof(Real) >= aa_block_threshold_bytes);
     if constexpr (requires { collision_.prepare(omega_); }) collision_.prepare(omega_);
     initialize_uniform(p_.rho0, vector{});
   }
@@ -366,6 +370,8 @@ class lattice_fluid {
             "the relaxation time must exceed 1/2 (viscosity nu = (tau - 1/2)/3 > 0)");
     require(p.rho0 > Real(0) && std::isfinite(p.rho0), "rho0", p.rho0,
             "the reference density must be positive");
+    require(p.blocks == aa_blocks::automatic || p.blocks == aa_blocks::always || p.blocks == aa_blocks::never,
+            "blocks", int(p.blocks), "must be aa_blocks::automatic, always or never");
     for (std::size_t a = 0; a < D; ++a)
       require(std::isfinite(p.body_force[a]), std::string("body_force.") + axis_names[a], p.body_force[a],
               "must be finite");
@@ -569,17 +575,31 @@ class lattice_fluid {
     }();
     // slot0 + x: the run-cell index of node x (cell_source::run only).
     const auto span = [&](auto source, std::ptrdiff_t begin, std::ptrdiff_t end, std::ptrdiff_t slot0) {
+      std::ptrdiff_t x = begin;
+      constexpr cell_source src_kind = decltype(source)::value;
+#if MRFLUID_SHIFTED_WINDOW
+      // D2Q9 with BGK only: with more arrays (D3Q19) or more arithmetic (TRT) the blocks' extra
+      // registers cost more than the aligned loads gain (docs/performance.md)
+      if constexpr (in_place && ReadShift && WriteShift && !Wall && Q <= 9) {
+        if constexpr (src_kind == cell_source::none && std::is_same_v<decltype(plain_coll), bgk>) {
+          if (blocks_on_)  // the plain stretches of a split row
+            x = stream_blocks<Force>(src, plain_coll, begin, end, offset, length, force, omega, nodes);
+        } else if constexpr (std::is_same_v<Field, no_field> && std::is_same_v<Collision, bgk>) {
+          if (blocks_on_)  // a plain step: the whole row
+            x = stream_blocks<Force>(src, coll, begin, end, offset, length, force, omega, nodes);
+        }
+      }
+#endif
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC ivdep
 #endif
-      for (std::ptrdiff_t x = begin; x < end; ++x) {
+      for (; x < end; ++x) {
         std::array<Real, Q> f;
         unroll<Q>([&](auto i) {
           constexpr int cx = ReadShift ? L::c[i][0] : 0;
           f[i] = src[i][x - cx];
           if constexpr (Wall) f[i] += radd[i];
         });
-        constexpr cell_source src_kind = decltype(source)::value;
         if constexpr (src_kind == cell_source::none) {
           collide_node<Force, src_kind>(plain_coll, offset + std::size_t(x), 0, f, force, omega, nodes);
         } else {
@@ -649,6 +669,80 @@ class lattice_fluid {
       }
     }
   }
+
+#if MRFLUID_SHIFTED_WINDOW
+  /// The AA streaming step over the plain nodes [begin, end) of an interior row (no wall), in
+  /// blocks of block_lanes nodes whose shifted reads come from aligned loads (lbm/shifted_window.hpp):
+  /// the same per-node arithmetic as the plain loop, lane by lane. Starts at the first node whose
+  /// row offset is a multiple of the block (every block aligned when the row length is) and stops
+  /// where a block would read beyond the row; returns the first node it left to the plain loop,
+  /// which also takes the nodes before the first block.
+  template <bool Force, class Coll, class Field>
+  [[gnu::flatten]] std::ptrdiff_t stream_blocks(const std::array<Real*, Q>& src, Coll& coll,
+                                                std::ptrdiff_t begin, std::ptrdiff_t end, std::size_t offset,
+                                                std::size_t length, const vector& force, Real omega,
+                                                Field& nodes) {
+    constexpr auto W = std::ptrdiff_t(detail::block_lanes<Real>);
+    const std::ptrdiff_t first =
+        begin + (W - std::ptrdiff_t((offset + std::size_t(begin)) % std::size_t(W))) % W;
+    const auto len = std::ptrdiff_t(length);
+    if (first + W > end || first + 2 * W > len) return begin;
+    // the plain loop's nodes before the first block, here: a block reads one node before it
+    plain_nodes<Force>(src, coll, begin, first, offset, force, omega, nodes);
+    std::array<detail::shifted_window<-1, Real>, Q> left;
+    std::array<detail::shifted_window<1, Real>, Q> right;
+    alignas(detail::block_bytes) std::array<std::array<Real, std::size_t(W)>, Q> lanes;
+    const auto block = [&](std::ptrdiff_t x, auto is_first) {
+      unroll<Q>([&](auto i) {
+        constexpr int shift = -L::c[i][0];  // direction i is read at x - c_i
+        detail::block_vector<Real> v;
+        if constexpr (shift == 0) {
+          v = detail::load_block(src[i] + x);
+        } else {
+          auto& w = [&]() -> auto& {
+            if constexpr (shift < 0) {
+              return left[i];
+            } else {
+              return right[i];
+            }
+          }
+          ();
+          v = is_first ? w.first(src[i], x) : w.next(src[i], x);
+        }
+        std::memcpy(lanes[i].data(), &v, sizeof v);
+      });
+#pragma GCC unroll 1
+      for (std::size_t l = 0; l < std::size_t(W); ++l) {
+        std::array<Real, Q> f;
+        unroll<Q>([&](auto i) { f[i] = lanes[i][l]; });
+        collide_node<Force, cell_source::none>(coll, offset + std::size_t(x) + l, 0, f, force, omega, nodes);
+        unroll<Q>([&](auto i) { lanes[i][l] = f[i]; });
+      }
+      // in place: direction i goes where direction opp(i) was read (its window, read above)
+      unroll<Q>([&](auto i) {
+        constexpr int cx = L::c[i][0];
+        std::memcpy(src[std::size_t(L::opposite[i])] + x + cx, lanes[i].data(), sizeof(lanes[i]));
+      });
+    };
+    std::ptrdiff_t x = first;
+    block(x, std::true_type{});
+    for (x += W; x + W <= end && x + 2 * W <= len; x += W) block(x, std::false_type{});
+    return x;
+  }
+
+  /// The plain loop of the AA streaming step over [begin, end) (no wall, no field).
+  template <bool Force, class Coll, class Field>
+  MRFLUID_ALWAYS_INLINE void plain_nodes(const std::array<Real*, Q>& src, Coll& coll, std::ptrdiff_t begin,
+                                         std::ptrdiff_t end, std::size_t offset, const vector& force,
+                                         Real omega, Field& nodes) {
+    for (std::ptrdiff_t x = begin; x < end; ++x) {
+      std::array<Real, Q> f;
+      unroll<Q>([&](auto i) { f[i] = src[i][x - L::c[i][0]]; });
+      collide_node<Force, cell_source::none>(coll, offset + std::size_t(x), 0, f, force, omega, nodes);
+      unroll<Q>([&](auto i) { src[std::size_t(L::opposite[i])][x + L::c[i][0]] = f[i]; });
+    }
+  }
+#endif
 
   template <bool ReadShift, bool WriteShift, class Field>
   void dispatch_row(const row_plan& plan, bool wall, std::size_t offset, std::size_t length, Field& nodes) {
@@ -850,6 +944,7 @@ class lattice_fluid {
   std::array<std::array<double, D>, 2 * D> wall_force_{};
   std::vector<std::size_t> split_;  ///< the threads' row chunks (row_split)
   bool has_walls_ = false, force_on_ = false, swapped_ = true;
+  bool blocks_on_ = false;  ///< the AA streaming step through vector blocks (params::blocks)
   std::size_t t_ = 0;
 };
 

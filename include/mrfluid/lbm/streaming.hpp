@@ -14,6 +14,7 @@
 #pragma once
 
 #include <concepts>
+#include <cstddef>
 
 namespace mrfluid {
 
@@ -26,5 +27,12 @@ struct aa_pattern {
 
 template <class S>
 concept StreamingScheme = std::same_as<S, two_lattice> || std::same_as<S, aa_pattern>;
+
+/// Whether the AA streaming step reads its shifted rows through aligned vector blocks
+/// (lbm/shifted_window.hpp; D2Q9 with the BGK collision, GCC). The bits are the same either way.
+/// automatic: when the populations take at least aa_block_threshold_bytes, i.e. beyond the caches,
+/// where the shifted loads' cache-line splits cost more than the shuffles (docs/performance.md).
+enum class aa_blocks { automatic, always, never };
+inline constexpr std::size_t aa_block_threshold_bytes = std::size_t(64) << 20;
 
 }  // namespace mrfluid

@@ -126,38 +126,43 @@ TEST_CASE("a NaN is caught at the next check, naming the node") {
 }
 
 namespace {
+// wide: rows of 53 (2D) and 37 (3D) nodes, long enough for the AA streaming step's vector blocks
+// (lbm/shifted_window.hpp: 16 floats on AVX-512) with a partial block at either end.
 template <class F>
-typename F::field run_mixed(std::size_t steps) {
+typename F::field run_mixed(std::size_t steps, bool wide = false) {
   typename F::params p;
+  using R = decltype(p.tau);  // double or float
   if constexpr (F::D == 2) {
-    p.extent = {7, 9};
+    p.extent = {wide ? std::size_t(53) : std::size_t(7), 9};
   } else {
-    p.extent = {5, 6, 7};
+    p.extent = {wide ? std::size_t(37) : std::size_t(5), 6, 7};
     p.boundary[2].walls = true;
-    p.boundary[2].lower_velocity = {0.0, 0.02, 0.0};
+    p.boundary[2].lower_velocity = {0.0, R(0.02), 0.0};
   }
-  p.tau = 0.7;
-  p.body_force[0] = 1e-5;
+  p.tau = R(0.7);
+  if (wide) p.blocks = mrfluid::aa_blocks::always;  // the lattice is far below the automatic threshold
+  p.body_force[0] = R(1e-5);
   p.boundary[1].walls = true;
-  p.boundary[1].upper_velocity[0] = 0.04;
+  p.boundary[1].upper_velocity[0] = R(0.04);
   F f(p);
   f.initialize([](const typename F::coordinates& c) {
     typename F::state s{};
-    s.rho = 1.0 + 0.001 * double(c[0] + 2 * c[1]);
-    s.u[0] = 0.01 * double(c[1] % 3);
-    s.u[1] = 0.0;
+    s.rho = R(1.0 + 0.001 * double(c[0] % 7 + 2 * c[1]));
+    s.u[0] = R(0.01 * double(c[1] % 3) + 0.001 * double(c[0] % 5));
+    s.u[1] = R(0);
     return s;
   });
   f.run(steps);
   return f.macroscopic();
 }
 template <class A, class B>
-void check_same(std::size_t steps) {
-  const auto a = run_mixed<A>(steps), b = run_mixed<B>(steps);
+void check_same(std::size_t steps, bool wide = false) {
+  const auto a = run_mixed<A>(steps, wide), b = run_mixed<B>(steps, wide);
   double diff = 0;
   for (std::size_t n = 0; n < a.rho.size(); ++n) {
-    diff = std::max(diff, std::abs(a.rho[n] - b.rho[n]));
-    for (std::size_t c = 0; c < a.u.size(); ++c) diff = std::max(diff, std::abs(a.u[c][n] - b.u[c][n]));
+    diff = std::max(diff, double(std::abs(a.rho[n] - b.rho[n])));
+    for (std::size_t c = 0; c < a.u.size(); ++c)
+      diff = std::max(diff, double(std::abs(a.u[c][n] - b.u[c][n])));
   }
   CHECK(diff == 0.0);  // same arithmetic on the same values, only the addresses differ
 }
@@ -171,6 +176,19 @@ TEST_CASE(
   using a3 = mrfluid::lattice_fluid<mrfluid::D3Q19, mrfluid::bgk, double, mrfluid::aa_pattern>;
   check_same<p3, a3>(21);
   check_same<p3, a3>(22);
+}
+
+TEST_CASE_TEMPLATE(
+    "two_lattice and aa_pattern agree to the last bit on rows as long as the AA step's vector blocks", Real,
+    double, float) {
+  using p2 = mrfluid::lattice_fluid<mrfluid::D2Q9, mrfluid::bgk, Real>;
+  using a2 = mrfluid::lattice_fluid<mrfluid::D2Q9, mrfluid::bgk, Real, mrfluid::aa_pattern>;
+  check_same<p2, a2>(37, true);
+  check_same<p2, a2>(38, true);
+  using p3 = mrfluid::lattice_fluid<mrfluid::D3Q19, mrfluid::bgk, Real>;
+  using a3 = mrfluid::lattice_fluid<mrfluid::D3Q19, mrfluid::bgk, Real, mrfluid::aa_pattern>;
+  check_same<p3, a3>(11, true);
+  check_same<p3, a3>(12, true);
 }
 
 TEST_CASE("wall forces agree between the schemes, also in a duct with walls on y and z") {
