@@ -139,7 +139,8 @@ class lattice_fluid {
     for (std::size_t a = 1; a < D; ++a) has_walls_ = has_walls_ || p_.boundary[a].walls;
     force_on_ = std::any_of(p_.body_force.begin(), p_.body_force.end(), [](Real v) { return v != Real(0); });
     blocks_on_ = p_.blocks == aa_blocks::always ||
-                 (p_.blocks == aa_blocks::automatic && Q * n_ * sizeof(Real) >= aa_block_threshold_bytes);
+                 (p_.blocks == aa_blocks::automatic && detail::shifted_window_by_default &&
+                  Q * n_ * sizeof(Real) >= aa_block_threshold_bytes);
     if constexpr (requires { collision_.prepare(omega_); }) collision_.prepare(omega_);
     initialize_uniform(p_.rho0, vector{});
   }

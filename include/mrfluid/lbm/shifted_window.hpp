@@ -104,4 +104,13 @@ struct shifted_window {
 };
 #endif
 
+/// Whether lattice_fluid's aa_blocks::automatic may choose the blocks: measured faster with 512-bit
+/// blocks (AVX-512); with SSE2's 2-lane blocks they were 6-15 % slower (docs/performance.md), and
+/// AVX2 was not measured. aa_blocks::always uses them on any GCC target (the tests do).
+#if MRFLUID_SHIFTED_WINDOW && defined(__AVX512F__)
+inline constexpr bool shifted_window_by_default = true;
+#else
+inline constexpr bool shifted_window_by_default = false;
+#endif
+
 }  // namespace mrfluid::detail

@@ -30,8 +30,9 @@ concept StreamingScheme = std::same_as<S, two_lattice> || std::same_as<S, aa_pat
 
 /// Whether the AA streaming step reads its shifted rows through aligned vector blocks
 /// (lbm/shifted_window.hpp; D2Q9 with the BGK collision, GCC). The bits are the same either way.
-/// automatic: when the populations take at least aa_block_threshold_bytes, i.e. beyond the caches,
-/// where the shifted loads' cache-line splits cost more than the shuffles (docs/performance.md).
+/// automatic: on AVX-512 targets, when the populations take at least aa_block_threshold_bytes, i.e.
+/// beyond the caches, where the shifted loads' cache-line splits cost more than the shuffles
+/// (docs/performance.md; with SSE2's narrow blocks the shuffles cost more).
 enum class aa_blocks { automatic, always, never };
 inline constexpr std::size_t aa_block_threshold_bytes = std::size_t(64) << 20;
 
