@@ -44,11 +44,13 @@
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <span>
 #include <sstream>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "mrfluid/concepts/collision.hpp"
@@ -576,46 +578,58 @@ class lattice_fluid {
     }();
     // slot0 + x: the run-cell index of node x (cell_source::run only).
     const auto span = [&](auto source, std::ptrdiff_t begin, std::ptrdiff_t end, std::ptrdiff_t slot0) {
-      std::ptrdiff_t x = begin;
       constexpr cell_source src_kind = decltype(source)::value;
+      const auto node_loop = [&](std::ptrdiff_t lo, std::ptrdiff_t hi) {
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC ivdep
+#endif
+        for (std::ptrdiff_t x = lo; x < hi; ++x) {
+          std::array<Real, Q> f;
+          unroll<Q>([&](auto i) {
+            constexpr int cx = ReadShift ? L::c[i][0] : 0;
+            f[i] = src[i][x - cx];
+            if constexpr (Wall) f[i] += radd[i];
+          });
+          if constexpr (src_kind == cell_source::none) {
+            collide_node<Force, src_kind>(plain_coll, offset + std::size_t(x), 0, f, force, omega, nodes);
+          } else {
+            collide_node<Force, src_kind>(coll, offset + std::size_t(x), std::size_t(slot0 + x), f, force,
+                                          omega, nodes);
+          }
+          unroll<Q>([&](auto i) {
+            constexpr int cx = WriteShift ? L::c[i][0] : 0;
+            if constexpr (Wall && WriteShift) {
+              out(i)[x + cx] = f[i] + wadd[i];
+            } else {
+              out(i)[x + cx] = f[i];
+            }
+          });
+        }
+      };
+      std::ptrdiff_t x = begin;
 #if MRFLUID_SHIFTED_WINDOW
       // D2Q9 with BGK only: with more arrays (D3Q19) or more arithmetic (TRT) the blocks' extra
       // registers cost more than the aligned loads gain (docs/performance.md)
       if constexpr (in_place && ReadShift && WriteShift && !Wall && Q <= 9) {
-        if constexpr (src_kind == cell_source::none && std::is_same_v<decltype(plain_coll), bgk>) {
-          if (blocks_on_)  // the plain stretches of a split row
-            x = stream_blocks<Force>(src, plain_coll, begin, end, offset, length, force, omega, nodes);
-        } else if constexpr (std::is_same_v<Field, no_field> && std::is_same_v<Collision, bgk>) {
-          if (blocks_on_)  // a plain step: the whole row
-            x = stream_blocks<Force>(src, coll, begin, end, offset, length, force, omega, nodes);
-        }
-      }
-#endif
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC ivdep
-#endif
-      for (; x < end; ++x) {
-        std::array<Real, Q> f;
-        unroll<Q>([&](auto i) {
-          constexpr int cx = ReadShift ? L::c[i][0] : 0;
-          f[i] = src[i][x - cx];
-          if constexpr (Wall) f[i] += radd[i];
-        });
-        if constexpr (src_kind == cell_source::none) {
-          collide_node<Force, src_kind>(plain_coll, offset + std::size_t(x), 0, f, force, omega, nodes);
-        } else {
-          collide_node<Force, src_kind>(coll, offset + std::size_t(x), std::size_t(slot0 + x), f, force,
-                                        omega, nodes);
-        }
-        unroll<Q>([&](auto i) {
-          constexpr int cx = WriteShift ? L::c[i][0] : 0;
-          if constexpr (Wall && WriteShift) {
-            out(i)[x + cx] = f[i] + wadd[i];
-          } else {
-            out(i)[x + cx] = f[i];
+        constexpr bool plain_stretch =
+            src_kind == cell_source::none && std::is_same_v<decltype(plain_coll), bgk>;
+        constexpr bool plain_row = std::is_same_v<Field, no_field> && std::is_same_v<Collision, bgk>;
+        if constexpr (plain_stretch || plain_row) {
+          const auto [first, last] = blocks_on_ ? block_range(begin, end, offset, length)
+                                                : std::pair<std::ptrdiff_t, std::ptrdiff_t>{begin, begin};
+          if (first < last) {
+            node_loop(begin, first);  // before the blocks: the first block reads one node before it
+            if constexpr (plain_stretch) {
+              stream_blocks<Force>(src, plain_coll, first, last, offset, force, omega, nodes);
+            } else {
+              stream_blocks<Force>(src, coll, first, last, offset, force, omega, nodes);
+            }
+            x = last;
           }
-        });
+        }
       }
+#endif
+      node_loop(x, end);
     };
     using none_t = std::integral_constant<cell_source, cell_source::none>;
     using field_t = std::integral_constant<cell_source, cell_source::field>;
@@ -672,24 +686,29 @@ class lattice_fluid {
   }
 
 #if MRFLUID_SHIFTED_WINDOW
-  /// The AA streaming step over the plain nodes [begin, end) of an interior row (no wall), in
-  /// blocks of block_lanes nodes whose shifted reads come from aligned loads (lbm/shifted_window.hpp):
-  /// the same per-node arithmetic as the plain loop, lane by lane. Starts at the first node whose
-  /// row offset is a multiple of the block (every block aligned when the row length is) and stops
-  /// where a block would read beyond the row; returns the first node it left to the plain loop,
-  /// which also takes the nodes before the first block.
-  template <bool Force, class Coll, class Field>
-  [[gnu::flatten]] std::ptrdiff_t stream_blocks(const std::array<Real*, Q>& src, Coll& coll,
-                                                std::ptrdiff_t begin, std::ptrdiff_t end, std::size_t offset,
-                                                std::size_t length, const vector& force, Real omega,
-                                                Field& nodes) {
+  /// The vector blocks [first, last) of the nodes [begin, end) of a row of `length` nodes at
+  /// `offset`: from the first node whose row offset is a multiple of the block (every block aligned
+  /// when the row length is), whole blocks whose reads stay in the row (one block beyond the last
+  /// for a window read at x + 1). first == last: no block fits.
+  [[nodiscard]] static std::pair<std::ptrdiff_t, std::ptrdiff_t> block_range(std::ptrdiff_t begin,
+                                                                             std::ptrdiff_t end,
+                                                                             std::size_t offset,
+                                                                             std::size_t length) noexcept {
     constexpr auto W = std::ptrdiff_t(detail::block_lanes<Real>);
     const std::ptrdiff_t first =
         begin + (W - std::ptrdiff_t((offset + std::size_t(begin)) % std::size_t(W))) % W;
-    const auto len = std::ptrdiff_t(length);
-    if (first + W > end || first + 2 * W > len) return begin;
-    // the plain loop's nodes before the first block, here: a block reads one node before it
-    plain_nodes<Force>(src, coll, begin, first, offset, force, omega, nodes);
+    const std::ptrdiff_t blocks = std::min((end - first) / W, (std::ptrdiff_t(length) - first) / W - 1);
+    return blocks > 0 ? std::pair{first, first + blocks * W} : std::pair{begin, begin};
+  }
+
+  /// The AA streaming step over the blocks [first, last) (block_range) of an interior row's plain
+  /// nodes, their shifted reads from aligned loads (lbm/shifted_window.hpp): the same per-node
+  /// arithmetic as the plain loop, lane by lane. The nodes before `first` must be done already.
+  template <bool Force, class Coll, class Field>
+  [[gnu::flatten]] void stream_blocks(const std::array<Real*, Q>& src, Coll& coll, std::ptrdiff_t first,
+                                      std::ptrdiff_t last, std::size_t offset, const vector& force,
+                                      Real omega, Field& nodes) {
+    constexpr auto W = std::ptrdiff_t(detail::block_lanes<Real>);
     std::array<detail::shifted_window<-1, Real>, Q> left;
     std::array<detail::shifted_window<1, Real>, Q> right;
     alignas(detail::block_bytes) std::array<std::array<Real, std::size_t(W)>, Q> lanes;
@@ -699,16 +718,10 @@ class lattice_fluid {
         detail::block_vector<Real> v;
         if constexpr (shift == 0) {
           v = detail::load_block(src[i] + x);
+        } else if constexpr (shift < 0) {
+          v = is_first ? left[i].first(src[i], x) : left[i].next(src[i], x);
         } else {
-          auto& w = [&]() -> auto& {
-            if constexpr (shift < 0) {
-              return left[i];
-            } else {
-              return right[i];
-            }
-          }
-          ();
-          v = is_first ? w.first(src[i], x) : w.next(src[i], x);
+          v = is_first ? right[i].first(src[i], x) : right[i].next(src[i], x);
         }
         std::memcpy(lanes[i].data(), &v, sizeof v);
       });
@@ -725,23 +738,8 @@ class lattice_fluid {
         std::memcpy(src[std::size_t(L::opposite[i])] + x + cx, lanes[i].data(), sizeof(lanes[i]));
       });
     };
-    std::ptrdiff_t x = first;
-    block(x, std::true_type{});
-    for (x += W; x + W <= end && x + 2 * W <= len; x += W) block(x, std::false_type{});
-    return x;
-  }
-
-  /// The plain loop of the AA streaming step over [begin, end) (no wall, no field).
-  template <bool Force, class Coll, class Field>
-  MRFLUID_ALWAYS_INLINE void plain_nodes(const std::array<Real*, Q>& src, Coll& coll, std::ptrdiff_t begin,
-                                         std::ptrdiff_t end, std::size_t offset, const vector& force,
-                                         Real omega, Field& nodes) {
-    for (std::ptrdiff_t x = begin; x < end; ++x) {
-      std::array<Real, Q> f;
-      unroll<Q>([&](auto i) { f[i] = src[i][x - L::c[i][0]]; });
-      collide_node<Force, cell_source::none>(coll, offset + std::size_t(x), 0, f, force, omega, nodes);
-      unroll<Q>([&](auto i) { src[std::size_t(L::opposite[i])][x + L::c[i][0]] = f[i]; });
-    }
+    block(first, std::true_type{});
+    for (std::ptrdiff_t x = first + W; x < last; x += W) block(x, std::false_type{});
   }
 #endif
 

@@ -2,10 +2,10 @@
 //
 // The AA pattern's streaming step reads six of D2Q9's nine arrays (ten of D3Q19's nineteen) one
 // node off the loop index. Compiled as plain indexing, each of those vector loads straddles two
-// cache lines, and on the AVX-512 machine of docs/performance.md that made the streaming step
-// ~1.7x the local one. A shifted_window instead loads the aligned block at x (and the one beside
-// it) and shifts the pair by one lane in registers (GCC vector extensions; one permute, vpermt2pd
-// on AVX-512), carrying the block into the next window: every load of the row is then aligned.
+// cache lines, which on the AVX-512 machine of docs/performance.md made the streaming step much
+// slower than the local one. A shifted_window instead loads the aligned block at x (and the one
+// beside it) and shifts the pair by one lane in registers (GCC vector extensions; one permute,
+// vpermt2pd on AVX-512), carrying the block into the next window: every load is then aligned.
 //
 // GCC only (generic vectors and __builtin_shuffle): MRFLUID_SHIFTED_WINDOW is 1 there and 0
 // elsewhere, where callers keep their plain loop (lattice_fluid does).
@@ -63,26 +63,23 @@ MRFLUID_ALWAYS_INLINE block_vector<Real> lanes_from(const block_vector<Real>& a,
 }
 
 /// The windows row[x + Shift, x + Shift + lanes) of consecutive blocks x, x + lanes, ... of a row
-/// (Shift -1, 0 or +1), every load at a block's own x. first() reads the window at the row's
-/// first block, next() each later one, in order. Reads stay within [x + Shift, x + 2 lanes) for
-/// Shift +1 and [x - 1, x + lanes) otherwise, so nothing outside the caller's nodes is touched; a
-/// caller that writes the window back in place may do so after next() has returned it (the
-/// values carried to the following window were read before).
+/// (Shift -1 or +1; an unshifted block is one load_block), every load at a block's own x. first()
+/// reads the window at the first block, next() each later one, in order. Reads stay within
+/// [x, x + 2 lanes) for Shift +1 and [x - 1, x + lanes) for -1, so nothing outside the caller's
+/// nodes is touched; a caller that writes the window back in place may do so after next() has
+/// returned it (the values carried to the following window were read before).
 template <int Shift, class Real>
 struct shifted_window {
-  static_assert(Shift >= -1 && Shift <= 1, "shifted_window: one node at most");
+  static_assert(Shift == -1 || Shift == 1, "shifted_window: one node to the left or right");
   static constexpr std::size_t lanes = block_lanes<Real>;
   block_vector<Real> carry{};  ///< Shift +1: the block at x; Shift -1: the block at x - lanes
 
   MRFLUID_ALWAYS_INLINE block_vector<Real> first(const Real* row, std::ptrdiff_t x) noexcept {
+    carry = load_block(row + x);
     if constexpr (Shift == 1) {
-      carry = load_block(row + x);
       return next(row, x);
-    } else if constexpr (Shift == -1) {
-      carry = load_block(row + x);
-      return load_block(row + x - 1);  // the block before x may be another caller's: not read
     } else {
-      return load_block(row + x);
+      return load_block(row + x - 1);  // the block before x may be another caller's: not read
     }
   }
   MRFLUID_ALWAYS_INLINE block_vector<Real> next(const Real* row, std::ptrdiff_t x) noexcept {
@@ -91,21 +88,19 @@ struct shifted_window {
       const block_vector<Real> w = lanes_from<Real, 1>(carry, after, std::make_index_sequence<lanes>{});
       carry = after;
       return w;
-    } else if constexpr (Shift == -1) {
+    } else {
       const block_vector<Real> here = load_block(row + x);
       const block_vector<Real> w =
           lanes_from<Real, lanes - 1>(carry, here, std::make_index_sequence<lanes>{});
       carry = here;
       return w;
-    } else {
-      return load_block(row + x);
     }
   }
 };
 #endif
 
 /// Whether lattice_fluid's aa_blocks::automatic may choose the blocks: measured faster with 512-bit
-/// blocks (AVX-512); with SSE2's 2-lane blocks they were 6-15 % slower (docs/performance.md), and
+/// blocks (AVX-512); with SSE2's 2-lane blocks they were slower (docs/performance.md), and
 /// AVX2 was not measured. aa_blocks::always uses them on any GCC target (the tests do).
 #if MRFLUID_SHIFTED_WINDOW && defined(__AVX512F__)
 inline constexpr bool shifted_window_by_default = true;

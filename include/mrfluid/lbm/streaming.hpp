@@ -32,7 +32,8 @@ concept StreamingScheme = std::same_as<S, two_lattice> || std::same_as<S, aa_pat
 /// (lbm/shifted_window.hpp; D2Q9 with the BGK collision, GCC). The bits are the same either way.
 /// automatic: on AVX-512 targets, when the populations take at least aa_block_threshold_bytes, i.e.
 /// beyond the caches, where the shifted loads' cache-line splits cost more than the shuffles
-/// (docs/performance.md; with SSE2's narrow blocks the shuffles cost more).
+/// (docs/performance.md; with SSE2's narrow blocks the shuffles cost more). always: wherever the
+/// blocks apply, whatever the size and target; never: the plain loop.
 enum class aa_blocks { automatic, always, never };
 inline constexpr std::size_t aa_block_threshold_bytes = std::size_t(64) << 20;
 

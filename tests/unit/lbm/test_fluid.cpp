@@ -127,7 +127,8 @@ TEST_CASE("a NaN is caught at the next check, naming the node") {
 
 namespace {
 // wide: rows of 53 (2D) and 37 (3D) nodes, long enough for the AA streaming step's vector blocks
-// (lbm/shifted_window.hpp: 16 floats on AVX-512) with a partial block at either end.
+// (lbm/shifted_window.hpp: 16 floats on AVX-512) with a partial block at either end, and the blocks
+// forced on. D2Q9 with BGK takes them; D3Q19 keeps the plain loop (its wide rows check its float bits).
 template <class F>
 typename F::field run_mixed(std::size_t steps, bool wide = false) {
   typename F::params p;
