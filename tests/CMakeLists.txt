@@ -5,17 +5,34 @@ add_library(mrfluid_doctest_main STATIC doctest_main.cpp)
 target_link_libraries(mrfluid_doctest_main PUBLIC doctest::doctest mrfluid_dev)
 target_include_directories(mrfluid_doctest_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
-# mrfluid_add_test(NAME <name> SOURCES <files...> [LABELS <labels...>] [TIMEOUT <s>] [COST <s>])
+# mrfluid_add_test(NAME <name> SOURCES <files...> [LABELS <labels...>] [TIMEOUT <s>] [COST <s>] [FULL_OPT])
 # Builds one doctest program and registers it with ctest. Labels: unit, validation, static, packaging,
 # long (left out of the default suite, and its program out of the mrfluid_tests target). COST: the
 # test's seconds on one core, so that ctest starts the longest tests first on a fresh build (which
 # has no timing data yet) instead of leaving them to the end on one core.
+# Optimisation: in Release the test programs are compiled with MRFLUID_TEST_OPT_FLAGS (-O2) after the
+# build type's -O3: their scenes are small, so -O3's extra inlining and unrolling costs more compile
+# time (12 % of the suite's build) than it saves at run time. FULL_OPT (and the label long) keeps -O3
+# for programs whose run time is in the kernels (validation_plan_invariance: 36 s at -O3, 60 s at
+# -O2). The results are the same bits either way: no -ffast-math, and no FMA in a portable build.
+set(MRFLUID_TEST_OPT_FLAGS "-O2" CACHE STRING
+  "Release compile flags of the test programs without FULL_OPT (empty: the build type's own)")
+function(mrfluid_test_optimisation target)
+  if(MRFLUID_TEST_OPT_FLAGS AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    separate_arguments(opt_flags UNIX_COMMAND "${MRFLUID_TEST_OPT_FLAGS}")
+    target_compile_options(${target} PRIVATE "$<$<CONFIG:Release>:${opt_flags}>")
+  endif()
+endfunction()
+
 function(mrfluid_add_test)
-  cmake_parse_arguments(T "" "NAME;TIMEOUT;COST" "SOURCES;LABELS" ${ARGN})
+  cmake_parse_arguments(T "FULL_OPT" "NAME;TIMEOUT;COST" "SOURCES;LABELS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE mrfluid_doctest_main)
   if(NOT T_LABELS)
     set(T_LABELS unit)
+  endif()
+  if(NOT T_FULL_OPT AND NOT "long" IN_LIST T_LABELS)
+    mrfluid_test_optimisation(${T_NAME})
   endif()
   if("long" IN_LIST T_LABELS)
     set_property(GLOBAL APPEND PROPERTY mrfluid_long_test_programs ${T_NAME})

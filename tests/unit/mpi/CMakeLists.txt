@@ -6,6 +6,7 @@ if(NOT TARGET mrfluid_mpi)
 endif()
 add_executable(unit_mpi test_distributed_fluid.cpp test_distributed_dem.cpp test_distributed_coupled.cpp)
 target_link_libraries(unit_mpi PRIVATE doctest::doctest mrfluid_dev mrfluid_mpi)
+mrfluid_test_optimisation(unit_mpi)
 set_property(GLOBAL APPEND PROPERTY mrfluid_test_programs unit_mpi)
 # 2t: two ranks of two threads each (hybrid), the same bits as the serial fluid too
 foreach(run 1 2 3 4 2t)
