@@ -7,7 +7,9 @@ target_include_directories(mrfluid_doctest_main PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 
 # mrfluid_add_test(NAME <name> SOURCES <files...> [LABELS <labels...>] [TIMEOUT <s>] [COST <s>] [FULL_OPT])
 # Builds one doctest program and registers it with ctest. Labels: unit, validation, static, packaging,
-# long (left out of the default suite, and its program out of the mrfluid_tests target). COST: the
+# long (left out of the default suite, and its program out of the mrfluid_tests target), extended
+# (the same, but CI runs them right after the default suite: validations of half a minute or more
+# whose compile and run would crowd the default suite's 10 minutes). COST: the
 # test's seconds on one core, so that ctest starts the longest tests first on a fresh build (which
 # has no timing data yet) instead of leaving them to the end on one core.
 # Optimisation: in Release the test programs are compiled with MRFLUID_TEST_OPT_FLAGS (-O2) after the
@@ -36,6 +38,8 @@ function(mrfluid_add_test)
   endif()
   if("long" IN_LIST T_LABELS)
     set_property(GLOBAL APPEND PROPERTY mrfluid_long_test_programs ${T_NAME})
+  elseif("extended" IN_LIST T_LABELS)
+    set_property(GLOBAL APPEND PROPERTY mrfluid_extended_test_programs ${T_NAME})
   else()
     set_property(GLOBAL APPEND PROPERTY mrfluid_test_programs ${T_NAME})
   endif()
@@ -81,9 +85,9 @@ endforeach()
 add_subdirectory(packaging)
 
 # `cmake --build build --target mrfluid_tests` builds the default suite's test programs only
-# (scripts/run-tests.sh): the examples, benchmarks and long validations are not needed by
-# `ctest -LE long`, and CI builds them in a later stage. `--target mrfluid_long_tests` builds the
-# long validations' programs (for `ctest -L long`).
+# (scripts/run-tests.sh): the examples, benchmarks, extended and long validations are not needed by
+# `ctest -LE 'long|extended'`, and CI builds them in a later stage. `--target mrfluid_extended_tests`
+# and `--target mrfluid_long_tests` build the others' programs (for `ctest -L extended`, `-L long`).
 get_property(mrfluid_test_programs GLOBAL PROPERTY mrfluid_test_programs)
 add_custom_target(mrfluid_tests)
 add_dependencies(mrfluid_tests ${mrfluid_test_programs})
@@ -91,4 +95,9 @@ get_property(mrfluid_long_test_programs GLOBAL PROPERTY mrfluid_long_test_progra
 add_custom_target(mrfluid_long_tests)
 if(mrfluid_long_test_programs)
   add_dependencies(mrfluid_long_tests ${mrfluid_long_test_programs})
+endif()
+get_property(mrfluid_extended_test_programs GLOBAL PROPERTY mrfluid_extended_test_programs)
+add_custom_target(mrfluid_extended_tests)
+if(mrfluid_extended_test_programs)
+  add_dependencies(mrfluid_extended_tests ${mrfluid_extended_test_programs})
 endif()

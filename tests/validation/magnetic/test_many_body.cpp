@@ -34,6 +34,16 @@ magnetic_properties<3> props(double mu_r, double psi) {
   return mp;
 }
 
+// The default two-sphere table of mu_r, built once for the whole program (two test cases use
+// the same three; a build is seconds).
+const two_sphere_table& table_for(double mu_r) {
+  static std::map<double, two_sphere_table> built;
+  auto it = built.find(mu_r);
+  if (it == built.end())
+    it = built.emplace(mu_r, two_sphere_table::build(mu_r, two_sphere_table_params{})).first;
+  return it->second;
+}
+
 std::vector<index_pair> all_pairs(std::size_t n) {
   std::vector<index_pair> p;
   for (std::uint32_t i = 0; i < n; ++i)
@@ -120,7 +130,7 @@ TEST_CASE("two_sphere_table: interpolation error below 0.1 % from touching for m
   // interval (where a cubic Hermite error peaks), touching node included, all five columns.
   // Measured 3.4e-7, 6.4e-7, 9.9e-7, 3.2e-6; asserted 1e-5 (two orders inside the goal).
   for (double mu_r : {2.0, 5.0, 100.0, 2000.0}) {
-    const two_sphere_table t = two_sphere_table::build(mu_r, two_sphere_table_params{});
+    const two_sphere_table& t = table_for(mu_r);
     const two_sphere_solver s(mu_r);
     const double eps = t.parameters().gap_offset;
     double worst = 0;
@@ -176,7 +186,7 @@ TEST_CASE("many-body error of the pairwise models on short chains") {
   std::printf("\n| mu_r | chain | gap/a | field | fixed | mutual | tabulated | tabulated+mutual |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   for (double mu_r : {5.0, 100.0, 2000.0}) {
-    const two_sphere_table table = two_sphere_table::build(mu_r, two_sphere_table_params{});
+    const two_sphere_table& table = table_for(mu_r);
     for (int n : {3, 5}) {
       for (double gap : {0.01, 0.1, 0.5}) {
         std::vector<double> z;
