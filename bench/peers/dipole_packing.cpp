@@ -6,6 +6,7 @@
 // Verlet, both neighbour lists: contacts skin 0.2 R, magnetism R / 4), one thread.
 //
 //   mrfluid_peer_dipole_packing STATE.csv BOX_LENGTH DT WARMUP STEPS FINAL.csv [--no-magnetism | --mutual]
+//                               [--switch S] [--predictor K]
 //
 // STATE.csv: one particle per line, "x,y,z,vx,vy,vz" [m, m/s] (no header). DT <= 0: the recommended
 // step (0.1 of the critical one at the characteristic overlap 0.01 R). Runs WARMUP steps, then times
@@ -17,7 +18,10 @@
 // spheres then drift instead of forming chains, so it has fewer contacts and list rebuilds.
 // --mutual: the same scene with mutual dipoles (mutual_dipole<3>, Gauss-Seidel warm-started to the
 // relative residual 1e-6, as bench/magnetic.cpp): the cost of the mutual model's full step against
-// the fixed one's (LAMMPS has no mutual dipoles to compare with).
+// the fixed one's (LAMMPS has no mutual dipoles to compare with). --switch S: the dipole
+// interaction switched off smoothly from S r_c to r_c (params.switch_start, fixed or mutual);
+// --predictor K: the mutual model's warm start extrapolated from its last K + 1 solutions
+// (params.predictor_order). Both are off by default (the seed's sharp cutoff, the last moments).
 //
 // E is iron's 200 GPa softened as the scene planner softens it for fixed dipoles (six times the
 // touching attraction presses a contact by 0.01 R: E = 1.217e7 Pa, rounded), so that the step
@@ -88,8 +92,13 @@ double pairs_per_particle(const mrfluid::particle_set<3>& q, const mrfluid::peri
   return pairs / double(q.size());
 }
 
+struct options {
+  double switch_start = 1;
+  int predictor_order = 0;
+};
+
 template <class Magnetic>
-int run(char** argv) {
+int run(char** argv, const options& opt) {
   using stepper_t = mrfluid::coupled_stepper<mrfluid::no_lattice<3>, mrfluid::no_collision, mrfluid::hertz<>,
                                              Magnetic, mrfluid::velocity_verlet, mrfluid::no_hydrodynamics>;
   using dem_t = typename stepper_t::dem_type;
@@ -109,11 +118,16 @@ int run(char** argv) {
   const double moment = mp.primary_moment(R).norm();
   typename stepper_t::magnetic_type magnet{};
   if constexpr (std::is_same_v<Magnetic, mrfluid::fixed_dipole<3>>) {
-    magnet = mrfluid::fixed_dipole<3>({mp, rc / R, 0.0});
+    typename mrfluid::fixed_dipole<3>::params fp{{mp, rc / R, 0.0}};
+    fp.switch_start = opt.switch_start;
+    magnet = mrfluid::fixed_dipole<3>(fp);
   } else if constexpr (stepper_t::has_magnetism) {
     mrfluid::gauss_seidel solver;
     solver.prm.tolerance = 1e-6;
-    magnet = Magnetic({mp, rc / R, 0.0, mrfluid::on_failure::throw_error}, solver);
+    typename Magnetic::params mutual{{mp, rc / R, 0.0}, mrfluid::on_failure::throw_error};
+    mutual.switch_start = opt.switch_start;
+    mutual.predictor_order = opt.predictor_order;
+    magnet = Magnetic(mutual, solver);
   }
   stepper_t sys(std::move(dem), std::move(magnet), {}, h);
 
@@ -165,18 +179,33 @@ int run(char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string option = argc == 8 ? argv[7] : "";
-  if (!(argc == 7 || (argc == 8 && (option == "--no-magnetism" || option == "--mutual")))) {
+  std::string model;
+  options opt;
+  bool usage = argc < 7;
+  for (int k = 7; k < argc && !usage; ++k) {
+    const std::string a = argv[k];
+    if ((a == "--no-magnetism" || a == "--mutual") && model.empty()) {
+      model = a;
+    } else if ((a == "--switch" || a == "--predictor") && k + 1 < argc) {
+      const double v = number(argv[++k], a.c_str());
+      if (a == "--switch") opt.switch_start = v;
+      if (a == "--predictor") opt.predictor_order = static_cast<int>(v);
+    } else {
+      usage = true;
+    }
+  }
+  if (usage) {
     std::fprintf(stderr,
-                 "usage: %s STATE.csv BOX_LENGTH DT WARMUP STEPS FINAL.csv [--no-magnetism | --mutual]\n",
+                 "usage: %s STATE.csv BOX_LENGTH DT WARMUP STEPS FINAL.csv [--no-magnetism | --mutual] "
+                 "[--switch S] [--predictor K]\n",
                  argv[0]);
     return 2;
   }
   try {
     const mrfluid::thread_count_scope one(1);  // the peer runs on one core
-    if (option == "--no-magnetism") return run<mrfluid::no_magnetism>(argv);
-    if (option == "--mutual") return run<mrfluid::mutual_dipole<3>>(argv);
-    return run<mrfluid::fixed_dipole<3>>(argv);
+    if (model == "--no-magnetism") return run<mrfluid::no_magnetism>(argv, opt);
+    if (model == "--mutual") return run<mrfluid::mutual_dipole<3>>(argv, opt);
+    return run<mrfluid::fixed_dipole<3>>(argv, opt);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "mrfluid_peer_dipole_packing: %s\n", e.what());
     return 1;

@@ -12,9 +12,11 @@
 // stepper (plates, Hertz contacts, the magnetic model, the seed's PSM pair, central differences);
 // plate_shear_stress measures the plate's stress (fluid momentum exchange plus the particles'
 // contacts) in Pa. The magnetic model is the scene's `model` (fixed, mutual, tabulated,
-// tabulated-mutual: plan/planned_magnet.hpp) with the interaction range `cutoff` (radii, default 4)
-// and, for the tabulated models, the two-sphere table cached in `table_file` (default
-// two_sphere_table_mu2000.txt in the working directory; built and saved when absent).
+// tabulated-mutual: plan/planned_magnet.hpp) with the interaction range `cutoff` (radii, default 4),
+// for the fixed and mutual models optionally switched off smoothly from `switch_start` r_c, with the
+// mutual model's warm start extrapolated (`predictor`, 0-3), and, for the tabulated models, the two-sphere
+// table cached in `table_file` (default two_sphere_table_mu2000.txt in the working directory; built and saved
+// when absent).
 //
 // Keys beyond the planner's (mrfluid/plan/scene_file.hpp): chains (straight chains at the start;
 // the particle count follows), start (a particle state file instead of chains), strain (total strain),
@@ -191,6 +193,9 @@ int main(int argc, char** argv) {
         .key("chains", "straight chains of touching spheres at the start", "4")
         .key("start", "a particle state file to start from instead of chains", "particles_final.csv")
         .key("cutoff", "magnetic interaction range r_c / R", "4")
+        .key("switch_start",
+             "fixed, mutual: switch the interaction off smoothly from this fraction of r_c (1: sharp)", "1")
+        .key("predictor", "mutual: warm start extrapolated from the last 1 + this many solutions (0-3)", "0")
         .key("table_file", "the tabulated models' two-sphere table cache", "two_sphere_table_mu2000.txt")
         .key("strain", "total strain", "4")
         .key("average_from", "the stress is averaged from this strain on", "1")
@@ -209,6 +214,8 @@ int main(int argc, char** argv) {
     o.chains = take_number(settings, "chains", o.chains);
     o.start = take_word(settings, "start", o.start);
     o.magnet.cutoff_radii = take_number(settings, "cutoff", o.magnet.cutoff_radii);
+    o.magnet.switch_start = take_number(settings, "switch_start", o.magnet.switch_start);
+    o.magnet.predictor_order = take_number(settings, "predictor", o.magnet.predictor_order);
     o.magnet.table_file = take_word(settings, "table_file", std::string("two_sphere_table_mu2000.txt"));
     o.strain = take_number(settings, "strain", o.strain);
     o.average_from = take_number(settings, "average_from", o.average_from);

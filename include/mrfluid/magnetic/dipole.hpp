@@ -22,6 +22,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -111,6 +112,69 @@ struct pair_evaluator {
   MRFLUID_ALWAYS_INLINE vector operator()(std::uint32_t i, std::uint32_t j, const vector& d, Real r) const {
     // force on j from i is force(mu, m_i, m_j, d); on i it is the opposite.
     return -force(mu, moment[i], moment[j], d, r);
+  }
+};
+
+/// A smooth switch S(r) that takes a pair interaction from full strength at r_s to zero at the
+/// cutoff r_c: S = 1 for r <= r_s, S = 1 - t^2 (3 - 2 t) with t = (r - r_s) / (r_c - r_s) between,
+/// so S and S' are continuous (S' = 0 at both ends). The switched pair energy is S U, and its force
+/// at fixed moments S F - S' U e (e from 1 to 2): the gradient of the switched energy, so a
+/// switched, undamped system conserves its energy where a sharp cutoff jumps. r_s = r_c: no switch.
+/// value() and slope() hold for any r < r_c (t is clamped at 0: exactly 1 and 0 inside r_s), so the
+/// pair loops need no branch.
+template <class Real>
+struct smooth_switch {
+  Real r_s, r_c, inv_width;
+  smooth_switch(Real start, Real cutoff) noexcept
+      : r_s(start), r_c(cutoff), inv_width(Real(1) / (cutoff - start)) {}
+  [[nodiscard]] MRFLUID_ALWAYS_INLINE Real t(Real r) const noexcept {
+    return std::max(Real(0), (r - r_s) * inv_width);
+  }
+  /// S(r), r < r_c.
+  [[nodiscard]] MRFLUID_ALWAYS_INLINE Real value(Real r) const noexcept {
+    const Real x = t(r);
+    return Real(1) - x * x * (Real(3) - Real(2) * x);
+  }
+  /// dS/dr, r < r_c.
+  [[nodiscard]] MRFLUID_ALWAYS_INLINE Real slope(Real r) const noexcept {
+    const Real x = t(r);
+    return Real(-6) * x * (Real(1) - x) * inv_width;
+  }
+};
+
+/// The switched force on dipole m2 from m1 (r = x2 - x1, |r| = r_norm < r_c): S F - S' U e, with
+/// F exactly force()'s (inside r_s: S = 1, S' = 0, the sharp force's value).
+template <class Vec>
+MRFLUID_ALWAYS_INLINE Vec switched_force(typename Vec::Scalar mu, const Vec& m1, const Vec& m2, const Vec& r,
+                                         typename Vec::Scalar r_norm,
+                                         const smooth_switch<typename Vec::Scalar>& sw) {
+  using Real = typename Vec::Scalar;
+  const Real inv_r = Real(1) / r_norm;
+  const Vec e = r * inv_r;
+  const Real inv_r2 = inv_r * inv_r;
+  const Vec f = force_from_unit(Real(3) * mu * inv_four_pi<Real> * inv_r2 * inv_r2, m1, m2, e);
+  // U = -mu / (4 pi r^3) [3 (m1.e)(m2.e) - m1.m2] from the same unit vector
+  const Real u = -mu * inv_four_pi<Real> * inv_r2 * inv_r * (Real(3) * m1.dot(e) * m2.dot(e) - m1.dot(m2));
+  return sw.value(r_norm) * f - (sw.slope(r_norm) * u) * e;
+}
+
+/// The switched pair energy S U [J] (r = x2 - x1, |r| < r_c).
+template <class Vec>
+MRFLUID_ALWAYS_INLINE typename Vec::Scalar switched_energy(typename Vec::Scalar mu, const Vec& m1,
+                                                           const Vec& m2, const Vec& r,
+                                                           const smooth_switch<typename Vec::Scalar>& sw) {
+  return sw.value(r.norm()) * energy(mu, m1, m2, r);
+}
+
+/// pair_evaluator with the smooth switch.
+template <int Dim, class Real>
+struct switched_pair_evaluator {
+  using vector = Eigen::Matrix<Real, Dim, 1>;
+  Real mu;
+  const vector* moment;
+  smooth_switch<Real> sw;
+  MRFLUID_ALWAYS_INLINE vector operator()(std::uint32_t i, std::uint32_t j, const vector& d, Real r) const {
+    return -switched_force(mu, moment[i], moment[j], d, r, sw);
   }
 };
 

@@ -61,21 +61,39 @@ void require_cutoff_fits(const periodic_box<Dim, Real>& box, Real cutoff) {
   }
 }
 
+/// Throws invalid_parameter unless 0 < switch_start <= 1 (`who`.switch_start).
+template <class Real>
+void require_switch_start(const char* who, Real switch_start) {
+  require(switch_start > Real(0) && switch_start <= Real(1), std::string(who) + ".switch_start", switch_start,
+          "must be in (0, 1]: the fraction of the cutoff where the smooth switch begins (1: a sharp cutoff)");
+}
+
+/// The pair forces, cut off sharply at `cutoff`, or switched off smoothly from switch_start * cutoff
+/// (dipole::smooth_switch) when switch_start < 1; the sharp loop is the one without the switch.
 template <int Dim, class Real>
 void accumulate_dipole_forces(Real mu_f, particle_set<Dim, Real>& p, const periodic_box<Dim, Real>& box,
-                              std::span<const index_pair> pairs, Real cutoff) {
-  pair_loop(pairs, p, box, dipole::pair_evaluator<Dim, Real>{mu_f, p.moment.data()}, cutoff);
+                              std::span<const index_pair> pairs, Real cutoff, Real switch_start = 1) {
+  if (switch_start < Real(1)) {
+    const dipole::switched_pair_evaluator<Dim, Real> f{
+        mu_f, p.moment.data(), {switch_start * cutoff, cutoff}};
+    pair_loop(pairs, p, box, f, cutoff);
+  } else {
+    pair_loop(pairs, p, box, dipole::pair_evaluator<Dim, Real>{mu_f, p.moment.data()}, cutoff);
+  }
 }
 
 template <int Dim, class Real>
 Real dipole_energy(Real mu_f, const particle_set<Dim, Real>& p, const periodic_box<Dim, Real>& box,
-                   std::span<const index_pair> pairs, Real cutoff) {
+                   std::span<const index_pair> pairs, Real cutoff, Real switch_start = 1) {
   Real u = 0;
   const auto* m = p.moment.data();
+  const bool switched = switch_start < Real(1);
+  const dipole::smooth_switch<Real> sw(switched ? switch_start * cutoff : Real(0), cutoff);
   pair_loop(
       pairs, p, box,
       [&](std::uint32_t i, std::uint32_t j, const Eigen::Matrix<Real, Dim, 1>& d, Real) {
-        u += dipole::energy(mu_f, m[i], m[j], d);
+        u +=
+            switched ? dipole::switched_energy(mu_f, m[i], m[j], d, sw) : dipole::energy(mu_f, m[i], m[j], d);
       },
       cutoff);
   return u;

@@ -34,6 +34,7 @@
 #include "mrfluid/core/errors.hpp"
 #include "mrfluid/core/index_pair.hpp"
 #include "mrfluid/core/parallel.hpp"
+#include "mrfluid/magnetic/dipole.hpp"
 
 namespace mrfluid {
 
@@ -93,11 +94,13 @@ class dipole_system {
   };
 
   /// Builds the CSR table (and the colouring for dipole_solve_kind::coloured). `cp` holds C_p,i
-  /// (non-zero); pairs at or beyond `cutoff` are dropped. The table is the same for any thread
-  /// count and kind: the kept pairs in pair order, each row in that order.
+  /// (non-zero); pairs at or beyond `cutoff` are dropped. With switch_start < 1 the pairs beyond
+  /// switch_start * cutoff have s multiplied by the smooth switch S(r) (dipole::smooth_switch).
+  /// The table is the same for any thread count and kind: the kept pairs in pair order, each row
+  /// in that order.
   void build(std::span<const vector> x, std::span<const Real> cp, const periodic_box<Dim, Real>& box,
              std::span<const index_pair> pairs, Real cutoff, const vector& H0,
-             dipole_solve_kind kind = dipole_solve_kind::parallel) {
+             dipole_solve_kind kind = dipole_solve_kind::parallel, Real switch_start = 1) {
     const std::size_t n = x.size();
     H0_ = H0;
     inv_cp_.resize(n);
@@ -110,10 +113,17 @@ class dipole_system {
       inert_ = inert_ && cp[i] == Real(0);
     }
     offset_.assign(n + 1, 0);
-    if (kind == dipole_solve_kind::serial_sweep || chunk_count(pairs.size(), pairs_per_chunk) <= 1) {
-      keep_and_fill_serially(x, box, pairs, cutoff);
+    const bool serial =
+        kind == dipole_solve_kind::serial_sweep || chunk_count(pairs.size(), pairs_per_chunk) <= 1;
+    if (serial) {
+      keep_and_count_serially(x, box, pairs, cutoff);
     } else {
       keep_pairs(x, box, pairs, cutoff);
+    }
+    if (switch_start < Real(1)) apply_switch({switch_start * cutoff, cutoff});
+    if (serial) {
+      fill_serially(n);
+    } else {
       fill_table(n);
     }
     kind_ = kind;
@@ -124,7 +134,7 @@ class dipole_system {
   struct kept_pair {
     index_pair pr;
     vector e;
-    Real s;      ///< 1 / (4 pi r^3)
+    Real s;      ///< 1 / (4 pi r^3), times S(r) when switched (build)
     Real inv_r;  ///< 1 / r
   };
   /// The pairs within the cutoff, each once, with their geometry (reused by the force pass).
@@ -241,10 +251,9 @@ class dipole_system {
     return {pr, d * inv_r, inv_four_pi * inv_r * inv_r * inv_r, inv_r};
   }
 
-  // One thread: the pairs' geometry and the row counts in one pass, then the rows filled in pair order.
-  void keep_and_fill_serially(std::span<const vector> x, const periodic_box<Dim, Real>& box,
-                              std::span<const index_pair> pairs, Real cutoff) {
-    const std::size_t n = x.size();
+  // One thread: the pairs' geometry and the row counts in one pass (then fill_serially).
+  void keep_and_count_serially(std::span<const vector> x, const periodic_box<Dim, Real>& box,
+                               std::span<const index_pair> pairs, Real cutoff) {
     const Real cut2 = cutoff * cutoff;
     kept_.clear();
     kept_.reserve(pairs.size());
@@ -257,6 +266,16 @@ class dipole_system {
       ++offset_[pr.i + 1];
       ++offset_[pr.j + 1];
     }
+  }
+
+  // The pairs beyond the switch's start weakened by S(r) (the force pass adds the S' term); S = 1
+  // exactly inside r_s.
+  void apply_switch(const dipole::smooth_switch<Real>& sw) {
+    for (kept_pair& k : kept_) k.s *= sw.value(Real(1) / k.inv_r);
+  }
+
+  // One thread: the rows, counted by keep_and_count_serially, filled in pair order.
+  void fill_serially(std::size_t n) {
     for (std::size_t i = 0; i < n; ++i) offset_[i + 1] += offset_[i];
     table_.resize(offset_[n]);
     fill_.assign(offset_.begin(), offset_.end() - 1);

@@ -72,13 +72,14 @@ class magnetic_interaction {
     return model_.energy(p, box, pairs_.pairs());
   }
 
-  /// Checkpoint hooks: the neighbour list and the solver statistics.
+  /// Checkpoint hooks: the neighbour list, the solver statistics and the model's own state (if it has any).
   template <class Writer>
   void save(Writer& w, const std::string& prefix) const {
     pairs_.save(w, prefix + "pairs.");
     w.add_scalar(prefix + "iterations", static_cast<std::int64_t>(iterations_));
     w.add_scalar(prefix + "last_iterations", static_cast<std::int64_t>(report_.iterations));
     w.add_scalar(prefix + "last_residual", report_.residual);
+    if constexpr (requires { model_.save(w, prefix + "model."); }) model_.save(w, prefix + "model.");
   }
   /// Restores what save() wrote; everything is read and checked before anything changes (the
   /// neighbour list's pairs against its reference positions, verlet_list::load), so a refused
@@ -91,7 +92,14 @@ class magnetic_interaction {
     require(iterations >= 0, prefix + "iterations", iterations, "must be non-negative");
     require(last >= 0 && last <= std::numeric_limits<int>::max(), prefix + "last_iterations", last,
             "must be a non-negative int");
-    pairs_.load(r, prefix + "pairs.");  // the last step: it changes nothing unless it succeeds
+    if constexpr (requires { model_.load(r, prefix + "model."); }) {
+      Model model = model_;  // the model's own state (mutual_dipole's predictor) into a copy first
+      model.load(r, prefix + "model.");
+      pairs_.load(r, prefix + "pairs.");
+      model_ = std::move(model);
+    } else {
+      pairs_.load(r, prefix + "pairs.");  // the last step: it changes nothing unless it succeeds
+    }
     iterations_ = iterations;
     report_.iterations = static_cast<int>(last);
     report_.residual = residual;

@@ -3,8 +3,11 @@
 //   m_i = C_p,i [H0 + sum_{j, r_ij < r_c} H_j(m_j, r_ij)],
 // a symmetric linear system (dipole_system.hpp) solved every step by the Solver policy
 // (gauss_seidel — the seed's choice, Eq. 2.24 —, jacobi or conjugate_gradient), warm-started from
-// the moments of the previous step (particles.moment; zero moments start from C_p H0). The
-// forces are then those of the fixed model with these moments (dipole.hpp).
+// the moments of the previous step (particles.moment; zero moments start from C_p H0), or from
+// their extrapolation (params.predictor_order). The forces are then those of the fixed model with
+// these moments (dipole.hpp). params.switch_start < 1 switches the interaction off smoothly before
+// r_c (dipole::smooth_switch), in the moment equations and the forces alike: the moments then
+// change smoothly as pairs cross r_c, which is what lets the predictor save sweeps.
 //
 // Solver failure (diverged, stalled, not positive definite) is never returned as an answer:
 //   on_failure::fall_back  (default) the moments are solved again from the warm start by a
@@ -21,6 +24,8 @@
 #include <Eigen/Sparse>
 #include <Eigen/SparseLU>
 #include <algorithm>
+#include <array>
+#include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
@@ -47,14 +52,30 @@ class mutual_dipole {
   using box_type = periodic_box<Dim, Real>;
   using vector = Eigen::Matrix<Real, Dim, 1>;
 
-  /// magnetic, cutoff_radii, cutoff (magnetic_model_params, dipole_forces.hpp) and the failure policy.
+  /// magnetic, cutoff_radii, cutoff (magnetic_model_params, dipole_forces.hpp), the failure policy,
+  /// the smooth switch and the warm start's predictor:
+  ///   switch_start    pairs between switch_start * r_c and r_c are switched off smoothly, in the
+  ///                   moment equations and the forces alike (dipole::smooth_switch); 1 (default):
+  ///                   the seed's sharp cutoff.
+  ///   predictor_order the warm start: 0 (default) the previous step's moments (the seed's); k = 1..3
+  ///                   the polynomial through the last k + 1 solutions, extrapolated one step
+  ///                   (2 m_n - m_n-1; 3 m_n - 3 m_n-1 + m_n-2; 4 m_n - 6 m_n-1 + 4 m_n-2 - m_n-3).
+  ///                   It pays only when the moments change smoothly, i.e. with a switch: a sharp
+  ///                   cutoff's jumps make it worse (docs/performance.md). The converged moments are
+  ///                   the same to the tolerance either way.
   struct params : magnetic_model_params<Dim, Real> {
     on_failure failure = on_failure::fall_back;
+    Real switch_start = 1;
+    int predictor_order = 0;
   };
 
   mutual_dipole() { prm_.magnetic.validate(); }
   explicit mutual_dipole(const params& prm, Solver solver = {}) : prm_(prm), solver_(solver) {
     prm_.validate("mutual_dipole");  // mu_r = 1 (beta = 0) is valid: zero moments and forces at once
+    detail::require_switch_start("mutual_dipole", prm_.switch_start);
+    require(prm_.predictor_order >= 0 && prm_.predictor_order <= max_predictor_order,
+            "mutual_dipole.predictor_order", prm_.predictor_order,
+            "must be 0 (the previous step's moments) to 3 (cubic extrapolation)");
   }
 
   [[nodiscard]] const params& parameters() const noexcept { return prm_; }
@@ -76,11 +97,12 @@ class mutual_dipole {
     for (std::size_t i = 0; i < n; ++i) cp_[i] = prm_.magnetic.C_p(p.radius[i]);
     auto kind = dipole_solve_kind::parallel;  // Gauss-Seidel says which it needs (serial or coloured)
     if constexpr (requires { solver_.solve_kind(); }) kind = solver_.solve_kind();
-    sys_.build(p.position, cp_, box, pairs, rc, prm_.magnetic.H0, kind);
+    sys_.build(p.position, cp_, box, pairs, rc, prm_.magnetic.H0, kind, prm_.switch_start);
     for (std::size_t i = 0; i < n; ++i) {
       if (p.moment[i].squaredNorm() == Real(0)) p.moment[i] = cp_[i] * prm_.magnetic.H0;
     }
     start_.assign(p.moment.begin(), p.moment.end());
+    if (prm_.predictor_order > 0) predict(p.moment);
     geometry_positions_.assign(p.position.begin(), p.position.end());
     geometry_pairs_ = pairs.data();
     geometry_pair_count_ = pairs.size();
@@ -89,7 +111,10 @@ class mutual_dipole {
     report_.iterations = res.iterations;
     report_.residual = res.residual;
     report_.solver = Solver::name;
-    if (res.converged()) return report_;
+    if (res.converged()) {
+      if (prm_.predictor_order > 0) remember(p.moment);
+      return report_;
+    }
 
     std::copy(start_.begin(), start_.end(), p.moment.begin());
     const std::string what = std::string("mutual_dipole: ") + Solver::name + " " + to_string(res.status) +
@@ -104,6 +129,7 @@ class mutual_dipole {
           res.iterations, res.residual);
     }
     ++fall_backs_;
+    if (prm_.predictor_order > 0) remember(p.moment);
     report_.residual = direct;
     report_.fell_back = true;
     report_.solver = "sparse_lu";
@@ -116,15 +142,70 @@ class mutual_dipole {
   /// reused (no second minimum-image pass); otherwise the generic pair loop runs.
   void accumulate_forces(particles_type& p, const box_type& box, std::span<const index_pair> pairs) const {
     if (!geometry_current(p, pairs)) {
-      detail::accumulate_dipole_forces(prm_.magnetic.mu_f, p, box, pairs, cutoff(p));
+      detail::accumulate_dipole_forces(prm_.magnetic.mu_f, p, box, pairs, cutoff(p), prm_.switch_start);
       return;
     }
-    const Real three_mu = Real(3) * prm_.magnetic.mu_f;
+    if (prm_.switch_start < Real(1)) {
+      const Real rc = cutoff(p);
+      forces_from_kept<true>(p, {prm_.switch_start * rc, rc});
+    } else {
+      forces_from_kept<false>(p, {Real(0), Real(1)});  // (the switch is not read)
+    }
+  }
+
+  /// Sum over pairs within r_c of -mu_f m_j . H_i(r_ij) [J] with the current moments.
+  [[nodiscard]] Real energy(const particles_type& p, const box_type& box,
+                            std::span<const index_pair> pairs) const {
+    return detail::dipole_energy(prm_.magnetic.mu_f, p, box, pairs, cutoff(p), prm_.switch_start);
+  }
+
+  /// Checkpoint hooks (magnetic_interaction calls them): the predictor's history, so a restart
+  /// makes the same warm starts bit for bit. Nothing is written without a predictor.
+  template <class Writer>
+  void save(Writer& w, const std::string& prefix) const {
+    if (prm_.predictor_order == 0) return;
+    w.add_scalar(prefix + "predictor.chain", static_cast<std::uint8_t>(chain_));
+    w.add(prefix + "predictor.last", last_);
+    for (int k = 0; k < chain_; ++k) w.add(prefix + "predictor.history" + std::to_string(k), history_[k]);
+  }
+  /// Restores what save() wrote (a checkpoint without it starts the predictor afresh); checked
+  /// before anything changes: invalid_parameter names the entry.
+  template <class Reader>
+  void load(const Reader& r, const std::string& prefix) {
+    if (!r.has(prefix + "predictor.chain")) {
+      chain_ = 0;
+      last_.clear();
+      return;
+    }
+    const auto chain = r.template scalar<std::uint8_t>(prefix + "predictor.chain");
+    require(chain <= max_predictor_order, prefix + "predictor.chain", int(chain), "must be 0 to 3");
+    std::vector<vector> last;
+    std::array<std::vector<vector>, max_predictor_order> history;
+    r.read(prefix + "predictor.last", last);
+    for (int k = 0; k < int(chain); ++k) {
+      r.read(prefix + "predictor.history" + std::to_string(k), history[k]);
+      require(history[k].size() == last.size(), prefix + "predictor.history" + std::to_string(k) + " (count)",
+              history[k].size(),
+              "must hold as many moments as predictor.last (" + std::to_string(last.size()) + ")");
+    }
+    chain_ = int(chain);
+    last_ = std::move(last);
+    history_ = std::move(history);
+  }
+
+ private:
+  static constexpr int max_predictor_order = 3;
+
+  // The pair forces over the moment solve's pair geometry, on threads per pair, added in pair order
+  // (ordered_pair_results: the serial bits); serially after a serial sweep, whose thread holds the
+  // pairs in its cache (moving them costs more). Switched: s holds S / (4 pi r^3) (dipole_system),
+  // so the pass adds -S' U e beyond r_s (dipole::smooth_switch).
+  template <bool Switched>
+  void forces_from_kept(particles_type& p, const dipole::smooth_switch<Real>& sw) const {
+    const Real three_mu = Real(3) * prm_.magnetic.mu_f, mu = prm_.magnetic.mu_f;
     const vector* MRFLUID_RESTRICT m = p.moment.data();
     vector* MRFLUID_RESTRICT f = p.force.data();
     const auto kept = sys_.kept_pairs();
-    // on threads per pair, added in pair order (ordered_pair_results): the serial bits; serially
-    // after a serial sweep, whose thread holds the pairs in its cache (moving them costs more)
     const std::size_t min_chunk =
         sys_.kind() == dipole_solve_kind::serial_sweep ? kept.size() + 1 : pairs_per_chunk;
     ordered_pair_results<vector>(
@@ -133,6 +214,13 @@ class mutual_dipole {
           // force on j from i (dipole.hpp) with e from i to j; 3 mu / (4 pi r^4) = 3 mu s / r
           const auto& k = kept[q];
           fj = dipole::force_from_unit(three_mu * k.s * k.inv_r, m[k.pr.i], m[k.pr.j], k.e);
+          if constexpr (Switched) {  // - S' U e, U = -mu / (4 pi r^3) [3 (m_i.e)(m_j.e) - m_i.m_j]; S' = 0
+                                     // inside r_s
+            const Real s0 = dipole::inv_four_pi<Real> * k.inv_r * k.inv_r * k.inv_r;
+            const Real u =
+                -mu * s0 * (Real(3) * m[k.pr.i].dot(k.e) * m[k.pr.j].dot(k.e) - m[k.pr.i].dot(m[k.pr.j]));
+            fj -= (sw.slope(Real(1) / k.inv_r) * u) * k.e;
+          }
           return true;
         },
         [&](std::size_t q, const vector& fj) MRFLUID_LAMBDA_INLINE {
@@ -142,13 +230,35 @@ class mutual_dipole {
         min_chunk);
   }
 
-  /// Sum over pairs within r_c of -mu_f m_j . H_i(r_ij) [J] with the current moments.
-  [[nodiscard]] Real energy(const particles_type& p, const box_type& box,
-                            std::span<const index_pair> pairs) const {
-    return detail::dipole_energy(prm_.magnetic.mu_f, p, box, pairs, cutoff(p));
+  // The warm start extrapolated from the last solutions (params.predictor_order), when the moments
+  // found are the last solution this model returned; otherwise (a first step, moments set from
+  // outside, another particle count) the history starts afresh from them.
+  void predict(std::vector<vector>& m) {
+    if (last_.size() != m.size() || !std::equal(m.begin(), m.end(), last_.begin())) {
+      chain_ = 0;
+      last_.clear();
+      return;
+    }
+    const int k = std::min(prm_.predictor_order, chain_);
+    const auto& h = history_;
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      if (k == 1) m[i] = Real(2) * m[i] - h[0][i];
+      if (k == 2) m[i] = Real(3) * (m[i] - h[0][i]) + h[1][i];
+      if (k == 3) m[i] = Real(4) * (m[i] + h[1][i]) - Real(6) * h[0][i] - h[2][i];
+    }
+  }
+  // The new solution joins the history (the oldest drops out).
+  void remember(const std::vector<vector>& m) {
+    if (last_.size() == m.size()) {
+      std::rotate(history_.begin(), history_.end() - 1, history_.end());  // the oldest buffer to the front
+      std::swap(history_[0], last_);
+      chain_ = std::min(chain_ + 1, max_predictor_order);
+    } else {
+      chain_ = 0;
+    }
+    last_.assign(m.begin(), m.end());
   }
 
- private:
   // Direct solve of A m = b (scaled system) by sparse LU; returns the relative residual or inf.
   double solve_direct(particles_type& p) {
     const std::size_t n = sys_.size();
@@ -194,6 +304,9 @@ class mutual_dipole {
   dipole_system<Dim, Real> sys_;
   std::vector<Real> cp_;
   std::vector<vector> start_;
+  std::vector<vector> last_;                                      // the last solution (predictor)
+  std::array<std::vector<vector>, max_predictor_order> history_;  // the ones before, newest first
+  int chain_ = 0;                                                 // how many of history_ are valid
   magnetic_report report_{};
   std::size_t fall_backs_ = 0;
 };

@@ -137,6 +137,8 @@ requires distributed_solver<Solver, Exchange>::supported struct distributed_magn
   static type make(mutual_dipole<Dim, Real, Solver> m, Exchange exchange) {
     typename type::params prm;
     static_cast<magnetic_model_params<Dim, Real>&>(prm) = m.parameters();
+    prm.switch_start = m.parameters().switch_start;
+    prm.predictor_order = m.parameters().predictor_order;
     // a failed solve throws on every rank (the stopping rule sees the same reduced values); the
     // sparse-LU fall-back is a serial factorisation of the whole system
     prm.failure = on_failure::throw_error;

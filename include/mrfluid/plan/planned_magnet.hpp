@@ -41,6 +41,8 @@ struct planned_magnet_options {
   std::string table_file;           ///< the two-sphere table's cache file ("": build, do not save)
   double tolerance = 1e-5;          ///< Gauss-Seidel relative tolerance (the seed's)
   int max_iterations = 200;         ///< Gauss-Seidel sweeps before the fall-back
+  double switch_start = 1.0;        ///< fixed, mutual: smooth switch from switch_start r_c (1: sharp)
+  int predictor_order = 0;          ///< mutual: the warm start's extrapolation order (0: last moments)
 };
 
 /// The two-sphere table for mu_r reaching d = table_cutoff a: read from `path` when it is there
@@ -87,13 +89,21 @@ decltype(auto) with_planned_magnet(const scene_plan& plan, const planned_magnet_
           "must exceed 2 (touching spheres) [radii]");
   const auto mp = planned_magnetism<Dim>(plan);
   switch (plan.magnetic) {
-    case magnetic_choice::fixed:
-      return f(fixed_dipole<Dim>({mp, o.cutoff_radii, 0.0}));
-    case magnetic_choice::mutual:
-      return f(mutual_dipole<Dim>({mp, o.cutoff_radii, 0.0, on_failure::fall_back},
-                                  gauss_seidel{{o.tolerance, o.max_iterations}}));
+    case magnetic_choice::fixed: {
+      typename fixed_dipole<Dim>::params fp{{mp, o.cutoff_radii, 0.0}};
+      fp.switch_start = o.switch_start;
+      return f(fixed_dipole<Dim>(fp));
+    }
+    case magnetic_choice::mutual: {
+      typename mutual_dipole<Dim>::params mp_{{mp, o.cutoff_radii, 0.0}, on_failure::fall_back};
+      mp_.switch_start = o.switch_start;
+      mp_.predictor_order = o.predictor_order;
+      return f(mutual_dipole<Dim>(mp_, gauss_seidel{{o.tolerance, o.max_iterations}}));
+    }
     case magnetic_choice::tabulated:
     case magnetic_choice::tabulated_mutual: {
+      require(o.switch_start == 1.0, "switch_start", o.switch_start,
+              "the tabulated models cut off sharply: leave it at 1 or choose the fixed or mutual model");
       two_sphere_table table =
           cached_two_sphere_table(o.table_file, plan.scene.permeability_ratio, o.table_cutoff_radii, log);
       if (plan.magnetic == magnetic_choice::tabulated) {

@@ -53,6 +53,32 @@ TEST_CASE("planned magnet: the model of plan.magnetic, with the options' interac
                        doctest::Contains("cutoff_radii"), invalid_parameter);
 }
 
+TEST_CASE("planned magnet: the smooth switch and the predictor reach the fixed and mutual models") {
+  planned_magnet_options o;
+  o.switch_start = 0.75;
+  o.predictor_order = 3;
+  o.table_file = "";
+  const scene_plan fixed = plan_with(magnetic_choice::fixed, 5.0),
+                   mutual = plan_with(magnetic_choice::mutual, 5.0);
+  // (the lambda is instantiated for every model with_planned_magnet can build; only these run)
+  CHECK(with_planned_magnet<2>(fixed, o, [](auto m) {
+    if constexpr (std::is_same_v<decltype(m), fixed_dipole<2>>) return m.parameters().switch_start == 0.75;
+    return false;
+  }));
+  CHECK(with_planned_magnet<2>(mutual, o, [](auto m) {
+    if constexpr (std::is_same_v<decltype(m), mutual_dipole<2>>)
+      return m.parameters().switch_start == 0.75 && m.parameters().predictor_order == 3;
+    return false;
+  }));
+  // the tabulated models cut off sharply: a switch is refused by name, before the table is built
+  CHECK_THROWS_WITH_AS(check_model<cutoff_tabulated<2>>(magnetic_choice::tabulated, o),
+                       doctest::Contains("switch_start"), invalid_parameter);
+  o.switch_start = 1.0;
+  o.predictor_order = 5;
+  CHECK_THROWS_WITH_AS(check_model<mutual_dipole<2>>(magnetic_choice::mutual, o),
+                       doctest::Contains("predictor_order"), invalid_parameter);
+}
+
 TEST_CASE(
     "planned magnet: the table cache is built and saved once, read after, rebuilt when it does not fit") {
   const fs::path path = fs::temp_directory_path() / "mrfluid_test_table_cache.txt";
