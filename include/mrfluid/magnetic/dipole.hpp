@@ -124,9 +124,8 @@ struct pair_evaluator {
 /// pair loops need no branch.
 template <class Real>
 struct smooth_switch {
-  Real r_s, r_c, inv_width;
-  smooth_switch(Real start, Real cutoff) noexcept
-      : r_s(start), r_c(cutoff), inv_width(Real(1) / (cutoff - start)) {}
+  Real r_s, inv_width;  // r_c = r_s + 1 / inv_width
+  smooth_switch(Real start, Real cutoff) noexcept : r_s(start), inv_width(Real(1) / (cutoff - start)) {}
   [[nodiscard]] MRFLUID_ALWAYS_INLINE Real t(Real r) const noexcept {
     return std::max(Real(0), (r - r_s) * inv_width);
   }

@@ -239,12 +239,20 @@ class mutual_dipole {
       last_.clear();
       return;
     }
-    const int k = std::min(prm_.predictor_order, chain_);
     const auto& h = history_;
-    for (std::size_t i = 0; i < m.size(); ++i) {
-      if (k == 1) m[i] = Real(2) * m[i] - h[0][i];
-      if (k == 2) m[i] = Real(3) * (m[i] - h[0][i]) + h[1][i];
-      if (k == 3) m[i] = Real(4) * (m[i] + h[1][i]) - Real(6) * h[0][i] - h[2][i];
+    const std::size_t n = m.size();
+    switch (std::min(prm_.predictor_order, chain_)) {  // the order once, not per particle
+      case 1:
+        for (std::size_t i = 0; i < n; ++i) m[i] = Real(2) * m[i] - h[0][i];
+        break;
+      case 2:
+        for (std::size_t i = 0; i < n; ++i) m[i] = Real(3) * (m[i] - h[0][i]) + h[1][i];
+        break;
+      case 3:
+        for (std::size_t i = 0; i < n; ++i) m[i] = Real(4) * (m[i] + h[1][i]) - Real(6) * h[0][i] - h[2][i];
+        break;
+      default:
+        break;
     }
   }
   // The new solution joins the history (the oldest drops out).

@@ -268,7 +268,7 @@ TEST_CASE("mutual_dipole predictor: the same moments to the tolerance, fewer swe
     MESSAGE("switch_start " << s << ": sweeps plain " << sweeps_plain << ", cubic " << sweeps_cubic
                             << ", largest difference / largest moment " << worst / scale);
     CHECK(worst <= 1e-6 * scale);  // both within ~1e-8 of the solution; GS error ~ update / (1 - rho)
-    if (s < 1) CHECK(double(sweeps_cubic) <= 0.75 * double(sweeps_plain));  // measured ~0.5
+    if (s < 1) CHECK(double(sweeps_cubic) <= 0.75 * double(sweeps_plain));  // measured 99 / 232 = 0.43
   }
 }
 
